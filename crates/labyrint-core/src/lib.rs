@@ -1,0 +1,45 @@
+//! # labyrint-core
+//!
+//! All the control logic of the Labyrint rescue robot, `#![no_std]` and without a heap, so that
+//! the very same code runs in the PC tools and on the ATmega1284P (8-bit AVR, 16 KB SRAM).
+//!
+//! The names follow `SPEC.md` and the 2015 pre-study it restates:
+//!
+//! | module | what | SPEC |
+//! | --- | --- | --- |
+//! | [`cell`] | cells of the 32 x 32 torus map, headings, relative turns | 4.4 |
+//! | [`map`] | the seed's byte map: 255 blocked, 254 unexplored, distances | 4.4 |
+//! | [`flood`] | breadth-first flood fill with a proven fixed-size queue | 4.5 |
+//! | [`route`] | routes read back from the flood numbers, ties broken straight | 4.5 |
+//! | [`proof`] | optimistic / pessimistic shortest lengths, the "proven" test | 4.5 |
+//!
+//! All arithmetic is integer; nothing allocates; nothing panics on any input the public API
+//! accepts (capacity problems are returned as error values).
+//!
+//! ## Any start: the map is a torus
+//!
+//! The robot does not know where in the maze it starts. The map therefore does not have an
+//! origin in maze coordinates at all: it is a 32 x 32 *torus*, indexed modulo 32 in both
+//! directions, and the robot simply starts at [`cell::Cell::ORIGIN`] facing map north. A maze
+//! whose open cells fit in 31 x 31 then always fits, from every start cell and heading:
+//! its at most 31 open columns take 31 distinct residues modulo 32, and the one residue left
+//! over is shared by the blocked column west of the maze and the blocked column east of it,
+//! which agree (both are blocked). The same holds for rows. So every cell the robot can ever
+//! observe (an open cell, or a blocked cell next to an open one) has exactly one place in the
+//! map, and two open cells are neighbours on the torus exactly when they are neighbours in the
+//! maze. No re-centring is ever needed, and no cell is ever out of range.
+#![no_std]
+#![forbid(unsafe_code)]
+#![deny(missing_docs)]
+
+pub mod cell;
+pub mod flood;
+pub mod map;
+pub mod proof;
+pub mod route;
+
+pub use cell::{Cell, Heading, Turn};
+pub use flood::{Fill, FillMode, Flood, FloodError, Stop};
+pub use map::{Knowledge, Map};
+pub use proof::{Proof, ProofStatus};
+pub use route::{Route, RouteError};

@@ -1,0 +1,107 @@
+//! Certainty of the shortest path (SPEC 4.5).
+//!
+//! The robot knows the shortest start-goal path for certain when the shortest path through
+//! known-open cells only (pessimistic: unexplored cells taken as blocked) is as long as the
+//! shortest path with unexplored cells taken as open (optimistic). The optimistic length is a
+//! lower bound on the true length whatever the unexplored cells turn out to be, and the
+//! pessimistic path is a real path; when they are equal, no unexplored cell can shorten it.
+
+use crate::cell::Cell;
+use crate::flood::{FillMode, Flood, FloodError};
+use crate::map::Map;
+
+/// The two bounds on the start-goal distance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Proof {
+    /// Shortest length with unexplored cells open: a lower bound on the true length.
+    pub optimistic: Option<u16>,
+    /// Shortest length through known-open cells: the length of a path the robot can drive.
+    pub pessimistic: Option<u16>,
+}
+
+/// Where the proof stands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ProofStatus {
+    /// The known path is a shortest path of the maze, whatever the unexplored cells hold.
+    Proven(u16),
+    /// A known path exists, but unexplored cells might still give one shorter by `gap`.
+    Unproven {
+        /// Length of the best known path.
+        known: u16,
+        /// How much shorter an undiscovered path could be.
+        gap: u16,
+    },
+    /// No path through known cells yet.
+    NoKnownPath,
+    /// No path even through unexplored cells: the goal cannot be reached.
+    Unreachable,
+}
+
+impl Proof {
+    /// Computes both bounds with two fills (the map's numbers are those of the last one).
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`], e.g. if `start` is blocked.
+    pub fn check(
+        flood: &mut Flood,
+        map: &mut Map,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Proof, FloodError> {
+        let pessimistic = flood.distance(map, start, goal, FillMode::Known)?;
+        let optimistic = flood.distance(map, start, goal, FillMode::Optimistic)?;
+        Ok(Proof {
+            optimistic,
+            pessimistic,
+        })
+    }
+
+    /// Whether the known path is certainly a shortest one (SPEC 4.5).
+    pub fn proven(&self) -> bool {
+        matches!(self.status(), ProofStatus::Proven(_))
+    }
+
+    /// The status of the proof.
+    pub fn status(&self) -> ProofStatus {
+        match (self.optimistic, self.pessimistic) {
+            (None, _) => ProofStatus::Unreachable,
+            (Some(_), None) => ProofStatus::NoKnownPath,
+            (Some(o), Some(p)) if o >= p => ProofStatus::Proven(p),
+            (Some(o), Some(p)) => ProofStatus::Unproven {
+                known: p,
+                gap: p - o,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::Knowledge;
+
+    #[test]
+    fn corridor_is_proven_once_walled() {
+        let mut map = Map::new();
+        let mut flood = Flood::new();
+        for col in 0..4 {
+            map.set(Cell::new(5, col), Knowledge::Open);
+        }
+        let (s, g) = (Cell::new(5, 0), Cell::new(5, 3));
+        let p = Proof::check(&mut flood, &mut map, s, g).unwrap();
+        assert_eq!(p.status(), ProofStatus::Proven(3));
+        // A detour: the goal known only around a corner, a straight gap unexplored.
+        map.set(Cell::new(5, 1), Knowledge::Unexplored);
+        for (r, c) in [(4, 0), (4, 1), (4, 2), (4, 3)] {
+            map.set(Cell::new(r, c), Knowledge::Open);
+        }
+        let p = Proof::check(&mut flood, &mut map, s, g).unwrap();
+        assert_eq!(p.status(), ProofStatus::Unproven { known: 5, gap: 2 });
+        // Once the gap is seen blocked, the detour of 5 can no longer be beaten.
+        map.set(Cell::new(5, 1), Knowledge::Blocked);
+        let p = Proof::check(&mut flood, &mut map, s, g).unwrap();
+        assert_eq!(p.status(), ProofStatus::Proven(5));
+        assert!(p.proven());
+    }
+}
