@@ -1,0 +1,219 @@
+//! Property tests of the flood fill, routes and proof against a plain reference BFS.
+
+use labyrint_core::flood::QUEUE_CAPACITY;
+use labyrint_core::{Cell, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop};
+use proptest::prelude::*;
+use std::collections::VecDeque;
+
+/// Reference breadth-first distances on the torus; `passable` decides per cell.
+fn reference_bfs(passable: &dyn Fn(Cell) -> bool, source: Cell) -> Vec<Option<u32>> {
+    let mut dist = vec![None; 1024];
+    dist[source.index()] = Some(0);
+    let mut queue = VecDeque::from([source]);
+    while let Some(c) = queue.pop_front() {
+        let d = dist[c.index()].unwrap();
+        for h in Heading::ALL {
+            let n = c.step(h);
+            if dist[n.index()].is_none() && passable(n) {
+                dist[n.index()] = Some(d + 1);
+                queue.push_back(n);
+            }
+        }
+    }
+    dist
+}
+
+fn knowledge_of(code: u8, wall_pct: u8, unknown_pct: u8) -> Knowledge {
+    if code < wall_pct {
+        Knowledge::Blocked
+    } else if code < wall_pct.saturating_add(unknown_pct) {
+        Knowledge::Unexplored
+    } else {
+        Knowledge::Open
+    }
+}
+
+fn map_strategy() -> impl Strategy<Value = (Map, Cell)> {
+    (
+        prop::collection::vec(0u8..100, 1024),
+        0u8..60,
+        0u8..40,
+        0u16..1024,
+    )
+        .prop_map(|(codes, wall, unknown, src)| {
+            let mut map = Map::new();
+            for (i, &code) in codes.iter().enumerate() {
+                map.set(
+                    Cell::from_index(i as u16),
+                    knowledge_of(code, wall, unknown),
+                );
+            }
+            let source = Cell::from_index(src);
+            map.set(source, Knowledge::Open);
+            (map, source)
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn full_fill_matches_reference((map, source) in map_strategy(), optimistic in any::<bool>()) {
+        let mut map = map;
+        let mode = if optimistic { FillMode::Optimistic } else { FillMode::Known };
+        let snapshot = map.clone();
+        let passable = |c: Cell| match snapshot.knowledge(c) {
+            Knowledge::Open => true,
+            Knowledge::Unexplored => optimistic,
+            Knowledge::Blocked => false,
+        };
+        let reference = reference_bfs(&passable, source);
+        let fill = Flood::new().fill(&mut map, source, mode, Stop::Full).unwrap();
+        prop_assert!(fill.peak_queue as usize <= QUEUE_CAPACITY);
+        let mut reached = 0;
+        for i in 0..1024u16 {
+            let c = Cell::from_index(i);
+            prop_assert_eq!(map.number(c), reference[c.index()].map(|d| (d % 126) as u8));
+            prop_assert_eq!(map.knowledge(c), snapshot.knowledge(c), "fill changed knowledge");
+            reached += reference[c.index()].is_some() as u16;
+        }
+        prop_assert_eq!(fill.reached, reached);
+        prop_assert_eq!(fill.max_dist as u32, reference.iter().flatten().copied().max().unwrap());
+    }
+
+    #[test]
+    fn early_stop_finds_a_nearest_unexplored((map, source) in map_strategy()) {
+        let mut map = map;
+        let snapshot = map.clone();
+        let reference = reference_bfs(&|c| snapshot.is_open(c), source);
+        // Nearest unexplored: one step beyond the nearest known-open cell next to it.
+        let nearest = (0..1024u16)
+            .map(Cell::from_index)
+            .filter(|&u| snapshot.is_unexplored(u))
+            .filter_map(|u| Heading::ALL.iter().filter_map(|&h| reference[u.step(h).index()]).min().map(|d| d + 1))
+            .min();
+        let fill = Flood::new().fill(&mut map, source, FillMode::Known, Stop::FirstUnexplored).unwrap();
+        match (fill.found, nearest) {
+            (None, None) => {}
+            (Some((cell, d)), Some(n)) => {
+                prop_assert!(snapshot.is_unexplored(cell));
+                prop_assert_eq!(d as u32, n);
+                prop_assert_eq!(map.number(cell), Some((n % 126) as u8));
+            }
+            (found, nearest) => prop_assert!(false, "found {:?}, reference {:?}", found, nearest),
+        }
+    }
+
+    #[test]
+    fn routes_are_valid_shortest_and_straight(
+        (map, source) in map_strategy(),
+        target in 0u16..1024,
+        heading in 0u8..4,
+    ) {
+        let mut map = map;
+        let target = Cell::from_index(target);
+        prop_assume!(map.is_open(target));
+        let snapshot = map.clone();
+        let heading = Heading::from_code(heading);
+        let to_target = reference_bfs(&|c| snapshot.is_open(c), target);
+        let route: Option<Route<1024>> =
+            Route::plan(&mut Flood::new(), &mut map, source, heading, target).unwrap();
+        let Some(route) = route else {
+            prop_assert!(to_target[source.index()].is_none());
+            return Ok(());
+        };
+        prop_assert_eq!(Some(route.total_len() as u32), to_target[source.index()]);
+        prop_assert!(!route.is_truncated());
+        let cells: Vec<Cell> = route.cells().collect();
+        prop_assert_eq!(cells.len(), route.len() + 1);
+        prop_assert_eq!(*cells.last().unwrap(), target);
+        let mut h = heading;
+        for (i, step) in route.headings().enumerate() {
+            let (here, next) = (cells[i], cells[i + 1]);
+            prop_assert_eq!(here.step(step), next, "steps are adjacent");
+            prop_assert!(snapshot.is_open(next), "no blocked or unknown cell on a route");
+            let remaining = to_target[here.index()].unwrap();
+            prop_assert_eq!(to_target[next.index()], Some(remaining - 1));
+            // Ties go straight: if straight on was also a shortest step, it was taken.
+            let straight = here.step(h);
+            if snapshot.is_open(straight) && to_target[straight.index()] == Some(remaining - 1) {
+                prop_assert_eq!(step, h, "a straight shortest step was not taken");
+            }
+            h = step;
+        }
+    }
+
+    #[test]
+    fn proven_means_optimistic_equals_true_length(
+        truth in prop::collection::vec(0u8..100, 1024),
+        hidden in prop::collection::vec(0u8..100, 1024),
+        wall in 0u8..55,
+        hide in 0u8..80,
+        s in 0u16..1024,
+        g in 0u16..1024,
+    ) {
+        let (start, goal) = (Cell::from_index(s), Cell::from_index(g));
+        let open = |c: Cell| c == start || c == goal || truth[c.index()] >= wall;
+        let true_len = reference_bfs(&open, start)[goal.index()];
+        let mut map = Map::new();
+        for i in 0..1024u16 {
+            let c = Cell::from_index(i);
+            if c == start || c == goal || hidden[c.index()] >= hide {
+                map.set(c, if open(c) { Knowledge::Open } else { Knowledge::Blocked });
+            }
+        }
+        let proof = Proof::check(&mut Flood::new(), &mut map, start, goal).unwrap();
+        if let (Some(o), Some(t)) = (proof.optimistic, true_len) {
+            prop_assert!(o as u32 <= t, "optimistic is a lower bound");
+        }
+        if let Some(p) = proof.pessimistic {
+            prop_assert!(Some(p as u32) >= true_len.map(|t| t.min(p as u32)));
+            prop_assert!(true_len.is_some());
+            prop_assert!(p as u32 >= true_len.unwrap(), "pessimistic is a real path");
+        }
+        if proof.proven() {
+            prop_assert_eq!(proof.optimistic.map(u32::from), true_len);
+            prop_assert_eq!(proof.pessimistic.map(u32::from), true_len);
+        }
+    }
+}
+
+/// A comb of long teeth reached at the same depth: a wide BFS frontier, well within the bound.
+#[test]
+fn comb_frontier_stays_within_the_proven_bound() {
+    let mut map = Map::new();
+    for r in 0..32 {
+        for c in 0..32 {
+            let cell = Cell::new(r, c);
+            let open = r == 0 || c % 2 == 0;
+            map.set(
+                cell,
+                if open {
+                    Knowledge::Open
+                } else {
+                    Knowledge::Blocked
+                },
+            );
+        }
+    }
+    let fill = Flood::new()
+        .fill(&mut map, Cell::new(0, 0), FillMode::Known, Stop::Full)
+        .unwrap();
+    assert_eq!(fill.reached, 32 + 16 * 31);
+    assert!(fill.peak_queue >= 16, "the frontier is wide: {}", fill.peak_queue);
+    assert!(fill.peak_queue as usize <= QUEUE_CAPACITY);
+}
+
+/// Every open cell unexplored except the source: the optimistic wave covers the whole torus.
+#[test]
+fn all_unexplored_optimistic_fill() {
+    let mut map = Map::new();
+    let src = Cell::new(7, 9);
+    map.set(src, Knowledge::Open);
+    let fill = Flood::new()
+        .fill(&mut map, src, FillMode::Optimistic, Stop::Full)
+        .unwrap();
+    assert_eq!(fill.reached, 1024);
+    assert_eq!(fill.max_dist, 32);
+    assert!(map.is_unexplored(Cell::new(0, 0)));
+}

@@ -1,0 +1,240 @@
+//! A maze of whole cells (SPEC 2): every cell open or blocked, outside blocked.
+
+use labyrint_core::Heading;
+use std::collections::VecDeque;
+
+/// The largest open extent a maze may have, in rows and in columns (SPEC 2, 4.4).
+pub const MAX_EXTENT: usize = 31;
+
+/// A cell position in maze coordinates: row 0 is the top (north) row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Pos {
+    /// Row, from the top.
+    pub row: usize,
+    /// Column, from the left.
+    pub col: usize,
+}
+
+impl Pos {
+    /// The position at `row`, `col`.
+    pub const fn new(row: usize, col: usize) -> Pos {
+        Pos { row, col }
+    }
+
+    /// The neighbour in direction `heading`, if it has non-negative coordinates.
+    pub fn step(self, heading: Heading) -> Option<Pos> {
+        let (dr, dc) = heading.delta();
+        let row = self.row.checked_add_signed(dr as isize)?;
+        let col = self.col.checked_add_signed(dc as isize)?;
+        Some(Pos { row, col })
+    }
+}
+
+/// A maze: open and blocked cells, a start with an initial heading, and a goal.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Maze {
+    rows: usize,
+    cols: usize,
+    open: Vec<bool>,
+    start: Pos,
+    heading: Heading,
+    goal: Pos,
+}
+
+impl Maze {
+    /// A maze from its cells (row-major, `true` open). Start and goal are made open.
+    ///
+    /// # Panics
+    ///
+    /// If `open.len() != rows * cols` or start or goal lie outside the rectangle: these are
+    /// programming errors, not bad input (files go through [`crate::parse`]).
+    pub fn from_cells(
+        rows: usize,
+        cols: usize,
+        mut open: Vec<bool>,
+        start: Pos,
+        heading: Heading,
+        goal: Pos,
+    ) -> Maze {
+        assert_eq!(open.len(), rows * cols, "cell count");
+        assert!(start.row < rows && start.col < cols, "start inside");
+        assert!(goal.row < rows && goal.col < cols, "goal inside");
+        open[start.row * cols + start.col] = true;
+        open[goal.row * cols + goal.col] = true;
+        Maze {
+            rows,
+            cols,
+            open,
+            start,
+            heading,
+            goal,
+        }
+    }
+
+    /// Rows of the drawn rectangle.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Columns of the drawn rectangle.
+    pub fn cols(&self) -> usize {
+        self.cols
+    }
+
+    /// The start cell.
+    pub fn start(&self) -> Pos {
+        self.start
+    }
+
+    /// The robot's initial heading at the start.
+    pub fn heading(&self) -> Heading {
+        self.heading
+    }
+
+    /// The goal cell (the distressed person).
+    pub fn goal(&self) -> Pos {
+        self.goal
+    }
+
+    /// Whether the cell is open; everything outside the rectangle is blocked.
+    pub fn is_open(&self, pos: Pos) -> bool {
+        pos.row < self.rows && pos.col < self.cols && self.open[pos.row * self.cols + pos.col]
+    }
+
+    /// Whether the cell at signed coordinates is open (negative means outside).
+    pub fn is_open_at(&self, row: isize, col: isize) -> bool {
+        row >= 0 && col >= 0 && self.is_open(Pos::new(row as usize, col as usize))
+    }
+
+    /// The number of open cells.
+    pub fn open_cells(&self) -> usize {
+        self.open.iter().filter(|&&o| o).count()
+    }
+
+    /// Rows and columns spanned by the open cells (their bounding box).
+    pub fn extent(&self) -> (usize, usize) {
+        let mut rows = (usize::MAX, 0);
+        let mut cols = (usize::MAX, 0);
+        for r in 0..self.rows {
+            for c in 0..self.cols {
+                if self.is_open(Pos::new(r, c)) {
+                    rows = (rows.0.min(r), rows.1.max(r));
+                    cols = (cols.0.min(c), cols.1.max(c));
+                }
+            }
+        }
+        (rows.1 + 1 - rows.0, cols.1 + 1 - cols.0)
+    }
+
+    /// Plain breadth-first distances (moves) from `from` to every cell, row-major; `None`
+    /// where unreachable.
+    pub fn distances_from(&self, from: Pos) -> Vec<Option<u32>> {
+        let mut dist = vec![None; self.rows * self.cols];
+        if !self.is_open(from) {
+            return dist;
+        }
+        dist[from.row * self.cols + from.col] = Some(0);
+        let mut queue = VecDeque::from([from]);
+        while let Some(p) = queue.pop_front() {
+            let d = dist[p.row * self.cols + p.col].unwrap_or(0);
+            for h in Heading::ALL {
+                if let Some(n) = p.step(h).filter(|&n| self.is_open(n)) {
+                    let slot = &mut dist[n.row * self.cols + n.col];
+                    if slot.is_none() {
+                        *slot = Some(d + 1);
+                        queue.push_back(n);
+                    }
+                }
+            }
+        }
+        dist
+    }
+
+    /// The distance between two cells, if connected.
+    pub fn distance(&self, from: Pos, to: Pos) -> Option<u32> {
+        if !self.is_open(to) {
+            return None;
+        }
+        self.distances_from(from)[to.row * self.cols + to.col]
+    }
+
+    /// Moves on the true shortest start-goal path, if the goal is reachable.
+    pub fn shortest_path(&self) -> Option<u32> {
+        self.distance(self.start, self.goal)
+    }
+
+    /// One true shortest start-goal path as cells, start first (empty if unreachable).
+    /// Among equal paths it keeps going straight where it can.
+    pub fn shortest_route(&self) -> Vec<Pos> {
+        let to_goal = self.distances_from(self.goal);
+        let at = |p: Pos| to_goal[p.row * self.cols + p.col];
+        let Some(mut left) = at(self.start) else {
+            return Vec::new();
+        };
+        let mut route = vec![self.start];
+        let (mut p, mut h) = (self.start, self.heading);
+        while left > 0 {
+            let order = [
+                h,
+                h.turned(labyrint_core::Turn::Right),
+                h.turned(labyrint_core::Turn::Left),
+                h.reversed(),
+            ];
+            let Some((n, nh)) = order.into_iter().find_map(|nh| {
+                p.step(nh)
+                    .filter(|&n| self.is_open(n) && at(n) == Some(left - 1))
+                    .map(|n| (n, nh))
+            }) else {
+                break;
+            };
+            route.push(n);
+            (p, h, left) = (n, nh, left - 1);
+        }
+        route
+    }
+
+    /// The maze in the text format of SPEC 6 (without comments).
+    pub fn to_text(&self) -> String {
+        let mut s = String::with_capacity((self.cols + 1) * self.rows);
+        for r in 0..self.rows {
+            for c in 0..self.cols {
+                let p = Pos::new(r, c);
+                s.push(if p == self.start {
+                    heading_char(self.heading)
+                } else if p == self.goal {
+                    'G'
+                } else if self.is_open(p) {
+                    '.'
+                } else {
+                    '#'
+                });
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// The start character for an initial heading (SPEC 6).
+pub fn heading_char(h: Heading) -> char {
+    match h {
+        Heading::North => '^',
+        Heading::East => '>',
+        Heading::South => 'v',
+        Heading::West => '<',
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn route_and_distance_agree() {
+        let m = crate::parse("t", "#####\n#>..#\n##.G#\n#####\n").unwrap();
+        assert_eq!(m.shortest_path(), Some(3));
+        let r = m.shortest_route();
+        assert_eq!(r.len(), 4);
+        assert_eq!(r[0], m.start());
+        assert_eq!(*r.last().unwrap(), m.goal());
+        assert_eq!(m.extent(), (2, 3));
+    }
+}

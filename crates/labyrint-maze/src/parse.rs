@@ -1,0 +1,258 @@
+//! Reading maze files: the text format of SPEC 6, or the micromouse classic format, told
+//! apart by content (a micromouse file's first non-comment line starts with a post `o`).
+//!
+//! Every problem is an [`ParseError`] naming the file, the line and the column (both from 1)
+//! and what is wrong; nothing here panics on any input.
+
+use crate::maze::{Maze, Pos, MAX_EXTENT};
+use labyrint_core::Heading;
+use std::fmt;
+use std::path::Path;
+
+/// What is wrong with a maze file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// A character that means nothing in the format.
+    UnknownChar(char),
+    /// No start cell.
+    NoStart,
+    /// A second start cell; the first was at this line and column.
+    TwoStarts(usize, usize),
+    /// No goal cell.
+    NoGoal,
+    /// A second goal cell; the first was at this line and column.
+    TwoGoals(usize, usize),
+    /// A line of another length than the first maze line.
+    Ragged {
+        /// Length of the first maze line.
+        expected: usize,
+        /// Length of this line.
+        found: usize,
+    },
+    /// No maze lines at all.
+    Empty,
+    /// The open cells span more than 31 rows or columns.
+    TooLarge {
+        /// Rows spanned by open cells.
+        rows: usize,
+        /// Columns spanned by open cells.
+        cols: usize,
+    },
+    /// The goal cannot be reached from the start.
+    GoalUnreachable,
+    /// A micromouse file whose posts and walls are not where the format puts them.
+    Micromouse(String),
+    /// The file could not be read.
+    Io(String),
+}
+
+impl fmt::Display for ErrorKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ErrorKind::UnknownChar(c) => write!(
+                f,
+                "unknown character {c:?}: use '#' blocked, '.' open, 'G' goal, or a start '^' '>' 'v' '<' 'S'"
+            ),
+            ErrorKind::NoStart => write!(f, "no start cell: mark one with '^', '>', 'v', '<' or 'S'"),
+            ErrorKind::TwoStarts(l, c) => {
+                write!(f, "a second start cell (the first is at {l}:{c}); keep exactly one")
+            }
+            ErrorKind::NoGoal => write!(f, "no goal cell: mark one with 'G'"),
+            ErrorKind::TwoGoals(l, c) => {
+                write!(f, "a second goal cell (the first is at {l}:{c}); keep exactly one")
+            }
+            ErrorKind::Ragged { expected, found } => write!(
+                f,
+                "ragged line: {found} characters where the first maze line has {expected}; pad with '#'"
+            ),
+            ErrorKind::Empty => write!(f, "empty maze: no maze lines (only comments or nothing)"),
+            ErrorKind::TooLarge { rows, cols } => write!(
+                f,
+                "open cells span {rows} x {cols} cells; at most {MAX_EXTENT} x {MAX_EXTENT} fit the robot's map"
+            ),
+            ErrorKind::GoalUnreachable => write!(f, "the goal cannot be reached from the start"),
+            ErrorKind::Micromouse(m) => write!(f, "micromouse format: {m}"),
+            ErrorKind::Io(m) => write!(f, "cannot read: {m}"),
+        }
+    }
+}
+
+/// A maze file error at a place in the file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ParseError {
+    /// The file (as given).
+    pub file: String,
+    /// Line, from 1.
+    pub line: usize,
+    /// Column, from 1.
+    pub col: usize,
+    /// What is wrong.
+    pub kind: ErrorKind,
+}
+
+impl fmt::Display for ParseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}: {}", self.file, self.line, self.col, self.kind)
+    }
+}
+
+impl std::error::Error for ParseError {}
+
+/// Reads and parses the maze file at `path`.
+///
+/// # Errors
+///
+/// [`ErrorKind::Io`] if it cannot be read (at 1:1), else as [`parse`].
+pub fn parse_file(path: &Path) -> Result<Maze, ParseError> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| ParseError {
+        file: name.clone(),
+        line: 1,
+        col: 1,
+        kind: ErrorKind::Io(e.to_string()),
+    })?;
+    let text = String::from_utf8_lossy(&bytes);
+    parse(&name, &text)
+}
+
+/// Parses a maze from `text`; `file` names it in errors.
+///
+/// # Errors
+///
+/// A [`ParseError`] for the first problem found.
+pub fn parse(file: &str, text: &str) -> Result<Maze, ParseError> {
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
+        .filter(|(_, l)| !l.starts_with(';'))
+        .collect();
+    // Trailing blank lines are not maze lines.
+    let end = lines
+        .iter()
+        .rposition(|(_, l)| !l.trim().is_empty())
+        .map_or(0, |i| i + 1);
+    let lines = &lines[..end];
+    let err = |line: usize, col: usize, kind: ErrorKind| ParseError {
+        file: file.to_string(),
+        line,
+        col,
+        kind,
+    };
+    let Some(&(first_line, first)) = lines.first() else {
+        return Err(err(text.lines().count().max(1), 1, ErrorKind::Empty));
+    };
+    let (maze, goal_at) = if first.starts_with('o') {
+        crate::micromouse::parse_lines(lines).map_err(|(l, c, m)| err(l, c, ErrorKind::Micromouse(m)))?
+    } else {
+        parse_cells(lines).map_err(|(l, c, k)| err(l, c, k))?
+    };
+    let (rows, cols) = maze.extent();
+    if rows > MAX_EXTENT || cols > MAX_EXTENT {
+        return Err(err(first_line, 1, ErrorKind::TooLarge { rows, cols }));
+    }
+    if maze.shortest_path().is_none() {
+        return Err(err(goal_at.0, goal_at.1, ErrorKind::GoalUnreachable));
+    }
+    Ok(maze)
+}
+
+type LineError = (usize, usize, ErrorKind);
+
+/// The text format of SPEC 6. Returns the maze and the line and column of its goal.
+fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineError> {
+    let width = lines[0].1.chars().count();
+    let mut open = Vec::with_capacity(width * lines.len());
+    let mut start: Option<(Pos, Heading, usize, usize)> = None;
+    let mut goal: Option<(Pos, usize, usize)> = None;
+    for (row, &(line, text)) in lines.iter().enumerate() {
+        let found = text.chars().count();
+        if found != width {
+            return Err((line, found.min(width) + 1, ErrorKind::Ragged { expected: width, found }));
+        }
+        for (col, ch) in text.chars().enumerate() {
+            let at = (line, col + 1);
+            let pos = Pos::new(row, col);
+            let heading = match ch {
+                '#' => {
+                    open.push(false);
+                    continue;
+                }
+                '.' => {
+                    open.push(true);
+                    continue;
+                }
+                'G' => {
+                    if let Some((_, l, c)) = goal {
+                        return Err((at.0, at.1, ErrorKind::TwoGoals(l, c)));
+                    }
+                    goal = Some((pos, at.0, at.1));
+                    open.push(true);
+                    continue;
+                }
+                '^' | 'S' => Heading::North,
+                '>' => Heading::East,
+                'v' => Heading::South,
+                '<' => Heading::West,
+                other => return Err((at.0, at.1, ErrorKind::UnknownChar(other))),
+            };
+            if let Some((_, _, l, c)) = start {
+                return Err((at.0, at.1, ErrorKind::TwoStarts(l, c)));
+            }
+            start = Some((pos, heading, at.0, at.1));
+            open.push(true);
+        }
+    }
+    let last = lines[lines.len() - 1].0;
+    let (start, heading, _, _) = start.ok_or((last, 1, ErrorKind::NoStart))?;
+    let (goal, gl, gc) = goal.ok_or((last, 1, ErrorKind::NoGoal))?;
+    let maze = Maze::from_cells(lines.len(), width, open, start, heading, goal);
+    Ok((maze, (gl, gc)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kind(text: &str) -> (usize, usize, ErrorKind) {
+        let e = parse("bad.maze", text).unwrap_err();
+        assert!(e.to_string().starts_with(&format!("bad.maze:{}:{}: ", e.line, e.col)));
+        (e.line, e.col, e.kind)
+    }
+
+    #[test]
+    fn good_file_parses() {
+        let m = parse("ok", "; a comment\n#####\n#>.G#\n#####\n\n").unwrap();
+        assert_eq!((m.rows(), m.cols(), m.open_cells()), (3, 5, 3));
+        assert_eq!(m.shortest_path(), Some(2));
+        assert_eq!(m.heading(), Heading::East);
+    }
+
+    #[test]
+    fn each_problem_names_its_place() {
+        assert_eq!(kind("#####\n#>xG#\n"), (2, 3, ErrorKind::UnknownChar('x')));
+        assert_eq!(kind("; c\n#####\n#..G#\n"), (3, 1, ErrorKind::NoStart));
+        assert_eq!(kind("#>.<G\n"), (1, 4, ErrorKind::TwoStarts(1, 2)));
+        assert_eq!(kind("#>..#\n"), (1, 1, ErrorKind::NoGoal));
+        assert_eq!(kind("#>GG#\n"), (1, 4, ErrorKind::TwoGoals(1, 3)));
+        assert_eq!(
+            kind("#####\n#>G#\n"),
+            (2, 5, ErrorKind::Ragged { expected: 5, found: 4 })
+        );
+        assert_eq!(kind(""), (1, 1, ErrorKind::Empty));
+        assert_eq!(kind("; only\n; comments\n"), (2, 1, ErrorKind::Empty));
+        assert_eq!(kind("#>#G#\n"), (1, 4, ErrorKind::GoalUnreachable));
+        let wide = format!(">{}G\n", ".".repeat(30));
+        assert_eq!(kind(&wide), (1, 1, ErrorKind::TooLarge { rows: 1, cols: 32 }));
+        let fits = format!(">{}G\n", ".".repeat(29));
+        assert!(parse("fits", &fits).is_ok());
+    }
+
+    #[test]
+    fn io_error_names_the_file() {
+        let e = parse_file(Path::new("/nonexistent/x.maze")).unwrap_err();
+        assert_eq!((e.line, e.col), (1, 1));
+        assert!(matches!(e.kind, ErrorKind::Io(_)));
+    }
+}
