@@ -149,7 +149,11 @@ impl Flood {
         let mut next_mod: u8 = 1;
         while len > 0 {
             let cell = Cell::from_index(self.queue[head]);
-            head = if head + 1 == QUEUE_CAPACITY { 0 } else { head + 1 };
+            head = if head + 1 == QUEUE_CAPACITY {
+                0
+            } else {
+                head + 1
+            };
             len -= 1;
             for heading in Heading::ALL {
                 let n = cell.step(heading);

@@ -38,7 +38,12 @@ impl core::fmt::Display for RouteError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             RouteError::NotReached(c) => {
-                write!(f, "cell ({}, {}) was not reached by the fill", c.row(), c.col())
+                write!(
+                    f,
+                    "cell ({}, {}) was not reached by the fill",
+                    c.row(),
+                    c.col()
+                )
             }
             RouteError::Broken(c) => write!(
                 f,

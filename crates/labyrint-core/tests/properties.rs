@@ -200,7 +200,11 @@ fn comb_frontier_stays_within_the_proven_bound() {
         .fill(&mut map, Cell::new(0, 0), FillMode::Known, Stop::Full)
         .unwrap();
     assert_eq!(fill.reached, 32 + 16 * 31);
-    assert!(fill.peak_queue >= 16, "the frontier is wide: {}", fill.peak_queue);
+    assert!(
+        fill.peak_queue >= 16,
+        "the frontier is wide: {}",
+        fill.peak_queue
+    );
     assert!(fill.peak_queue as usize <= QUEUE_CAPACITY);
 }
 

@@ -34,7 +34,7 @@ pub fn course(seed: u64) -> Maze {
             let nr = r as isize + 2 * dr as isize;
             let nc = c as isize + 2 * dc as isize;
             (nr >= 0 && nc >= 0 && (nr as usize) < h && (nc as usize) < w)
-                .then(|| (nr as usize, nc as usize))
+                .then_some((nr as usize, nc as usize))
                 .filter(|&(nr, nc)| !inner[idx(nr, nc)])
         });
         match next {
@@ -145,14 +145,21 @@ mod tests {
             let back = crate::parse("gen", &text).expect("generated maze parses");
             assert_eq!(back, m, "seed {seed}: text round trip");
             let (er, ec) = m.extent();
-            assert!(er <= 17 && ec <= 17, "enclosure at most 15 + start: {er} x {ec}");
+            assert!(
+                er <= 17 && ec <= 17,
+                "enclosure at most 15 + start: {er} x {ec}"
+            );
             // The start has exactly one open neighbour: the entrance ahead of it.
             let s = m.start();
             let open: Vec<Heading> = Heading::ALL
                 .into_iter()
                 .filter(|&h| s.step(h).is_some_and(|p| m.is_open(p)))
                 .collect();
-            assert_eq!(open, vec![m.heading()], "seed {seed}: start behind the entrance");
+            assert_eq!(
+                open,
+                vec![m.heading()],
+                "seed {seed}: start behind the entrance"
+            );
             assert!(m.shortest_path().unwrap() >= 2);
         }
         assert_eq!(course(5), course(5));

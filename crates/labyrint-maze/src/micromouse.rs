@@ -32,13 +32,23 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
         return Err((
             lines[0].0,
             first.len() + 1,
-            format!("a post row must be 'o' then '---o' per cell; {} characters found", first.len()),
+            format!(
+                "a post row must be 'o' then '---o' per cell; {} characters found",
+                first.len()
+            ),
         ));
     }
     let cols = (first.len() - 1) / 4;
     if lines.len() < 3 || lines.len() % 2 == 0 {
         let (l, _) = lines[lines.len() - 1];
-        return Err((l, 1, format!("{} lines: a maze of R rows has 2R + 1 (post rows and cell rows alternating)", lines.len())));
+        return Err((
+            l,
+            1,
+            format!(
+                "{} lines: a maze of R rows has 2R + 1 (post rows and cell rows alternating)",
+                lines.len()
+            ),
+        ));
     }
     let rows = (lines.len() - 1) / 2;
     let width = 4 * cols + 1;
@@ -54,7 +64,11 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
     for (i, row) in grid.iter().enumerate() {
         let line = lines[i].0;
         if row.len() > width {
-            return Err((line, width + 1, format!("line longer than the first post row ({width} characters)")));
+            return Err((
+                line,
+                width + 1,
+                format!("line longer than the first post row ({width} characters)"),
+            ));
         }
         for (x, &ch) in row.iter().enumerate() {
             let ok = match (i % 2 == 0, x % 4 == 0) {
@@ -80,7 +94,11 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
             for dx in 1..4 {
                 match cell_row[4 * c + dx] {
                     'S' if start.is_some_and(|s| s != pos) => {
-                        return Err((lines[2 * r + 1].0, 4 * c + dx + 1, "a second start 'S'".into()))
+                        return Err((
+                            lines[2 * r + 1].0,
+                            4 * c + dx + 1,
+                            "a second start 'S'".into(),
+                        ))
                     }
                     'S' => start = Some(pos),
                     'G' if !goals.iter().any(|g| g.0 == pos) => {
@@ -108,7 +126,10 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
         .iter()
         .min_by_key(|(p, _, _)| dist[p.row * wc + p.col].unwrap_or(u32::MAX))
         .unwrap_or(&goals[0]);
-    Ok((Maze::from_cells(wr, wc, open, start, Heading::North, goal), (gl, gc)))
+    Ok((
+        Maze::from_cells(wr, wc, open, start, Heading::North, goal),
+        (gl, gc),
+    ))
 }
 
 #[cfg(test)]

@@ -144,7 +144,8 @@ pub fn parse(file: &str, text: &str) -> Result<Maze, ParseError> {
         return Err(err(text.lines().count().max(1), 1, ErrorKind::Empty));
     };
     let (maze, goal_at) = if first.starts_with('o') {
-        crate::micromouse::parse_lines(lines).map_err(|(l, c, m)| err(l, c, ErrorKind::Micromouse(m)))?
+        crate::micromouse::parse_lines(lines)
+            .map_err(|(l, c, m)| err(l, c, ErrorKind::Micromouse(m)))?
     } else {
         parse_cells(lines).map_err(|(l, c, k)| err(l, c, k))?
     };
@@ -169,7 +170,14 @@ fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineEr
     for (row, &(line, text)) in lines.iter().enumerate() {
         let found = text.chars().count();
         if found != width {
-            return Err((line, found.min(width) + 1, ErrorKind::Ragged { expected: width, found }));
+            return Err((
+                line,
+                found.min(width) + 1,
+                ErrorKind::Ragged {
+                    expected: width,
+                    found,
+                },
+            ));
         }
         for (col, ch) in text.chars().enumerate() {
             let at = (line, col + 1);
@@ -217,7 +225,9 @@ mod tests {
 
     fn kind(text: &str) -> (usize, usize, ErrorKind) {
         let e = parse("bad.maze", text).unwrap_err();
-        assert!(e.to_string().starts_with(&format!("bad.maze:{}:{}: ", e.line, e.col)));
+        assert!(e
+            .to_string()
+            .starts_with(&format!("bad.maze:{}:{}: ", e.line, e.col)));
         (e.line, e.col, e.kind)
     }
 
@@ -238,13 +248,23 @@ mod tests {
         assert_eq!(kind("#>GG#\n"), (1, 4, ErrorKind::TwoGoals(1, 3)));
         assert_eq!(
             kind("#####\n#>G#\n"),
-            (2, 5, ErrorKind::Ragged { expected: 5, found: 4 })
+            (
+                2,
+                5,
+                ErrorKind::Ragged {
+                    expected: 5,
+                    found: 4
+                }
+            )
         );
         assert_eq!(kind(""), (1, 1, ErrorKind::Empty));
         assert_eq!(kind("; only\n; comments\n"), (2, 1, ErrorKind::Empty));
         assert_eq!(kind("#>#G#\n"), (1, 4, ErrorKind::GoalUnreachable));
         let wide = format!(">{}G\n", ".".repeat(30));
-        assert_eq!(kind(&wide), (1, 1, ErrorKind::TooLarge { rows: 1, cols: 32 }));
+        assert_eq!(
+            kind(&wide),
+            (1, 1, ErrorKind::TooLarge { rows: 1, cols: 32 })
+        );
         let fits = format!(">{}G\n", ".".repeat(29));
         assert!(parse("fits", &fits).is_ok());
     }

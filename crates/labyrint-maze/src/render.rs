@@ -56,7 +56,11 @@ impl<'a> Svg<'a> {
         let mut body = String::new();
         for r in 0..maze.rows() {
             for c in 0..maze.cols() {
-                let fill = if maze.is_open(Pos::new(r, c)) { "#f4f1ea" } else { "#3b3b45" };
+                let fill = if maze.is_open(Pos::new(r, c)) {
+                    "#f4f1ea"
+                } else {
+                    "#3b3b45"
+                };
                 let _ = writeln!(
                     body,
                     r#"<rect x="{}" y="{}" width="{CELL}" height="{CELL}" fill="{fill}"/>"#,
@@ -135,7 +139,10 @@ impl<'a> Svg<'a> {
 
     /// The finished SVG document, with start and goal drawn on top.
     pub fn finish(self, title: &str) -> String {
-        let (w, h) = (self.maze.cols() as f64 * CELL, self.maze.rows() as f64 * CELL);
+        let (w, h) = (
+            self.maze.cols() as f64 * CELL,
+            self.maze.rows() as f64 * CELL,
+        );
         let g = self.maze.goal();
         let s = self.maze.start();
         let (dr, dc) = self.maze.heading().delta();

@@ -36,7 +36,13 @@ fn stated_shortest(path: &Path) -> Option<u32> {
 #[test]
 fn every_corpus_file_parses() {
     let mut n = 0;
-    for sub in ["handmade", "tsea56", "generated", "micromouse", "micromouse-raw"] {
+    for sub in [
+        "handmade",
+        "tsea56",
+        "generated",
+        "micromouse",
+        "micromouse-raw",
+    ] {
         for f in files(sub) {
             let m: Maze = parse_file(&f).unwrap_or_else(|e| panic!("{e}"));
             assert!(m.shortest_path().is_some());

@@ -1,0 +1,183 @@
+//! `labyrint maze`: check, show, render and generate maze files.
+
+use clap::Subcommand;
+use labyrint_maze::render::{self, Svg};
+use labyrint_maze::{generate, parse, parse_file, Maze};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// The built-in default maze: a course-like maze made by `labyrint maze gen --seed 2018`.
+pub const DEFAULT_MAZE: &str = include_str!("../mazes/default.maze");
+/// The name the built-in maze goes by in reports.
+pub const DEFAULT_MAZE_NAME: &str = "built-in:default.maze";
+
+/// Subcommands of `labyrint maze`.
+#[derive(Subcommand)]
+pub enum MazeCommand {
+    /// Validate maze files; exit status 1 if any is bad (the error on stderr).
+    Check {
+        /// Print one JSON object per good file per line.
+        #[arg(long)]
+        json: bool,
+        /// Maze files (text format or micromouse classic format).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Print a maze with start, goal and the shortest route.
+    Show {
+        /// Maze file; the built-in maze if left out.
+        file: Option<PathBuf>,
+        /// Print the flood-fill numbers (distance from the start) in every cell.
+        #[arg(long)]
+        flood: bool,
+    },
+    /// Draw a maze with its shortest route as SVG.
+    Render {
+        /// Maze file; the built-in maze if left out.
+        file: Option<PathBuf>,
+        /// Output SVG file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Write the flood-fill numbers into the cells.
+        #[arg(long)]
+        flood: bool,
+    },
+    /// Generate course-like mazes (the 2015 TSEA56 rules).
+    Gen {
+        /// Seed of the first maze.
+        #[arg(long)]
+        seed: u64,
+        /// How many mazes (seeds seed, seed + 1, ...).
+        #[arg(long, default_value_t = 1)]
+        count: u64,
+        /// Directory to write `course-SEED.maze` files into; stdout if left out.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+#[derive(Serialize)]
+struct CheckReport<'a> {
+    file: &'a str,
+    rows: usize,
+    cols: usize,
+    open_cells: usize,
+    shortest_path: u32,
+}
+
+/// Loads `file`, or the built-in maze when `None`.
+pub fn load(file: Option<&Path>) -> Result<(String, Maze), String> {
+    match file {
+        Some(f) => parse_file(f)
+            .map(|m| (f.display().to_string(), m))
+            .map_err(|e| e.to_string()),
+        None => parse(DEFAULT_MAZE_NAME, DEFAULT_MAZE)
+            .map(|m| (DEFAULT_MAZE_NAME.to_string(), m))
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// Runs a `labyrint maze` subcommand.
+pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
+    match cmd {
+        MazeCommand::Check { json, files } => {
+            let mut bad = 0;
+            for f in &files {
+                match parse_file(f) {
+                    Ok(m) => {
+                        let name = f.display().to_string();
+                        let report = CheckReport {
+                            file: &name,
+                            rows: m.rows(),
+                            cols: m.cols(),
+                            open_cells: m.open_cells(),
+                            shortest_path: m.shortest_path().unwrap_or(0),
+                        };
+                        if json {
+                            println!(
+                                "{}",
+                                serde_json::to_string(&report).map_err(|e| e.to_string())?
+                            );
+                        } else {
+                            println!(
+                                "{name}: ok, {} x {}, {} open cells, shortest path {} moves",
+                                report.rows, report.cols, report.open_cells, report.shortest_path
+                            );
+                        }
+                    }
+                    Err(e) => {
+                        eprintln!("{e}");
+                        bad += 1;
+                    }
+                }
+            }
+            if bad > 0 {
+                eprintln!("labyrint: {bad} of {} files bad", files.len());
+                return Ok(ExitCode::FAILURE);
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        MazeCommand::Show { file, flood } => {
+            let (name, m) = load(file.as_deref())?;
+            let route = m.shortest_route();
+            let numbers = flood.then(|| m.distances_from(m.start()));
+            println!(
+                "{name}: {} x {}, {} open cells",
+                m.rows(),
+                m.cols(),
+                m.open_cells()
+            );
+            print!("{}", render::text(&m, &route, numbers.as_deref()));
+            println!(
+                "shortest path: {} moves ({} = start, G = goal, * = route)",
+                route.len().saturating_sub(1),
+                labyrint_maze::maze::heading_char(m.heading())
+            );
+            Ok(ExitCode::SUCCESS)
+        }
+        MazeCommand::Render {
+            file,
+            output,
+            flood,
+        } => {
+            let (name, m) = load(file.as_deref())?;
+            let route = m.shortest_route();
+            let mut svg = Svg::new(&m);
+            if flood {
+                svg = svg.numbers(&m.distances_from(m.start()));
+            }
+            let svg = svg.route(&route, "#d1242f", 4.0).finish(&name);
+            std::fs::write(&output, svg).map_err(|e| format!("{}: {e}", output.display()))?;
+            eprintln!("wrote {}", output.display());
+            Ok(ExitCode::SUCCESS)
+        }
+        MazeCommand::Gen {
+            seed,
+            count,
+            output,
+        } => {
+            if let Some(dir) = &output {
+                std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            }
+            for s in seed..seed.saturating_add(count) {
+                let m = generate::course(s);
+                let text = format!(
+                    "; generated course-like maze, labyrint maze gen --seed {s}\n; shortest start-goal path: {} cells\n{}",
+                    m.shortest_path().unwrap_or(0),
+                    m.to_text()
+                );
+                match &output {
+                    Some(dir) => {
+                        let path = dir.join(format!("course-{s}.maze"));
+                        std::fs::write(&path, text)
+                            .map_err(|e| format!("{}: {e}", path.display()))?;
+                        println!("{}", path.display());
+                    }
+                    None => print!("{text}"),
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}

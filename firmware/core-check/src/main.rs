@@ -1,0 +1,44 @@
+//! Links `labyrint-core` into an ATmega1284P binary, so that `cargo xtask avr-check` can prove
+//! the core builds for the chip and report its code size. It fills a map, reads a route and
+//! checks the proof once, then spins; nothing is optimised away thanks to `black_box`.
+#![no_std]
+#![no_main]
+
+use core::hint::black_box;
+use labyrint_core::{Cell, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop};
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
+
+/// Called by avr-libc's start-up code.
+#[no_mangle]
+pub extern "C" fn main() -> ! {
+    let mut map = Map::new();
+    let mut flood = Flood::new();
+    let n = black_box(12u16);
+    for c in 0..n {
+        map.set(Cell::new(3, c), Knowledge::Open);
+    }
+    let fill = flood.fill(
+        &mut map,
+        Cell::new(3, 0),
+        FillMode::Known,
+        black_box(Stop::FirstUnexplored),
+    );
+    black_box(&fill);
+    let route: Result<Option<Route<64>>, _> = Route::plan(
+        &mut flood,
+        &mut map,
+        Cell::new(3, 0),
+        Heading::East,
+        Cell::new(3, n - 1),
+    );
+    black_box(&route);
+    let proof = Proof::check(&mut flood, &mut map, Cell::new(3, 0), Cell::new(3, n - 1));
+    black_box(&proof);
+    loop {
+        black_box(&map);
+    }
+}

@@ -1,0 +1,185 @@
+//! # xtask
+//!
+//! Automation for Labyrint, run as `cargo xtask <command>`:
+//!
+//! - `ci`: installs the system packages the checks need (apt-get, only what is missing),
+//!   then runs every check: format, clippy with warnings denied, all tests, docs with warnings
+//!   denied, and `avr-check`. `.ci/run` calls exactly this.
+//! - `avr-check`: builds `labyrint-core` for the ATmega1284P (`avr-none`) with Debian's Rust
+//!   toolchain and prints its code size with `avr-size`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, ExitCode};
+
+/// Debian packages the checks need, and a file each one provides.
+const SYSTEM_PACKAGES: &[(&str, &str)] = &[
+    ("rustc-web", "/usr/bin/rustc"),
+    ("cargo-web", "/usr/bin/cargo"),
+    (
+        "rust-web-src",
+        "/usr/lib/rustlib/src/rust/library/core/Cargo.toml",
+    ),
+    ("gcc-avr", "/usr/bin/avr-gcc"),
+    ("binutils-avr", "/usr/bin/avr-size"),
+    ("avr-libc", "/usr/lib/avr/include/avr/io.h"),
+];
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("ci") => ci(),
+        Some("avr-check") => avr_check(),
+        Some("install-deps") => install_deps(),
+        _ => {
+            eprintln!("usage: cargo xtask <ci | avr-check | install-deps>");
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("xtask: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask lives in the workspace")
+        .to_path_buf()
+}
+
+/// Runs a command in `dir`, failing with its name if it fails.
+fn run(dir: &Path, program: &str, args: &[&str], envs: &[(&str, &str)]) -> Result<(), String> {
+    eprintln!("+ {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .envs(envs.iter().copied())
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
+}
+
+/// A command for Debian's toolchain, free of the outer cargo's and rustup's variables.
+fn debian_cargo(dir: &Path) -> Command {
+    let mut cmd = Command::new("/usr/bin/cargo");
+    for (k, _) in std::env::vars() {
+        if k.starts_with("CARGO")
+            || k.starts_with("RUSTUP")
+            || k == "RUSTC"
+            || k == "RUSTDOC"
+            || k == "RUSTFLAGS"
+            || k == "RUSTC_WRAPPER"
+        {
+            cmd.env_remove(k);
+        }
+    }
+    cmd.current_dir(dir)
+        .env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", "/usr/bin/rustc");
+    cmd
+}
+
+fn install_deps() -> Result<(), String> {
+    let missing: Vec<&str> = SYSTEM_PACKAGES
+        .iter()
+        .filter(|(_, file)| !Path::new(file).exists())
+        .map(|(pkg, _)| *pkg)
+        .collect();
+    if missing.is_empty() {
+        eprintln!("system packages: all present");
+        return Ok(());
+    }
+    eprintln!("system packages missing: {}", missing.join(" "));
+    let apt = |args: &[&str]| {
+        run(
+            &root(),
+            "apt-get",
+            args,
+            &[("DEBIAN_FRONTEND", "noninteractive")],
+        )
+    };
+    apt(&["update"])?;
+    let mut args = vec!["install", "-y", "--no-install-recommends"];
+    args.extend(&missing);
+    apt(&args).map_err(|e| {
+        format!(
+            "{e}; install as root: apt-get install -y {}",
+            missing.join(" ")
+        )
+    })
+}
+
+fn ci() -> Result<(), String> {
+    let root = root();
+    install_deps()?;
+    run(&root, "cargo", &["fmt", "--all", "--check"], &[])?;
+    run(
+        &root,
+        "cargo",
+        &[
+            "fmt",
+            "--all",
+            "--check",
+            "--manifest-path",
+            "firmware/Cargo.toml",
+        ],
+        &[],
+    )?;
+    run(
+        &root,
+        "cargo",
+        &[
+            "clippy",
+            "--workspace",
+            "--all-targets",
+            "--",
+            "-D",
+            "warnings",
+        ],
+        &[],
+    )?;
+    run(&root, "cargo", &["test", "--workspace", "--release"], &[])?;
+    run(
+        &root,
+        "cargo",
+        &["doc", "--workspace", "--no-deps"],
+        &[("RUSTDOCFLAGS", "-D warnings")],
+    )?;
+    avr_check()?;
+    eprintln!("xtask ci: all checks passed");
+    Ok(())
+}
+
+fn avr_check() -> Result<(), String> {
+    for (pkg, file) in SYSTEM_PACKAGES {
+        if !Path::new(file).exists() {
+            return Err(format!(
+                "{file} is missing: run `cargo xtask install-deps` (Debian package {pkg})"
+            ));
+        }
+    }
+    let fw = root().join("firmware");
+    eprintln!("+ /usr/bin/cargo build --release -p core-check (avr-none, atmega1284p)");
+    let status = debian_cargo(&fw)
+        .args(["build", "--release", "-p", "core-check"])
+        .status()
+        .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
+    if !status.success() {
+        return Err("labyrint-core does not build for the ATmega1284P".into());
+    }
+    let elf = fw.join("target/avr-none/release/core-check.elf");
+    run(
+        &fw,
+        "avr-size",
+        &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
+        &[],
+    )
+}
