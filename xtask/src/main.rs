@@ -146,7 +146,7 @@ fn ci() -> Result<(), String> {
         ],
         &[],
     )?;
-    run(&root, "cargo", &["test", "--workspace", "--release"], &[])?;
+    let (passed, failed) = cargo_test(&root)?;
     run(
         &root,
         "cargo",
@@ -155,7 +155,54 @@ fn ci() -> Result<(), String> {
     )?;
     avr_check()?;
     eprintln!("xtask ci: all checks passed");
+    // The plain closing line CI reads: every test of every test binary, summed.
+    println!("tests: {passed} passed, {failed} failed");
     Ok(())
+}
+
+/// Runs `cargo test --workspace --release`, passing its output through, and sums the
+/// "test result" lines of all test binaries.
+fn cargo_test(root: &Path) -> Result<(u64, u64), String> {
+    use std::io::{BufRead, BufReader};
+    eprintln!("+ cargo test --workspace --release");
+    let mut child = Command::new("cargo")
+        .args(["test", "--workspace", "--release"])
+        .current_dir(root)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start cargo test: {e}"))?;
+    let (mut passed, mut failed) = (0, 0);
+    if let Some(out) = child.stdout.take() {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            println!("{line}");
+            if let Some(rest) = line.strip_prefix("test result: ") {
+                let count = |word: &str| -> u64 {
+                    rest.split(';')
+                        .find_map(|part| {
+                            part.trim()
+                                .strip_suffix(word)?
+                                .trim()
+                                .rsplit(' ')
+                                .next()?
+                                .parse()
+                                .ok()
+                        })
+                        .unwrap_or(0)
+                };
+                passed += count("passed");
+                failed += count("failed");
+            }
+        }
+    }
+    let status = child.wait().map_err(|e| e.to_string())?;
+    if !status.success() || failed > 0 {
+        println!("tests: {passed} passed, {failed} failed");
+        return Err(format!("cargo test failed ({status})"));
+    }
+    if passed == 0 {
+        return Err("cargo test ran no test".into());
+    }
+    Ok((passed, failed))
 }
 
 fn avr_check() -> Result<(), String> {

@@ -3,7 +3,7 @@
 //! Maze files on the PC side (std) of Labyrint:
 //!
 //! - [`Maze`]: a maze of whole cells (SPEC 2), with its start, initial heading and goal;
-//! - [`parse`]: the maze text format of SPEC 6 and the micromouse classic text format, told
+//! - [`mod@parse`]: the maze text format of SPEC 6 and the micromouse classic text format, told
 //!   apart by content, with errors that name file, line and column ([`ParseError`]);
 //! - [`micromouse`]: the micromouse wall format converted to whole cells;
 //! - [`generate`]: a seeded generator of course-like mazes (the 2015 TSEA56 rules);

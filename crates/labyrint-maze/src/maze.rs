@@ -47,7 +47,7 @@ impl Maze {
     /// # Panics
     ///
     /// If `open.len() != rows * cols` or start or goal lie outside the rectangle: these are
-    /// programming errors, not bad input (files go through [`crate::parse`]).
+    /// programming errors, not bad input (files go through [`crate::parse()`]).
     pub fn from_cells(
         rows: usize,
         cols: usize,
