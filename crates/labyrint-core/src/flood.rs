@@ -125,21 +125,50 @@ impl Flood {
         mode: FillMode,
         stop: Stop,
     ) -> Result<Fill, FloodError> {
+        match stop {
+            Stop::Full => self.fill_until(map, source, mode, |_, _, _| false),
+            Stop::FirstUnexplored => {
+                self.fill_until(map, source, mode, |_, unexplored, _| unexplored)
+            }
+            Stop::Target(t) if t == source => Ok(Fill {
+                found: Some((source, 0)),
+                ..Self::begin(map, source)?
+            }),
+            Stop::Target(t) => self.fill_until(map, source, mode, |c, _, _| c == t),
+        }
+    }
+
+    /// Clears the numbers and numbers the source 0.
+    fn begin(map: &mut Map, source: Cell) -> Result<Fill, FloodError> {
         if map.raw(source) == BLOCKED {
             return Err(FloodError::SourceBlocked(source));
         }
         map.clear_numbers();
         map.write_number(source, 0);
-        let mut out = Fill {
+        Ok(Fill {
             reached: 1,
             max_dist: 0,
             found: None,
             peak_queue: 1,
-        };
-        if stop == Stop::Target(source) {
-            out.found = Some((source, 0));
-            return Ok(out);
-        }
+        })
+    }
+
+    /// Numbers cells like [`Flood::fill`] and stops at the first cell for which
+    /// `is_target(cell, unexplored, distance)` holds; that cell is in [`Fill::found`]. It is a
+    /// nearest such cell: cells are offered in order of distance. In [`FillMode::Known`], unexplored cells are offered to `is_target` as
+    /// possible end points but never passed through. The source itself is not offered.
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`].
+    pub fn fill_until(
+        &mut self,
+        map: &mut Map,
+        source: Cell,
+        mode: FillMode,
+        mut is_target: impl FnMut(Cell, bool, u16) -> bool,
+    ) -> Result<Fill, FloodError> {
+        let mut out = Self::begin(map, source)?;
         let mut head = 0usize;
         let mut len = 1usize;
         self.queue[0] = source.index() as u16;
@@ -163,8 +192,7 @@ impl Flood {
                     continue;
                 }
                 let unexplored = b & UNEXPLORED_BIT != 0;
-                let is_target = stop == Stop::Target(n);
-                let endpoint = is_target || (unexplored && stop == Stop::FirstUnexplored);
+                let endpoint = is_target(n, unexplored, level + 1);
                 if unexplored && mode == FillMode::Known && !endpoint {
                     continue;
                 }

@@ -12,6 +12,11 @@
 //! | [`flood`] | breadth-first flood fill with a proven fixed-size queue | 4.5 |
 //! | [`route`] | routes read back from the flood numbers, ties broken straight | 4.5 |
 //! | [`proof`] | optimistic / pessimistic shortest lengths, the "proven" test | 4.5 |
+//! | [`cellset`] | a 128-byte set of cells (the cells visited) | |
+//! | [`observe`] | what the robot sees in a cell; the 31 x 31 maze-size rule | 3 |
+//! | [`time`] | the time model of runs, turns, stops and loading | 1 |
+//! | [`explore`] | exploration strategies and stop rules | 4.5 |
+//! | [`mission`] | the mission: Task (Explore, Return, PickUp, Deliver), one step per cell | 1, 4.1 |
 //!
 //! All arithmetic is integer; nothing allocates; nothing panics on any input the public API
 //! accepts (capacity problems are returned as error values).
@@ -33,13 +38,23 @@
 #![deny(missing_docs)]
 
 pub mod cell;
+pub mod cellset;
+pub mod explore;
 pub mod flood;
 pub mod map;
+pub mod mission;
+pub mod observe;
 pub mod proof;
 pub mod route;
+pub mod time;
 
 pub use cell::{Cell, Heading, Turn};
+pub use cellset::CellSet;
+pub use explore::{StopRule, Strategy};
 pub use flood::{Fill, FillMode, Flood, FloodError, Stop};
 pub use map::{Knowledge, Map};
+pub use mission::{Failure, Mission, Motion, Phase, Task};
+pub use observe::{Observation, FRONT_RANGE_CELLS};
 pub use proof::{Proof, ProofStatus};
 pub use route::{Route, RouteError};
+pub use time::{Tally, TimeModel};

@@ -65,6 +65,7 @@ pub struct Route<const N: usize> {
     steps: [u8; N],
     recorded: u16,
     total: u16,
+    turns: u16,
 }
 
 impl<const N: usize> core::fmt::Debug for Route<N> {
@@ -85,6 +86,7 @@ impl<const N: usize> Route<N> {
             steps: [0; N],
             recorded: 0,
             total: 0,
+            turns: 0,
         }
     }
 
@@ -104,31 +106,14 @@ impl<const N: usize> Route<N> {
         heading: Heading,
         dist: u16,
     ) -> Result<Route<N>, RouteError> {
-        if map.number(from) != Some((dist % DIST_MOD as u16) as u8) {
-            return Err(RouteError::NotReached(from));
-        }
         let mut route = Route::empty(from);
-        let mut cell = from;
-        let mut heading = heading;
-        let mut d = dist;
-        while d > 0 {
-            d -= 1;
-            let want = (d % DIST_MOD as u16) as u8;
-            let next = [
-                heading,
-                heading.turned(crate::Turn::Right),
-                heading.turned(crate::Turn::Left),
-                heading.reversed(),
-            ]
-            .into_iter()
-            .find(|&h| map.number(cell.step(h)) == Some(want));
-            let Some(h) = next else {
-                return Err(RouteError::Broken(cell));
-            };
+        let mut last = heading;
+        walk(map, from, heading, dist, |_, h| {
             route.push(h);
-            heading = h;
-            cell = cell.step(h);
-        }
+            route.turns += quarter_turns(last, h);
+            last = h;
+            false
+        })?;
         Ok(route)
     }
 
@@ -210,20 +195,62 @@ impl<const N: usize> Route<N> {
         self.cells().last().unwrap_or(self.start)
     }
 
-    /// Turns along the recorded steps for a robot that starts with `heading`: 90-degree turns
-    /// count 1, a turn around counts 2.
-    pub fn turns(&self, heading: Heading) -> u16 {
-        let mut h = heading;
-        let mut turns = 0;
-        for next in self.headings() {
-            turns += match h.turn_to(next) {
-                crate::Turn::Straight => 0,
-                crate::Turn::Left | crate::Turn::Right => 1,
-                crate::Turn::Around => 2,
-            };
-            h = next;
+    /// Quarter turns along the whole route, recorded or not, for the heading given to
+    /// [`Route::descend`]: a 90-degree turn counts 1, a turn around 2.
+    pub fn turns(&self) -> u16 {
+        self.turns
+    }
+}
+
+/// Walks from `from` down the numbers of the last fill, `dist` steps, preferring to keep the
+/// heading (then right, left, back), and calls `visit(cell, heading)` with each cell entered
+/// and the heading it is entered with. Stops early, returning that cell, when `visit` returns
+/// true; returns `None` when it reached the fill's source. Nothing is stored: this is how a
+/// route is read on the chip without a route buffer.
+///
+/// # Errors
+///
+/// As [`Route::descend`].
+pub fn walk(
+    map: &Map,
+    from: Cell,
+    heading: Heading,
+    dist: u16,
+    mut visit: impl FnMut(Cell, Heading) -> bool,
+) -> Result<Option<Cell>, RouteError> {
+    if map.number(from) != Some((dist % DIST_MOD as u16) as u8) {
+        return Err(RouteError::NotReached(from));
+    }
+    let (mut cell, mut heading, mut d) = (from, heading, dist);
+    while d > 0 {
+        d -= 1;
+        let want = (d % DIST_MOD as u16) as u8;
+        let next = [
+            heading,
+            heading.turned(crate::Turn::Right),
+            heading.turned(crate::Turn::Left),
+            heading.reversed(),
+        ]
+        .into_iter()
+        .find(|&h| map.number(cell.step(h)) == Some(want));
+        let Some(h) = next else {
+            return Err(RouteError::Broken(cell));
+        };
+        heading = h;
+        cell = cell.step(h);
+        if visit(cell, h) {
+            return Ok(Some(cell));
         }
-        turns
+    }
+    Ok(None)
+}
+
+/// Quarter turns from heading `from` to heading `to`: 0, 1 or 2.
+pub fn quarter_turns(from: Heading, to: Heading) -> u16 {
+    match from.turn_to(to) {
+        crate::Turn::Straight => 0,
+        crate::Turn::Left | crate::Turn::Right => 1,
+        crate::Turn::Around => 2,
     }
 }
 
@@ -251,7 +278,7 @@ mod tests {
         .unwrap()
         .unwrap();
         assert_eq!(route.total_len(), 10);
-        assert_eq!(route.turns(Heading::North), 1);
+        assert_eq!(route.turns(), 1);
         assert_eq!(route.end(), Cell::new(0, 5));
     }
 

@@ -1,8 +1,10 @@
 //! # labyrint
 //!
 //! The Labyrint command line. `labyrint maze ...` reads, checks, shows, renders and generates
-//! maze files. Run `labyrint --help` for the commands.
+//! maze files; `labyrint explore` runs one mission at cell level and `labyrint bench`
+//! compares exploration strategies over many mazes. Run `labyrint --help` for the commands.
 
+mod explore_cmd;
 mod maze_cmd;
 
 use clap::{Parser, Subcommand};
@@ -21,12 +23,18 @@ enum Command {
     /// Maze files: check, show, render, generate.
     #[command(subcommand)]
     Maze(maze_cmd::MazeCommand),
+    /// Run one mission at cell level and report its phases.
+    Explore(explore_cmd::ExploreArgs),
+    /// Compare exploration strategies over many mazes (cell level, in parallel).
+    Bench(explore_cmd::BenchArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Maze(cmd) => maze_cmd::run(cmd),
+        Command::Explore(args) => explore_cmd::explore(args),
+        Command::Bench(args) => explore_cmd::bench(args),
     };
     match result {
         Ok(code) => code,

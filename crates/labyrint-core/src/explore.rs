@@ -1,0 +1,302 @@
+//! Exploration strategies and stop rules (SPEC 4.5), as decisions of the [`Mission`].
+//!
+//! Each decision returns the heading the robot should go next, or `None` when exploration is
+//! over. The strategies:
+//!
+//! - [`Strategy::WallLeft`], [`Strategy::WallRight`]: keep a hand on the wall. The seed
+//!   rejects them because the maze has loops and islands; they are kept as the baseline that
+//!   fails there. Their choice depends only on the cell and the heading they entered it with,
+//!   so when that pair repeats they are in a cycle for ever: Brent's cycle detection (two
+//!   words of state) notices it within two laps and the mission fails with
+//!   [`Failure::Loop`].
+//! - [`Strategy::Nearest`]: the seed's method: an adjacent cell not yet visited if there is
+//!   one (straight on first), else flood fill to the nearest one and follow that route.
+//! - [`Strategy::Full`]: like `Nearest`, but goes on until every reachable cell has been
+//!   visited and every cell next to one is known: the upper baseline.
+//! - [`Strategy::Best`]: ours, aimed at the whole mission's time. Before the goal is seen it
+//!   chooses among the nearest candidate cells by travel *time* (a turn costs as much as
+//!   several cells). Once the goal is seen, only unexplored cells that could still make the
+//!   start-goal path shorter matter: it takes the first unexplored cell on an optimistic
+//!   shortest path, from the start's end and from the goal's end, and goes to whichever is
+//!   cheaper counting the way back to the start that the mission must drive anyway.
+//!
+//! The stop rules: [`StopRule::Proven`] (the default) stops when the optimistic and the
+//! pessimistic start-goal lengths agree (see [`crate::proof`]): the delivered path is then a
+//! true shortest path. [`StopRule::Explored`] is the 2015 contest rule: stop when the goal is
+//! found; the path delivered is the shortest within the explored area.
+
+use crate::cell::{Cell, Heading, Turn};
+use crate::flood::{FillMode, Stop};
+use crate::mission::{Failure, Mission};
+use crate::route::walk;
+
+/// An exploration strategy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Strategy {
+    /// Left-hand wall follower (baseline, fails on islands and loops).
+    WallLeft,
+    /// Right-hand wall follower (baseline, fails on islands and loops).
+    WallRight,
+    /// The seed's nearest-unexplored method.
+    Nearest,
+    /// Explore every reachable cell, then go on.
+    Full,
+    /// Time-aware frontier choice; after the goal, only cells that can shorten the path.
+    Best,
+}
+
+impl Strategy {
+    /// All strategies, in report order.
+    pub const ALL: [Strategy; 5] = [
+        Strategy::WallLeft,
+        Strategy::WallRight,
+        Strategy::Nearest,
+        Strategy::Full,
+        Strategy::Best,
+    ];
+
+    /// The name used on the command line: `wall-left`, `wall-right`, `nearest`, `full`, `best`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Strategy::WallLeft => "wall-left",
+            Strategy::WallRight => "wall-right",
+            Strategy::Nearest => "nearest",
+            Strategy::Full => "full",
+            Strategy::Best => "best",
+        }
+    }
+
+    /// The strategy with this name.
+    pub fn from_name(name: &str) -> Option<Strategy> {
+        Strategy::ALL.into_iter().find(|s| s.name() == name)
+    }
+}
+
+/// When exploration may stop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum StopRule {
+    /// When the known path is proven shortest (SPEC 4.5).
+    Proven,
+    /// When the goal is found (the 2015 contest rule: shortest within the explored area).
+    Explored,
+}
+
+impl StopRule {
+    /// The name used on the command line: `proven` or `explored`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            StopRule::Proven => "proven",
+            StopRule::Explored => "explored",
+        }
+    }
+
+    /// The rule with this name.
+    pub fn from_name(name: &str) -> Option<StopRule> {
+        [StopRule::Proven, StopRule::Explored]
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+}
+
+/// Wall-follower state: the heading it entered its cell with, and Brent's cycle detector.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Follower {
+    at: Option<(Cell, Heading)>,
+    want: Option<Heading>,
+    saved: u16,
+    power: u32,
+    lam: u32,
+}
+
+/// How many candidate cells [`Strategy::Best`] weighs before the goal is seen.
+const CANDIDATES: usize = 6;
+/// How much farther than the nearest a candidate may be, in cells.
+const SLACK_CELLS: u16 = 3;
+
+impl Mission {
+    /// The exploration decision: the heading to go, or `None` when exploration is over.
+    pub(crate) fn explore(&mut self) -> Result<Option<Heading>, Failure> {
+        if self.goal.is_some() && self.strategy != Strategy::Full {
+            match self.stop {
+                StopRule::Explored => return Ok(None),
+                StopRule::Proven => {
+                    if self.proof()?.is_some_and(|p| p.proven()) {
+                        return Ok(None);
+                    }
+                }
+            }
+        }
+        let next = match self.strategy {
+            Strategy::WallLeft => return self.follow_wall(Turn::Left).map(Some),
+            Strategy::WallRight => return self.follow_wall(Turn::Right).map(Some),
+            Strategy::Nearest | Strategy::Full => self.nearest()?,
+            Strategy::Best if self.goal.is_none() => self.cheapest_candidate()?,
+            Strategy::Best => self.shorten_path()?,
+        };
+        match next {
+            Some(h) => Ok(Some(h)),
+            None => self.exhausted().map(|()| None),
+        }
+    }
+
+    /// Nothing left to explore: over, or failed.
+    fn exhausted(&mut self) -> Result<(), Failure> {
+        if self.goal.is_none() {
+            return Err(Failure::GoalNotFound);
+        }
+        if self.stop == StopRule::Explored || self.proof()?.is_some_and(|p| p.proven()) {
+            Ok(())
+        } else {
+            Err(Failure::Unprovable)
+        }
+    }
+
+    /// Whether `cell` may still hold something to learn: not visited, not known blocked.
+    fn unvisited(&self, cell: Cell) -> bool {
+        !self.visited.contains(cell) && self.map.knowledge(cell) != crate::Knowledge::Blocked
+    }
+
+    /// The seed's method: an adjacent unvisited cell (straight on first), else the route to
+    /// the nearest one.
+    fn nearest(&mut self) -> Result<Option<Heading>, Failure> {
+        let h = self.heading;
+        for d in [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()] {
+            if self.unvisited(self.cell.step(d)) {
+                return Ok(Some(d));
+            }
+        }
+        let visited = &self.visited;
+        let fill =
+            self.flood
+                .fill_until(&mut self.map, self.cell, FillMode::Known, |c, _, _| {
+                    !visited.contains(c)
+                })?;
+        match fill.found {
+            Some((target, _)) => Ok(Some(self.toward(target)?)),
+            None => Ok(None),
+        }
+    }
+
+    /// Before the goal is seen: among the nearest unvisited cells, the one cheapest to reach
+    /// in time (cells and turns).
+    fn cheapest_candidate(&mut self) -> Result<Option<Heading>, Failure> {
+        if self.unvisited(self.cell.step(self.heading)) {
+            return Ok(Some(self.heading));
+        }
+        let mut cands = [self.cell; CANDIDATES];
+        let mut count = 0;
+        let mut nearest = None;
+        let visited = &self.visited;
+        self.flood
+            .fill_until(&mut self.map, self.cell, FillMode::Known, |c, _, d| {
+                if visited.contains(c) {
+                    return false;
+                }
+                let dmin = *nearest.get_or_insert(d);
+                if d > dmin + SLACK_CELLS || count == CANDIDATES {
+                    return true;
+                }
+                cands[count] = c;
+                count += 1;
+                false
+            })?;
+        let cell_ms = crate::time::TimeModel::DEFAULT.cell_ms();
+        let turn_ms = crate::time::TimeModel::DEFAULT.turn90_ms;
+        let mut best: Option<(u32, Heading)> = None;
+        for &target in &cands[..count] {
+            if let Some((h, turns, dist)) = self.route_to(target)? {
+                let cost = dist as u32 * cell_ms + turns as u32 * turn_ms;
+                if best.is_none_or(|(b, _)| cost < b) {
+                    best = Some((cost, h));
+                }
+            }
+        }
+        Ok(best.map(|(_, h)| h))
+    }
+
+    /// After the goal is seen: the cheaper of the first unexplored cells on an optimistic
+    /// shortest path from the start's end and from the goal's end.
+    fn shorten_path(&mut self) -> Result<Option<Heading>, Failure> {
+        let Some(goal) = self.goal else {
+            return Ok(None);
+        };
+        let mut best: Option<(u32, Heading)> = None;
+        for (from, to) in [(self.start, goal), (goal, self.start)] {
+            let fill =
+                self.flood
+                    .fill(&mut self.map, to, FillMode::Optimistic, Stop::Target(from))?;
+            let Some((_, dist)) = fill.found else {
+                continue;
+            };
+            let map = &self.map;
+            let first = walk(map, from, Heading::North, dist, |c, _| map.is_unexplored(c))?;
+            let Some(target) = first else {
+                continue;
+            };
+            let Some((h, turns, d_robot)) = self.route_to(target)? else {
+                continue;
+            };
+            // The way home from the target is driven anyway once the path is proven.
+            let home = self
+                .flood
+                .fill(
+                    &mut self.map,
+                    self.start,
+                    FillMode::Known,
+                    Stop::Target(target),
+                )?
+                .found
+                .map_or(0, |(_, d)| d);
+            let cost = d_robot as u32 * 2 + home as u32 + turns as u32 * 2;
+            if best.is_none_or(|(b, _)| cost < b) {
+                best = Some((cost, h));
+            }
+        }
+        Ok(best.map(|(_, h)| h))
+    }
+
+    /// A wall follower: the first open of (hand side, straight, other side, back) relative to
+    /// the heading it entered the cell with.
+    fn follow_wall(&mut self, hand: Turn) -> Result<Heading, Failure> {
+        let arrived = self.follower.at.is_none_or(|(c, _)| c != self.cell);
+        if arrived {
+            self.follower.at = Some((self.cell, self.heading));
+            self.check_cycle()?;
+            let h = self.heading;
+            let other = if hand == Turn::Left {
+                Turn::Right
+            } else {
+                Turn::Left
+            };
+            let order = [h.turned(hand), h, h.turned(other), h.reversed()];
+            let want = order
+                .into_iter()
+                .find(|&d| self.map.knowledge(self.cell.step(d)) != crate::Knowledge::Blocked)
+                .unwrap_or(h.reversed());
+            self.follower.want = Some(want);
+        }
+        Ok(self.follower.want.unwrap_or(self.heading))
+    }
+
+    /// Brent's cycle detection on the follower's (cell, entry heading) sequence.
+    fn check_cycle(&mut self) -> Result<(), Failure> {
+        let key = self.cell.index() as u16 * 4 + self.heading.code() as u16;
+        let f = &mut self.follower;
+        if f.power == 0 {
+            (f.saved, f.power, f.lam) = (key, 1, 0);
+            return Ok(());
+        }
+        f.lam += 1;
+        if key == f.saved {
+            return Err(Failure::Loop {
+                cell: self.cell,
+                moves: self.moves,
+                goal_found: self.goal.is_some(),
+            });
+        }
+        if f.lam == f.power {
+            (f.saved, f.power, f.lam) = (key, f.power * 2, 0);
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,183 @@
+//! The time model of a mission at cell level, in integer milliseconds.
+//!
+//! The robot drives runs of straight cells from rest to rest with a trapezoidal speed profile
+//! (an acceleration up to a cruise speed, a deceleration to rest), stops, turns on the spot by
+//! 90 or 180 degrees, and waits for the package to be loaded by hand at the start. A run of
+//! `n` cells covers `d = 0.4 n` m and takes `d / v + v / a` when it is long enough to reach
+//! the cruise speed `v` (`d >= v^2 / a`), else `2 sqrt(d / a)`.
+//!
+//! Defaults (see [`TimeModel::DEFAULT`]) are those of a 2015 course robot driven carefully:
+//! cruise 0.30 m/s, acceleration 0.60 m/s^2, a 90-degree turn 0.9 s, 180 degrees 1.6 s,
+//! 0.15 s to settle at each stop, 10 s to load the package. The physics simulator is
+//! calibrated against these.
+
+/// Cell side in millimetres (SPEC 2).
+pub const CELL_MM: u32 = 400;
+
+/// Durations of the elementary motions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct TimeModel {
+    /// Cruise speed, mm/s.
+    pub cruise_mm_s: u32,
+    /// Acceleration and deceleration, mm/s^2.
+    pub accel_mm_s2: u32,
+    /// A 90-degree turn on the spot, ms.
+    pub turn90_ms: u32,
+    /// A 180-degree turn on the spot, ms.
+    pub turn180_ms: u32,
+    /// Settling at each stop (end of a run), ms.
+    pub stop_ms: u32,
+    /// Loading the package by hand at the start, ms.
+    pub load_ms: u32,
+}
+
+impl Default for TimeModel {
+    fn default() -> Self {
+        TimeModel::DEFAULT
+    }
+}
+
+impl TimeModel {
+    /// The documented defaults.
+    pub const DEFAULT: TimeModel = TimeModel {
+        cruise_mm_s: 300,
+        accel_mm_s2: 600,
+        turn90_ms: 900,
+        turn180_ms: 1600,
+        stop_ms: 150,
+        load_ms: 10_000,
+    };
+
+    /// A run of `cells` straight cells from rest to rest, ms (the stop not included).
+    pub fn run_ms(&self, cells: u32) -> u32 {
+        let d = (CELL_MM * cells) as u64;
+        let (v, a) = (
+            self.cruise_mm_s.max(1) as u64,
+            self.accel_mm_s2.max(1) as u64,
+        );
+        if d == 0 {
+            0
+        } else if d * a >= v * v {
+            (d * 1000 / v + v * 1000 / a) as u32
+        } else {
+            (2 * isqrt(d * 1_000_000 / a)) as u32
+        }
+    }
+
+    /// A turn of `quarter_turns` (1 or 2; 3 counts as 1 the other way), ms.
+    pub fn turn_ms(&self, quarter_turns: u8) -> u32 {
+        match quarter_turns & 3 {
+            0 => 0,
+            2 => self.turn180_ms,
+            _ => self.turn90_ms,
+        }
+    }
+
+    /// Mean time of one cell in a long straight run, ms: what a route's length costs per cell.
+    pub fn cell_ms(&self) -> u32 {
+        CELL_MM * 1000 / self.cruise_mm_s.max(1)
+    }
+}
+
+/// Integer square root.
+pub fn isqrt(n: u64) -> u64 {
+    if n < 2 {
+        return n;
+    }
+    let mut x = n;
+    let mut y = x.div_ceil(2);
+    while y < x {
+        x = y;
+        y = (x + n / x) / 2;
+    }
+    x
+}
+
+/// Adds up the time of a sequence of motions: straight cells are merged into runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Tally {
+    run: u32,
+    /// Time so far, ms (a run still being driven counts once it ends).
+    pub ms: u64,
+    /// Cells driven.
+    pub cells: u32,
+    /// 90-degree turns.
+    pub turns90: u32,
+    /// 180-degree turns.
+    pub turns180: u32,
+    /// Stops (ends of runs).
+    pub stops: u32,
+}
+
+impl Tally {
+    /// One straight cell.
+    pub fn forward(&mut self) {
+        self.run += 1;
+        self.cells += 1;
+    }
+
+    /// A turn of `quarter_turns` on the spot (ends the run first).
+    pub fn turn(&mut self, model: &TimeModel, quarter_turns: u8) {
+        self.stop(model);
+        match quarter_turns & 3 {
+            0 => {}
+            2 => self.turns180 += 1,
+            _ => self.turns90 += 1,
+        }
+        self.ms += model.turn_ms(quarter_turns) as u64;
+    }
+
+    /// Ends the current run, if any, and settles.
+    pub fn stop(&mut self, model: &TimeModel) {
+        if self.run > 0 {
+            self.ms += (model.run_ms(self.run) + model.stop_ms) as u64;
+            self.stops += 1;
+            self.run = 0;
+        }
+    }
+
+    /// Waits `ms` at rest (ends the run first).
+    pub fn wait(&mut self, model: &TimeModel, ms: u32) {
+        self.stop(model);
+        self.ms += ms as u64;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_follow_the_trapezoid() {
+        let m = TimeModel::DEFAULT;
+        // v^2/a = 150 mm: every run of a cell or more reaches cruise speed.
+        assert_eq!(m.run_ms(1), 400 * 1000 / 300 + 300 * 1000 / 600);
+        assert_eq!(m.run_ms(10), 13333 + 500);
+        let slow = TimeModel {
+            accel_mm_s2: 100,
+            ..m
+        };
+        // 400 mm at 100 mm/s^2 never reaches 300 mm/s: 2 sqrt(4) s = 4 s.
+        assert_eq!(slow.run_ms(1), 4000);
+        assert!(m.run_ms(2) < 2 * m.run_ms(1));
+    }
+
+    #[test]
+    fn tally_merges_runs() {
+        let m = TimeModel::DEFAULT;
+        let mut t = Tally::default();
+        for _ in 0..3 {
+            t.forward();
+        }
+        t.turn(&m, 1);
+        t.forward();
+        t.stop(&m);
+        t.stop(&m);
+        assert_eq!(t.stops, 2);
+        assert_eq!(t.turns90, 1);
+        let want = m.run_ms(3) + m.stop_ms + m.turn90_ms + m.run_ms(1) + m.stop_ms;
+        assert_eq!(t.ms, want as u64);
+        assert_eq!(isqrt(99), 9);
+        assert_eq!(isqrt(100), 10);
+    }
+}

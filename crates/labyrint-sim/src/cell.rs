@@ -1,0 +1,202 @@
+//! The cell-level simulator: a point robot in a maze, driven by the core's mission.
+//!
+//! Each step the robot observes its cell exactly as the observation model says
+//! ([`observe`]), the mission answers with a motion, and the simulator carries it out and
+//! times it with the [`TimeModel`], per phase. A forward motion into a blocked cell would be
+//! a crash; it is reported as a failure (the mission never asks for one).
+
+use crate::frame::Frame;
+use labyrint_core::{
+    Mission, Motion, Observation, Phase, StopRule, Strategy, Tally, TimeModel, Turn,
+    FRONT_RANGE_CELLS,
+};
+use labyrint_maze::{Maze, Pos};
+
+/// Steps after which a run is stopped as a failure (no strategy needs nearly as many).
+pub const STEP_LIMIT: u32 = 100_000;
+
+/// What the robot at `pos` facing `heading` (maze terms) sees.
+pub fn observe(maze: &Maze, pos: Pos, heading: labyrint_core::Heading) -> Observation {
+    let blocked = |h| !pos.step(h).is_some_and(|p| maze.is_open(p));
+    let mut ahead_open = 0;
+    let mut ahead_blocked = false;
+    let mut p = pos;
+    for _ in 0..=FRONT_RANGE_CELLS {
+        match p.step(heading).filter(|&n| maze.is_open(n)) {
+            Some(n) if ahead_open < FRONT_RANGE_CELLS => {
+                ahead_open += 1;
+                p = n;
+            }
+            Some(_) => break,
+            None => {
+                ahead_blocked = true;
+                break;
+            }
+        }
+    }
+    Observation {
+        left_blocked: blocked(heading.turned(Turn::Left)),
+        right_blocked: blocked(heading.turned(Turn::Right)),
+        ahead_open,
+        ahead_blocked,
+        on_goal: pos == maze.goal(),
+    }
+}
+
+/// The result of one mission run.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// The mission ended with the robot back at the start after the drop.
+    pub completed: bool,
+    /// Why it did not, if it did not.
+    pub failure: Option<String>,
+    /// Time of each phase in [`Phase::ALL`] order, ms.
+    pub phase_ms: [u64; 5],
+    /// Cells driven, all phases.
+    pub moves: u32,
+    /// Turns on the spot (of 90 or 180 degrees), all phases.
+    pub turns: u32,
+    /// Distinct cells stood in by the end of exploration.
+    pub cells_visited: u32,
+    /// The cells of the delivery, start first (maze terms).
+    pub route: Vec<Pos>,
+    /// Every cell the robot stood in, in order (maze terms).
+    pub path: Vec<Pos>,
+    /// For each maze cell (row-major), whether the robot knew it at the end.
+    pub known: Vec<bool>,
+}
+
+impl Run {
+    /// Total mission time, ms.
+    pub fn mission_ms(&self) -> u64 {
+        self.phase_ms.iter().sum()
+    }
+}
+
+/// Runs a whole mission of `strategy` with `stop` on `maze`.
+pub fn run(maze: &Maze, strategy: Strategy, stop: StopRule, time: &TimeModel) -> Run {
+    let frame = Frame::of(maze);
+    let mut mission = Mission::new(strategy, stop);
+    let (mut pos, mut heading) = (maze.start(), maze.heading());
+    let mut tallies = [Tally::default(); 5];
+    let mut current = Phase::Explore;
+    let mut out = Run {
+        completed: false,
+        failure: None,
+        phase_ms: [0; 5],
+        moves: 0,
+        turns: 0,
+        cells_visited: 0,
+        route: Vec::new(),
+        path: vec![pos],
+        known: Vec::new(),
+    };
+    let slot = |p: Phase| Phase::ALL.iter().position(|&q| q == p).unwrap_or(0);
+    for _ in 0..STEP_LIMIT {
+        let motion = mission.step(&observe(maze, pos, heading));
+        let phase = mission.phase();
+        if phase != current {
+            tallies[slot(current)].stop(time);
+            if current == Phase::Explore {
+                out.cells_visited = mission.visited().len() as u32;
+            }
+            if phase == Phase::Deliver {
+                out.route.push(pos);
+            }
+            current = phase;
+        }
+        let tally = &mut tallies[slot(phase)];
+        match motion {
+            Ok(Motion::Forward) => {
+                match pos.step(heading).filter(|&n| maze.is_open(n)) {
+                    Some(n) => pos = n,
+                    None => {
+                        out.failure = Some(format!(
+                            "crashed: asked to drive into a wall at row {}, col {}",
+                            pos.row, pos.col
+                        ));
+                        break;
+                    }
+                }
+                tally.forward();
+                out.moves += 1;
+                out.path.push(pos);
+                if phase == Phase::Deliver {
+                    out.route.push(pos);
+                }
+            }
+            Ok(Motion::Turn(t)) => {
+                heading = heading.turned(t);
+                tally.turn(time, t.quarter_turns_clockwise());
+                out.turns += 1;
+            }
+            Ok(Motion::Load) => tally.wait(time, time.load_ms),
+            Ok(Motion::Drop) => tally.stop(time),
+            Ok(Motion::Done) => {
+                tally.stop(time);
+                out.completed = pos == maze.start();
+                if !out.completed {
+                    out.failure = Some("stopped away from the start".into());
+                }
+                break;
+            }
+            Err(f) => {
+                out.failure = Some(f.to_string());
+                break;
+            }
+        }
+    }
+    if !out.completed && out.failure.is_none() {
+        out.failure = Some(format!("step limit of {STEP_LIMIT} reached"));
+    }
+    if out.cells_visited == 0 {
+        out.cells_visited = mission.visited().len() as u32;
+    }
+    for (i, t) in tallies.iter_mut().enumerate() {
+        t.stop(time);
+        out.phase_ms[i] = t.ms;
+    }
+    out.known = (0..maze.rows())
+        .flat_map(|r| (0..maze.cols()).map(move |c| Pos::new(r, c)))
+        .map(|p| !mission.map().is_unexplored(frame.to_map(p)))
+        .collect();
+    out
+}
+
+/// The time of the mission's lower bound: four legs of the true shortest distance, each a
+/// straight run from rest to rest (no turns), plus loading the package. No mission can be
+/// faster.
+pub fn lower_bound_ms(maze: &Maze, time: &TimeModel) -> u64 {
+    let d = maze.shortest_path().unwrap_or(0);
+    4 * time.run_ms(d) as u64 + time.load_ms as u64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn maze(text: &str) -> Maze {
+        labyrint_maze::parse("t", text).unwrap()
+    }
+
+    #[test]
+    fn observation_sees_two_cells_ahead() {
+        let m = maze("#######\n#>....G\n#######\n");
+        let o = observe(&m, m.start(), m.heading());
+        assert_eq!((o.ahead_open, o.ahead_blocked), (2, false));
+        assert!(o.left_blocked && o.right_blocked && !o.on_goal);
+        let o = observe(&m, Pos::new(1, 4), m.heading());
+        assert_eq!((o.ahead_open, o.ahead_blocked), (2, true));
+    }
+
+    #[test]
+    fn tiny_mission_completes_for_every_strategy() {
+        let m = maze("#####\n#>.G#\n#####\n");
+        for s in Strategy::ALL {
+            let r = run(&m, s, StopRule::Proven, &TimeModel::DEFAULT);
+            assert!(r.completed, "{}: {:?}", s.name(), r.failure);
+            assert_eq!(r.route.len(), 3, "{}", s.name());
+            assert!(r.mission_ms() >= lower_bound_ms(&m, &TimeModel::DEFAULT));
+        }
+    }
+}

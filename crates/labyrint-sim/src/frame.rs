@@ -1,0 +1,63 @@
+//! The robot's map frame against the maze's frame.
+//!
+//! The robot starts at [`Cell::ORIGIN`] and calls its initial heading map north. A maze
+//! position is put into map terms by its displacement from the start, turned so that the
+//! start heading points north. Used only by simulators and pictures: the robot itself never
+//! knows the maze frame.
+
+use labyrint_core::{Cell, Heading};
+use labyrint_maze::{Maze, Pos};
+
+/// The maze-to-map transform of one mission.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Frame {
+    start: Pos,
+    heading: Heading,
+}
+
+impl Frame {
+    /// The frame of a robot put on `maze`'s start with its start heading.
+    pub fn of(maze: &Maze) -> Frame {
+        Frame {
+            start: maze.start(),
+            heading: maze.heading(),
+        }
+    }
+
+    /// The map heading of a maze heading.
+    pub fn heading_to_map(&self, h: Heading) -> Heading {
+        Heading::from_code(h.code().wrapping_sub(self.heading.code()))
+    }
+
+    /// The map cell of a maze position.
+    pub fn to_map(&self, p: Pos) -> Cell {
+        let north = (self.start.row as i64 - p.row as i64) as i16;
+        let east = (p.col as i64 - self.start.col as i64) as i16;
+        let go = |c: Cell, h: Heading, n: i16| {
+            if n >= 0 {
+                c.steps(h, n as u16)
+            } else {
+                c.steps(h.reversed(), (-n) as u16)
+            }
+        };
+        let c = go(Cell::ORIGIN, self.heading_to_map(Heading::North), north);
+        go(c, self.heading_to_map(Heading::East), east)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn start_is_origin_and_heading_is_north() {
+        let m = labyrint_maze::parse("t", "#####\n#..G#\n#.<.#\n#####\n").unwrap();
+        let f = Frame::of(&m);
+        assert_eq!(f.to_map(m.start()), Cell::ORIGIN);
+        assert_eq!(f.heading_to_map(Heading::West), Heading::North);
+        // One cell west of the start (straight ahead) is one cell map north.
+        assert_eq!(f.to_map(Pos::new(2, 1)), Cell::ORIGIN.step(Heading::North));
+        // One cell north in the maze is to the robot's right: map east.
+        assert_eq!(f.to_map(Pos::new(1, 2)), Cell::ORIGIN.step(Heading::East));
+    }
+}

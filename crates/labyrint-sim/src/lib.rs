@@ -1,0 +1,13 @@
+//! # labyrint-sim
+//!
+//! Simulators that drive the core's [`labyrint_core::Mission`] through a maze file:
+//!
+//! - [`cell`]: a point robot moving cell by cell, seeing exactly what the observation model
+//!   of [`labyrint_core::observe`] says, timed by [`labyrint_core::TimeModel`]. Fast enough to
+//!   compare exploration strategies over the whole corpus in seconds.
+//! - [`frame`]: the robot's map frame (torus cells, its start heading as map north) against
+//!   the maze's frame (rows and columns of the file).
+#![deny(missing_docs)]
+
+pub mod cell;
+pub mod frame;
