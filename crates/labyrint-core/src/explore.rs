@@ -26,9 +26,10 @@
 //! found; the path delivered is the shortest within the explored area.
 
 use crate::cell::{Cell, Heading, Turn};
+use crate::cellset::CellSet;
 use crate::flood::{FillMode, Stop};
+use crate::map::DIST_MOD;
 use crate::mission::{Failure, Mission};
-use crate::route::walk;
 
 /// An exploration strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -109,9 +110,31 @@ pub struct Follower {
 }
 
 /// How many candidate cells [`Strategy::Best`] weighs before the goal is seen.
-const CANDIDATES: usize = 6;
-/// How much farther than the nearest a candidate may be, in cells.
-const SLACK_CELLS: u16 = 3;
+const CANDIDATES: usize = 8;
+
+/// Tuning of [`Strategy::Best`] (the defaults are what the corpus benchmark chose).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BestParams {
+    /// How much farther than the nearest a candidate may be, in cells.
+    pub slack_cells: u16,
+    /// Candidates weighed, at most 8.
+    pub candidates: u8,
+    /// Bonus per cell of a candidate's distance from the start, per mille of a cell.
+    pub far_permille: u32,
+    /// Cost of a quarter turn, per mille of a cell.
+    pub turn_permille: u32,
+}
+
+impl Default for BestParams {
+    fn default() -> Self {
+        BestParams {
+            slack_cells: 4,
+            candidates: 8,
+            far_permille: 500,
+            turn_permille: 700,
+        }
+    }
+}
 
 impl Mission {
     /// The exploration decision: the heading to go, or `None` when exploration is over.
@@ -130,8 +153,7 @@ impl Mission {
             Strategy::WallLeft => return self.follow_wall(Turn::Left).map(Some),
             Strategy::WallRight => return self.follow_wall(Turn::Right).map(Some),
             Strategy::Nearest | Strategy::Full => self.nearest()?,
-            Strategy::Best if self.goal.is_none() => self.cheapest_candidate()?,
-            Strategy::Best => self.shorten_path()?,
+            Strategy::Best => self.best()?,
         };
         match next {
             Some(h) => Ok(Some(h)),
@@ -177,82 +199,142 @@ impl Mission {
         }
     }
 
-    /// Before the goal is seen: among the nearest unvisited cells, the one cheapest to reach
-    /// in time (cells and turns).
-    fn cheapest_candidate(&mut self) -> Result<Option<Heading>, Failure> {
-        if self.unvisited(self.cell.step(self.heading)) {
-            return Ok(Some(self.heading));
+    /// [`Strategy::Best`]: keep going for the chosen target while it still matters, else
+    /// choose a new one.
+    fn best(&mut self) -> Result<Option<Heading>, Failure> {
+        if let Some(t) = self.target {
+            let matters = if self.goal.is_none() {
+                self.unvisited(t)
+            } else {
+                self.map.is_unexplored(t)
+            };
+            if matters && t != self.cell {
+                if let Some((h, _, _)) = self.route_to(t)? {
+                    return Ok(Some(h));
+                }
+            }
+            self.target = None;
         }
-        let mut cands = [self.cell; CANDIDATES];
+        let choice = if self.goal.is_none() {
+            self.search_step()?
+        } else {
+            self.prove_step()?
+        };
+        Ok(choice.map(|(t, h)| {
+            self.target = Some(t);
+            h
+        }))
+    }
+
+    /// Before the goal is seen: an adjacent unvisited cell as the seed does (straight on,
+    /// right, left, back); else, among the nearest unvisited cells, the one cheapest in time
+    /// (cells and turns), with a bonus for lying deep in the maze, far from the start: the
+    /// goal is rarely near the entrance (in the corpus its distance from the start is past
+    /// 70 % of all cells' on average), so the shallow pockets are left for last and often
+    /// never needed.
+    fn search_step(&mut self) -> Result<Option<(Cell, Heading)>, Failure> {
+        let h = self.heading;
+        for d in [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()] {
+            let n = self.cell.step(d);
+            if self.unvisited(n) {
+                return Ok(Some((n, d)));
+            }
+        }
+        let p = self.params;
+        let mut cands = [(self.cell, 0u16); CANDIDATES];
         let mut count = 0;
         let mut nearest = None;
         let visited = &self.visited;
+        let max = (p.candidates as usize).clamp(1, CANDIDATES);
         self.flood
             .fill_until(&mut self.map, self.cell, FillMode::Known, |c, _, d| {
                 if visited.contains(c) {
                     return false;
                 }
                 let dmin = *nearest.get_or_insert(d);
-                if d > dmin + SLACK_CELLS || count == CANDIDATES {
+                if d > dmin + p.slack_cells || count == max {
                     return true;
                 }
-                cands[count] = c;
+                cands[count] = (c, 0);
                 count += 1;
                 false
             })?;
-        let cell_ms = crate::time::TimeModel::DEFAULT.cell_ms();
-        let turn_ms = crate::time::TimeModel::DEFAULT.turn90_ms;
-        let mut best: Option<(u32, Heading)> = None;
-        for &target in &cands[..count] {
+        let cands = &mut cands[..count];
+        // Depth of each candidate: its known distance from the start.
+        self.flood
+            .fill_until(&mut self.map, self.start, FillMode::Known, |c, _, d| {
+                if let Some(slot) = cands.iter_mut().find(|(x, _)| *x == c) {
+                    slot.1 = d;
+                }
+                false
+            })?;
+        let mut best: Option<(i64, Cell, Heading)> = None;
+        for &(target, depth) in cands.iter() {
             if let Some((h, turns, dist)) = self.route_to(target)? {
-                let cost = dist as u32 * cell_ms + turns as u32 * turn_ms;
-                if best.is_none_or(|(b, _)| cost < b) {
-                    best = Some((cost, h));
+                let cost = dist as i64 * 1000 + turns as i64 * p.turn_permille as i64
+                    - depth as i64 * p.far_permille as i64;
+                if best.is_none_or(|(b, _, _)| cost < b) {
+                    best = Some((cost, target, h));
                 }
             }
         }
-        Ok(best.map(|(_, h)| h))
+        Ok(best.map(|(_, t, h)| (t, h)))
     }
 
-    /// After the goal is seen: the cheaper of the first unexplored cells on an optimistic
-    /// shortest path from the start's end and from the goal's end.
-    fn shorten_path(&mut self) -> Result<Option<Heading>, Failure> {
+    /// After the goal is seen: the nearest unexplored cell that could still lie on a
+    /// start-goal path shorter than the known one, `d_start(c) + d_goal(c) < known`, both
+    /// distances optimistic. Cells known open, dead ends included, are never visited again.
+    ///
+    /// Memory: the start distances are the map's numbers (modulo 126); the goal distances
+    /// come from a second search that marks a 128-byte set instead of writing numbers. The
+    /// true start distance of a cell `c` at goal distance `k` lies in
+    /// `[optimistic - k, known - k)` if `c` is relevant at all (triangle inequality), a window
+    /// narrower than 126 whenever the proof's gap is, so the residue modulo 126 decides.
+    fn prove_step(&mut self) -> Result<Option<(Cell, Heading)>, Failure> {
         let Some(goal) = self.goal else {
             return Ok(None);
         };
-        let mut best: Option<(u32, Heading)> = None;
-        for (from, to) in [(self.start, goal), (goal, self.start)] {
-            let fill =
-                self.flood
-                    .fill(&mut self.map, to, FillMode::Optimistic, Stop::Target(from))?;
-            let Some((_, dist)) = fill.found else {
-                continue;
-            };
-            let map = &self.map;
-            let first = walk(map, from, Heading::North, dist, |c, _| map.is_unexplored(c))?;
-            let Some(target) = first else {
-                continue;
-            };
-            let Some((h, turns, d_robot)) = self.route_to(target)? else {
-                continue;
-            };
-            // The way home from the target is driven anyway once the path is proven.
-            let home = self
-                .flood
-                .fill(
-                    &mut self.map,
-                    self.start,
-                    FillMode::Known,
-                    Stop::Target(target),
-                )?
-                .found
-                .map_or(0, |(_, d)| d);
-            let cost = d_robot as u32 * 2 + home as u32 + turns as u32 * 2;
-            if best.is_none_or(|(b, _)| cost < b) {
-                best = Some((cost, h));
-            }
+        let Some(proof) = self.proof()? else {
+            return Ok(None);
+        };
+        let (Some(lo_len), Some(known)) = (proof.optimistic, proof.pessimistic) else {
+            return Ok(None);
+        };
+        self.flood
+            .fill(&mut self.map, self.start, FillMode::Optimistic, Stop::Full)?;
+        let relevant = &mut self.relevant;
+        *relevant = CellSet::new();
+        let map = &self.map;
+        let modulus = DIST_MOD as u16;
+        self.flood.search(
+            map,
+            &mut self.reached,
+            goal,
+            FillMode::Optimistic,
+            |c, unexplored, k| {
+                if let (true, Some(v), true) = (unexplored, map.number(c), k < known) {
+                    let lo = lo_len.saturating_sub(k);
+                    let hi = known - k;
+                    // The smallest x >= lo with x = v (mod 126).
+                    let x = lo + (v as u16 + modulus - lo % modulus) % modulus;
+                    if x < hi || hi - lo >= modulus {
+                        relevant.insert(c);
+                    }
+                }
+                false
+            },
+        )?;
+        let relevant = &self.relevant;
+        let fill = self.flood.fill_until(
+            &mut self.map,
+            self.cell,
+            FillMode::Known,
+            |c, unexplored, _| unexplored && relevant.contains(c),
+        )?;
+        match fill.found {
+            Some((t, _)) => Ok(Some((t, self.toward(t)?))),
+            None => Ok(None),
         }
-        Ok(best.map(|(_, h)| h))
     }
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to

@@ -11,7 +11,8 @@
 //! number ever survives a fill.
 
 use crate::cell::{Cell, Heading};
-use crate::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
+use crate::cellset::CellSet;
+use crate::map::{Knowledge, Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
 /// Capacity of the flood queue, in cells: 683 (1366 bytes).
 ///
@@ -93,6 +94,75 @@ impl core::fmt::Display for FloodError {
 
 impl core::error::Error for FloodError {}
 
+/// Where a fill records which cells it has reached.
+trait Marks {
+    /// Whether `cell` is known blocked.
+    fn blocked(&self, cell: Cell) -> bool;
+    /// Forgets every mark and marks `source` at distance 0.
+    fn reset(&mut self, source: Cell);
+    /// `None` if `cell` is blocked or already reached, else whether it is unexplored.
+    fn fresh(&self, cell: Cell) -> Option<bool>;
+    /// Marks `cell` reached at distance `dist_mod` (modulo 126).
+    fn mark(&mut self, cell: Cell, dist_mod: u8);
+}
+
+/// The seed's way: the numbers go into the map bytes.
+struct MapMarks<'a>(&'a mut Map);
+
+impl Marks for MapMarks<'_> {
+    fn blocked(&self, cell: Cell) -> bool {
+        self.0.raw(cell) == BLOCKED
+    }
+
+    fn reset(&mut self, source: Cell) {
+        self.0.clear_numbers();
+        self.0.write_number(source, 0);
+    }
+
+    #[inline]
+    fn fresh(&self, cell: Cell) -> Option<bool> {
+        let b = self.0.raw(cell);
+        // Blocked cells have all seven low bits set; reached cells hold a distance.
+        (b & !UNEXPLORED_BIT == OPEN_UNREACHED).then_some(b & UNEXPLORED_BIT != 0)
+    }
+
+    #[inline]
+    fn mark(&mut self, cell: Cell, dist_mod: u8) {
+        self.0.write_number(cell, dist_mod);
+    }
+}
+
+/// Marks in a separate set; the map is only read.
+struct SetMarks<'a> {
+    map: &'a Map,
+    reached: &'a mut CellSet,
+}
+
+impl Marks for SetMarks<'_> {
+    fn blocked(&self, cell: Cell) -> bool {
+        self.map.raw(cell) == BLOCKED
+    }
+
+    fn reset(&mut self, source: Cell) {
+        *self.reached = CellSet::new();
+        self.reached.insert(source);
+    }
+
+    #[inline]
+    fn fresh(&self, cell: Cell) -> Option<bool> {
+        match self.map.knowledge(cell) {
+            Knowledge::Blocked => None,
+            _ if self.reached.contains(cell) => None,
+            k => Some(k == Knowledge::Unexplored),
+        }
+    }
+
+    #[inline]
+    fn mark(&mut self, cell: Cell, _: u8) {
+        self.reached.insert(cell);
+    }
+}
+
 /// The flood-fill engine: just its queue, reused by every fill.
 pub struct Flood {
     queue: [u16; QUEUE_CAPACITY],
@@ -140,11 +210,15 @@ impl Flood {
 
     /// Clears the numbers and numbers the source 0.
     fn begin(map: &mut Map, source: Cell) -> Result<Fill, FloodError> {
-        if map.raw(source) == BLOCKED {
+        let mut marks = MapMarks(map);
+        Self::start(&mut marks, source)
+    }
+
+    fn start<M: Marks>(marks: &mut M, source: Cell) -> Result<Fill, FloodError> {
+        if marks.blocked(source) {
             return Err(FloodError::SourceBlocked(source));
         }
-        map.clear_numbers();
-        map.write_number(source, 0);
+        marks.reset(source);
         Ok(Fill {
             reached: 1,
             max_dist: 0,
@@ -155,8 +229,9 @@ impl Flood {
 
     /// Numbers cells like [`Flood::fill`] and stops at the first cell for which
     /// `is_target(cell, unexplored, distance)` holds; that cell is in [`Fill::found`]. It is a
-    /// nearest such cell: cells are offered in order of distance. In [`FillMode::Known`], unexplored cells are offered to `is_target` as
-    /// possible end points but never passed through. The source itself is not offered.
+    /// nearest such cell: cells are offered in order of distance. In [`FillMode::Known`],
+    /// unexplored cells are offered to `is_target` as possible end points but never passed
+    /// through. The source itself is not offered.
     ///
     /// # Errors
     ///
@@ -166,9 +241,38 @@ impl Flood {
         map: &mut Map,
         source: Cell,
         mode: FillMode,
+        is_target: impl FnMut(Cell, bool, u16) -> bool,
+    ) -> Result<Fill, FloodError> {
+        self.run(&mut MapMarks(map), source, mode, is_target)
+    }
+
+    /// A breadth-first search like [`Flood::fill_until`] that leaves the map's numbers alone:
+    /// it marks the cells it reaches in `reached` instead, so that `is_target` can read the
+    /// numbers of an earlier fill while this one runs (two distance fields from one byte map
+    /// and a 128-byte set).
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`].
+    pub fn search(
+        &mut self,
+        map: &Map,
+        reached: &mut CellSet,
+        source: Cell,
+        mode: FillMode,
+        is_target: impl FnMut(Cell, bool, u16) -> bool,
+    ) -> Result<Fill, FloodError> {
+        self.run(&mut SetMarks { map, reached }, source, mode, is_target)
+    }
+
+    fn run<M: Marks>(
+        &mut self,
+        marks: &mut M,
+        source: Cell,
+        mode: FillMode,
         mut is_target: impl FnMut(Cell, bool, u16) -> bool,
     ) -> Result<Fill, FloodError> {
-        let mut out = Self::begin(map, source)?;
+        let mut out = Self::start(marks, source)?;
         let mut head = 0usize;
         let mut len = 1usize;
         self.queue[0] = source.index() as u16;
@@ -186,17 +290,14 @@ impl Flood {
             len -= 1;
             for heading in Heading::ALL {
                 let n = cell.step(heading);
-                let b = map.raw(n);
-                // Blocked cells have all seven low bits set; reached cells hold a distance.
-                if b & !UNEXPLORED_BIT != OPEN_UNREACHED {
+                let Some(unexplored) = marks.fresh(n) else {
                     continue;
-                }
-                let unexplored = b & UNEXPLORED_BIT != 0;
+                };
                 let endpoint = is_target(n, unexplored, level + 1);
                 if unexplored && mode == FillMode::Known && !endpoint {
                     continue;
                 }
-                map.write_number(n, next_mod);
+                marks.mark(n, next_mod);
                 out.reached += 1;
                 out.max_dist = level + 1;
                 if endpoint {
@@ -251,7 +352,6 @@ impl Flood {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::Knowledge;
 
     fn open_all(map: &mut Map) {
         for i in 0..1024 {

@@ -12,7 +12,7 @@
 
 use crate::cell::{Cell, Heading, Turn};
 use crate::cellset::CellSet;
-use crate::explore::{Follower, StopRule, Strategy};
+use crate::explore::{BestParams, Follower, StopRule, Strategy};
 use crate::flood::{FillMode, Flood, FloodError, Stop};
 use crate::map::{Knowledge, Map};
 use crate::observe::{close_extent, Extent, Observation};
@@ -172,6 +172,12 @@ pub struct Mission {
     pub(crate) strategy: Strategy,
     pub(crate) stop: StopRule,
     pub(crate) follower: Follower,
+    pub(crate) params: BestParams,
+    /// The cell [`Strategy::Best`] is heading for, kept until it is resolved so that the
+    /// choice does not swing back and forth as the robot moves.
+    pub(crate) target: Option<Cell>,
+    pub(crate) relevant: CellSet,
+    pub(crate) reached: CellSet,
     proof: Option<Proof>,
     pub(crate) moves: u32,
     failure: Option<Failure>,
@@ -195,10 +201,20 @@ impl Mission {
             strategy,
             stop,
             follower: Follower::default(),
+            params: BestParams::default(),
+            target: None,
+            relevant: CellSet::new(),
+            reached: CellSet::new(),
             proof: None,
             moves: 0,
             failure: None,
         }
+    }
+
+    /// The same mission with other tuning of [`Strategy::Best`].
+    pub fn with_params(mut self, params: BestParams) -> Mission {
+        self.params = params;
+        self
     }
 
     /// The current task.

@@ -58,6 +58,9 @@ pub struct Run {
     pub turns: u32,
     /// Distinct cells stood in by the end of exploration.
     pub cells_visited: u32,
+    /// Exploration time until the goal was seen, ms (the rest of exploration proves the
+    /// path); `None` if it never was.
+    pub goal_found_ms: Option<u64>,
     /// The cells of the delivery, start first (maze terms).
     pub route: Vec<Pos>,
     /// Every cell the robot stood in, in order (maze terms).
@@ -87,6 +90,7 @@ pub fn run(maze: &Maze, strategy: Strategy, stop: StopRule, time: &TimeModel) ->
         moves: 0,
         turns: 0,
         cells_visited: 0,
+        goal_found_ms: None,
         route: Vec::new(),
         path: vec![pos],
         known: Vec::new(),
@@ -95,6 +99,11 @@ pub fn run(maze: &Maze, strategy: Strategy, stop: StopRule, time: &TimeModel) ->
     for _ in 0..STEP_LIMIT {
         let motion = mission.step(&observe(maze, pos, heading));
         let phase = mission.phase();
+        if out.goal_found_ms.is_none() && mission.goal().is_some() {
+            let mut t = tallies[0];
+            t.stop(time);
+            out.goal_found_ms = Some(t.ms);
+        }
         if phase != current {
             tallies[slot(current)].stop(time);
             if current == Phase::Explore {

@@ -75,6 +75,7 @@ pub struct RunReport {
     failure: Option<String>,
     mission_time_s: f64,
     explore_time_s: f64,
+    goal_found_s: Option<f64>,
     phases: BTreeMap<&'static str, f64>,
     cells_visited: u32,
     moves: u32,
@@ -108,6 +109,7 @@ fn report(
         failure: r.failure.clone(),
         mission_time_s: r.mission_ms() as f64 / 1000.0,
         explore_time_s: r.phase_ms[0] as f64 / 1000.0,
+        goal_found_s: r.goal_found_ms.map(|ms| ms as f64 / 1000.0),
         phases: Phase::ALL
             .iter()
             .zip(r.phase_ms)
