@@ -415,3 +415,166 @@ impl Mission {
             .ok_or(Failure::NoRoute(target))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observe::FRONT_RANGE_CELLS;
+
+    /// A toy world in map coordinates: open cells listed, everything else blocked.
+    struct World {
+        open: &'static [(u16, u16)],
+        goal: (u16, u16),
+    }
+
+    impl World {
+        fn is_open(&self, c: Cell) -> bool {
+            self.open.iter().any(|&(r, col)| Cell::new(r, col) == c)
+        }
+
+        fn observe(&self, cell: Cell, h: Heading) -> Observation {
+            let mut ahead = 0;
+            while ahead < FRONT_RANGE_CELLS && self.is_open(cell.steps(h, ahead as u16 + 1)) {
+                ahead += 1;
+            }
+            Observation {
+                left_blocked: !self.is_open(cell.step(h.turned(Turn::Left))),
+                right_blocked: !self.is_open(cell.step(h.turned(Turn::Right))),
+                ahead_open: ahead,
+                ahead_blocked: !self.is_open(cell.steps(h, ahead as u16 + 1)),
+                on_goal: cell == Cell::new(self.goal.0, self.goal.1),
+            }
+        }
+
+        /// Runs a mission, returning the (task, motion) of every step.
+        fn run(&self, strategy: Strategy) -> (Vec<(Task, Motion)>, Result<(), Failure>) {
+            let mut m = Mission::new(strategy, StopRule::Proven);
+            let mut log = Vec::new();
+            for _ in 0..500 {
+                let (c, h) = m.pose();
+                assert!(self.is_open(c), "the mission drove into a wall");
+                match m.step(&self.observe(c, h)) {
+                    Ok(Motion::Done) => {
+                        log.push((m.task(), Motion::Done));
+                        return (log, Ok(()));
+                    }
+                    Ok(motion) => log.push((m.task(), motion)),
+                    Err(f) => return (log, Err(f)),
+                }
+            }
+            (log, Err(Failure::GoalNotFound))
+        }
+    }
+
+    extern crate std;
+    use std::vec::Vec;
+
+    /// Start (16, 16) facing north, a corridor north to the goal at (13, 16).
+    const CORRIDOR: World = World {
+        open: &[(16, 16), (15, 16), (14, 16), (13, 16)],
+        goal: (13, 16),
+    };
+
+    #[test]
+    fn every_task_transition_happens_in_order() {
+        for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
+            let (log, result) = CORRIDOR.run(s);
+            assert_eq!(result, Ok(()), "{s:?}");
+            let mut tasks: Vec<Task> = log.iter().map(|(t, _)| *t).collect();
+            tasks.dedup();
+            assert_eq!(
+                tasks,
+                [
+                    Task::Explore,
+                    Task::Return,
+                    Task::PickUp,
+                    Task::Deliver,
+                    Task::Return,
+                    Task::Done
+                ],
+                "{s:?}"
+            );
+            let loads = log.iter().filter(|(_, m)| *m == Motion::Load).count();
+            let drops = log.iter().filter(|(_, m)| *m == Motion::Drop).count();
+            assert_eq!((loads, drops), (1, 1));
+        }
+    }
+
+    #[test]
+    fn deliver_follows_the_proven_route() {
+        let (log, _) = CORRIDOR.run(Strategy::Best);
+        let forwards = log
+            .iter()
+            .filter(|(t, m)| *t == Task::Deliver && *m == Motion::Forward)
+            .count();
+        assert_eq!(forwards, 3);
+    }
+
+    #[test]
+    fn explored_stop_rule_stops_at_the_goal() {
+        let mut m = Mission::new(Strategy::Nearest, StopRule::Explored);
+        let goal = Cell::new(13, 16);
+        let mut steps = 0;
+        while m.task() == Task::Explore {
+            let (c, h) = m.pose();
+            m.step(&CORRIDOR.observe(c, h)).unwrap();
+            steps += 1;
+            assert!(steps < 50);
+        }
+        assert_eq!(m.goal(), Some(goal));
+        assert_eq!(m.task(), Task::Return);
+    }
+
+    #[test]
+    fn a_wall_follower_around_an_island_reports_a_loop() {
+        // A ring of 8 cells around a blocked centre; the goal is not on it.
+        const RING: World = World {
+            open: &[
+                (16, 16),
+                (15, 16),
+                (14, 16),
+                (14, 17),
+                (14, 18),
+                (15, 18),
+                (16, 18),
+                (16, 17),
+            ],
+            goal: (0, 0),
+        };
+        for s in [Strategy::WallLeft, Strategy::WallRight] {
+            let (log, result) = RING.run(s);
+            assert!(
+                matches!(
+                    result,
+                    Err(Failure::Loop {
+                        goal_found: false,
+                        ..
+                    })
+                ),
+                "{s:?} {result:?}"
+            );
+            assert!(log.len() < 60, "detected within two laps: {}", log.len());
+        }
+        // The planners see that nothing is left and say the goal is not there.
+        assert_eq!(RING.run(Strategy::Nearest).1, Err(Failure::GoalNotFound));
+    }
+
+    #[test]
+    fn a_failure_sticks() {
+        const DEAD: World = World {
+            open: &[(16, 16)],
+            goal: (0, 0),
+        };
+        let mut m = Mission::new(Strategy::Nearest, StopRule::Proven);
+        let obs = DEAD.observe(Cell::ORIGIN, Heading::North);
+        let mut first = None;
+        for _ in 0..5 {
+            if let Err(f) = m.step(&obs) {
+                first.get_or_insert(f);
+                assert_eq!(Some(f), first);
+            }
+        }
+        assert_eq!(m.failure(), first);
+        assert!(first.is_some());
+    }
+}

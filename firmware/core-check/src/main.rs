@@ -1,11 +1,14 @@
 //! Links `labyrint-core` into an ATmega1284P binary, so that `cargo xtask avr-check` can prove
 //! the core builds for the chip and report its code size. It fills a map, reads a route and
-//! checks the proof once, then spins; nothing is optimised away thanks to `black_box`.
+//! checks the proof once, takes a few mission steps, then spins; nothing is optimised away thanks to `black_box`.
 #![no_std]
 #![no_main]
 
 use core::hint::black_box;
-use labyrint_core::{Cell, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop};
+use labyrint_core::{
+    Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Observation, Proof, Route, Stop,
+    StopRule, Strategy,
+};
 
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
@@ -38,6 +41,19 @@ pub extern "C" fn main() -> ! {
     black_box(&route);
     let proof = Proof::check(&mut flood, &mut map, Cell::new(3, 0), Cell::new(3, n - 1));
     black_box(&proof);
+    // The cell-level mission with every strategy, as the firmware will run it.
+    let mut mission = Mission::new(black_box(Strategy::Best), StopRule::Proven);
+    for _ in 0..black_box(4) {
+        let obs = black_box(Observation {
+            left_blocked: true,
+            right_blocked: true,
+            ahead_open: 2,
+            ahead_blocked: false,
+            on_goal: false,
+        });
+        black_box(mission.step(&obs).ok());
+    }
+    black_box(&mission);
     loop {
         black_box(&map);
     }

@@ -1,0 +1,136 @@
+//! Whole missions at cell level over the shared corpus.
+
+use labyrint_core::{Heading, StopRule, Strategy, TimeModel};
+use labyrint_maze::{parse_file, Maze};
+use labyrint_sim::cell::{lower_bound_ms, run, Run, STEP_LIMIT};
+use std::path::{Path, PathBuf};
+
+fn corpus() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mazes");
+    assert!(dir.is_dir(), "maze corpus missing at {}", dir.display());
+    dir
+}
+
+fn mazes(sub: &str) -> Vec<(String, Maze)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus().join(sub))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| (f.display().to_string(), parse_file(&f).unwrap()))
+        .collect()
+}
+
+/// The delivered route is a path of open, adjacent cells from start to goal, as long as the
+/// true shortest path.
+fn assert_true_shortest(name: &str, maze: &Maze, r: &Run) {
+    assert!(r.completed, "{name}: {:?}", r.failure);
+    assert_eq!(r.route.first(), Some(&maze.start()), "{name}");
+    assert_eq!(r.route.last(), Some(&maze.goal()), "{name}");
+    assert!(r.route.iter().all(|&p| maze.is_open(p)), "{name}");
+    for w in r.route.windows(2) {
+        let adjacent = Heading::ALL.iter().any(|&h| w[0].step(h) == Some(w[1]));
+        assert!(adjacent, "{name}: {:?} -> {:?}", w[0], w[1]);
+    }
+    assert_eq!(
+        (r.route.len() - 1) as u32,
+        maze.shortest_path().unwrap(),
+        "{name}: not a true shortest path"
+    );
+}
+
+#[test]
+fn proven_missions_deliver_on_a_true_shortest_path_everywhere() {
+    let time = TimeModel::DEFAULT;
+    let mut runs = 0;
+    for sub in [
+        "handmade",
+        "tsea56",
+        "generated",
+        "micromouse",
+        "micromouse-raw",
+    ] {
+        for (name, maze) in mazes(sub) {
+            for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
+                let r = run(&maze, s, StopRule::Proven, &time);
+                assert_true_shortest(&format!("{name} {}", s.name()), &maze, &r);
+                assert!(r.mission_ms() >= lower_bound_ms(&maze, &time));
+                runs += 1;
+            }
+        }
+    }
+    assert_eq!(runs, 395 * 3);
+}
+
+#[test]
+fn full_visits_every_reachable_cell() {
+    let time = TimeModel::DEFAULT;
+    for (name, maze) in mazes("handmade").into_iter().chain(mazes("tsea56")) {
+        let r = run(&maze, Strategy::Full, StopRule::Proven, &time);
+        let reachable = maze
+            .distances_from(maze.start())
+            .iter()
+            .filter(|d| d.is_some())
+            .count();
+        assert_eq!(r.cells_visited as usize, reachable, "{name}");
+    }
+}
+
+#[test]
+fn wall_followers_fail_on_the_island_goal_with_a_reason() {
+    let maze = parse_file(&corpus().join("handmade/island-goal.maze")).unwrap();
+    for s in [Strategy::WallLeft, Strategy::WallRight] {
+        for stop in [StopRule::Proven, StopRule::Explored] {
+            let r = run(&maze, s, stop, &TimeModel::DEFAULT);
+            assert!(!r.completed, "{}", s.name());
+            let why = r.failure.unwrap();
+            assert!(
+                why.contains("loop") && why.contains("without finding the goal"),
+                "{why}"
+            );
+            assert!(r.moves < 200, "bounded: {} moves", r.moves);
+        }
+    }
+}
+
+#[test]
+fn explored_rule_completes_and_is_never_slower_to_explore() {
+    let time = TimeModel::DEFAULT;
+    for (name, maze) in mazes("handmade").into_iter().chain(mazes("tsea56")) {
+        for s in [Strategy::Nearest, Strategy::Best] {
+            let e = run(&maze, s, StopRule::Explored, &time);
+            let p = run(&maze, s, StopRule::Proven, &time);
+            assert!(e.completed, "{name}: {:?}", e.failure);
+            assert!(e.phase_ms[0] <= p.phase_ms[0], "{name} {}", s.name());
+            assert_eq!(
+                e.goal_found_ms,
+                Some(e.phase_ms[0]),
+                "{name}: stops at the goal"
+            );
+        }
+    }
+}
+
+#[test]
+fn same_maze_same_result() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-007.maze")).unwrap();
+    let a = run(&maze, Strategy::Best, StopRule::Proven, &TimeModel::DEFAULT);
+    let b = run(&maze, Strategy::Best, StopRule::Proven, &TimeModel::DEFAULT);
+    assert_eq!(a.path, b.path);
+    assert_eq!(a.phase_ms, b.phase_ms);
+}
+
+#[test]
+fn every_start_heading_works() {
+    // The same corridor maze, its start facing each way: the torus map never runs out.
+    let time = TimeModel::DEFAULT;
+    for start in ['^', '>', 'v', '<'] {
+        let text = format!("#######\n#..G..#\n#.###.#\n#..{start}..#\n#######\n");
+        let maze = labyrint_maze::parse("t", &text).unwrap();
+        let r = run(&maze, Strategy::Best, StopRule::Proven, &time);
+        assert_true_shortest(&format!("start {start}"), &maze, &r);
+        assert!(r.moves < STEP_LIMIT);
+    }
+}
