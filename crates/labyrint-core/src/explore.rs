@@ -240,25 +240,7 @@ impl Mission {
                 return Ok(Some((n, d)));
             }
         }
-        let p = self.params;
-        let mut cands = [(self.cell, 0u16); CANDIDATES];
-        let mut count = 0;
-        let mut nearest = None;
-        let visited = &self.visited;
-        let max = (p.candidates as usize).clamp(1, CANDIDATES);
-        self.flood
-            .fill_until(&mut self.map, self.cell, FillMode::Known, |c, _, d| {
-                if visited.contains(c) {
-                    return false;
-                }
-                let dmin = *nearest.get_or_insert(d);
-                if d > dmin + p.slack_cells || count == max {
-                    return true;
-                }
-                cands[count] = (c, 0);
-                count += 1;
-                false
-            })?;
+        let (mut cands, count) = self.candidates(false)?;
         let cands = &mut cands[..count];
         // Depth of each candidate: its known distance from the start.
         self.flood
@@ -268,11 +250,66 @@ impl Mission {
                 }
                 false
             })?;
+        let far = self.params.far_permille as i64;
+        let cands: &[(Cell, u16)] = cands;
+        let mut copy = [(self.cell, 0u16); CANDIDATES];
+        copy[..cands.len()].copy_from_slice(cands);
+        self.cheapest(&copy[..cands.len()], far)
+    }
+
+    /// Up to [`BestParams::candidates`] cells, nearest first, at most
+    /// [`BestParams::slack_cells`] farther than the nearest, reached through known cells:
+    /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. The
+    /// second field of each is 0, for the caller's use.
+    fn candidates(
+        &mut self,
+        relevant: bool,
+    ) -> Result<([(Cell, u16); CANDIDATES], usize), Failure> {
+        let (visited, set) = (&self.visited, &self.relevant);
+        let wanted = |c: Cell, unexplored: bool| {
+            if relevant {
+                unexplored && set.contains(c)
+            } else {
+                !visited.contains(c)
+            }
+        };
+        let p = self.params;
+        let mut cands = [(self.cell, 0u16); CANDIDATES];
+        let mut count = 0;
+        let mut nearest = None;
+        let max = (p.candidates as usize).clamp(1, CANDIDATES);
+        self.flood.fill_until(
+            &mut self.map,
+            self.cell,
+            FillMode::Known,
+            |c, unexplored, d| {
+                if !wanted(c, unexplored) {
+                    return false;
+                }
+                let dmin = *nearest.get_or_insert(d);
+                if d > dmin + p.slack_cells || count == max {
+                    return true;
+                }
+                cands[count] = (c, 0);
+                count += 1;
+                false
+            },
+        )?;
+        Ok((cands, count))
+    }
+
+    /// The candidate cheapest to reach in time (cells and turns), less `far_permille` of a
+    /// cell for each unit of its second field (its depth).
+    fn cheapest(
+        &mut self,
+        cands: &[(Cell, u16)],
+        far_permille: i64,
+    ) -> Result<Option<(Cell, Heading)>, Failure> {
+        let turn = self.params.turn_permille as i64;
         let mut best: Option<(i64, Cell, Heading)> = None;
-        for &(target, depth) in cands.iter() {
+        for &(target, depth) in cands {
             if let Some((h, turns, dist)) = self.route_to(target)? {
-                let cost = dist as i64 * 1000 + turns as i64 * p.turn_permille as i64
-                    - depth as i64 * p.far_permille as i64;
+                let cost = dist as i64 * 1000 + turns as i64 * turn - depth as i64 * far_permille;
                 if best.is_none_or(|(b, _, _)| cost < b) {
                     best = Some((cost, target, h));
                 }
@@ -324,17 +361,8 @@ impl Mission {
                 false
             },
         )?;
-        let relevant = &self.relevant;
-        let fill = self.flood.fill_until(
-            &mut self.map,
-            self.cell,
-            FillMode::Known,
-            |c, unexplored, _| unexplored && relevant.contains(c),
-        )?;
-        match fill.found {
-            Some((t, _)) => Ok(Some((t, self.toward(t)?))),
-            None => Ok(None),
-        }
+        let (cands, count) = self.candidates(true)?;
+        self.cheapest(&cands[..count], 0)
     }
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to
