@@ -578,3 +578,16 @@ mod tests {
         assert!(first.is_some());
     }
 }
+
+#[cfg(test)]
+mod size {
+    /// The planner's whole state is static and small: map 1024 B, queue 1366 B, three cell
+    /// sets 384 B, and a few words.
+    #[test]
+    fn mission_fits_its_memory_budget() {
+        let size = core::mem::size_of::<super::Mission>();
+        assert!(size <= 2880, "Mission is {size} bytes");
+        assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
+        assert_eq!(core::mem::size_of::<crate::Flood>(), 1366);
+    }
+}
