@@ -17,6 +17,10 @@
 //! | [`time`] | the time model of runs, turns, stops and loading | 1 |
 //! | [`explore`] | exploration strategies and stop rules | 4.5 |
 //! | [`mission`] | the mission: Task (Explore, Return, PickUp, Deliver), one step per cell | 1, 4.1 |
+//! | [`sensor`] | the sensor frame, sensor geometry and the ADC linearisation tables | 3 |
+//! | [`pd`] | the PD centring law: `e_x`, `e_theta`, `u_max`, `u` | 4.2 |
+//! | [`junction`] | junction detection from the jumps of `dx_v`, `dx_h` | 4.3 |
+//! | [`robot`] | Mode, State, and the one step function: frame in, duties out | 4.1 |
 //!
 //! All arithmetic is integer; nothing allocates; nothing panics on any input the public API
 //! accepts (capacity problems are returned as error values).
@@ -41,11 +45,15 @@ pub mod cell;
 pub mod cellset;
 pub mod explore;
 pub mod flood;
+pub mod junction;
 pub mod map;
 pub mod mission;
 pub mod observe;
+pub mod pd;
 pub mod proof;
+pub mod robot;
 pub mod route;
+pub mod sensor;
 pub mod time;
 
 pub use cell::{Cell, Heading, Turn};
@@ -56,5 +64,7 @@ pub use map::{Knowledge, Map};
 pub use mission::{Failure, Mission, Motion, Phase, Task};
 pub use observe::{Observation, FRONT_RANGE_CELLS};
 pub use proof::{Proof, ProofStatus};
+pub use robot::{Inputs, Mode, MotorCommand, Output, Params, Robot, State, Telemetry};
 pub use route::{Route, RouteError};
+pub use sensor::SensorFrame;
 pub use time::{Tally, TimeModel};

@@ -5,9 +5,13 @@
 //! - [`cell`]: a point robot moving cell by cell, seeing exactly what the observation model
 //!   of [`labyrint_core::observe`] says, timed by [`labyrint_core::TimeModel`]. Fast enough to
 //!   compare exploration strategies over the whole corpus in seconds.
+//! - [`physics`]: the robot as a body in the maze: motors, IR sensors by ray casting, gyro,
+//!   encoders, floor sensor, collisions, driven by the core's control module
+//!   ([`labyrint_core::Robot`]) every `T_s`, with ground truth for scoring.
 //! - [`frame`]: the robot's map frame (torus cells, its start heading as map north) against
 //!   the maze's frame (rows and columns of the file).
 #![deny(missing_docs)]
 
 pub mod cell;
 pub mod frame;
+pub mod physics;

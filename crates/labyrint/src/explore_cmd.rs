@@ -54,14 +54,14 @@ pub struct BenchArgs {
     csv: bool,
 }
 
-fn parse_strategy(s: &str) -> Result<Strategy, String> {
+pub fn parse_strategy(s: &str) -> Result<Strategy, String> {
     Strategy::from_name(s).ok_or_else(|| {
         let names: Vec<&str> = Strategy::ALL.iter().map(|s| s.name()).collect();
         format!("unknown strategy {s:?}: use one of {}", names.join(", "))
     })
 }
 
-fn parse_stop(s: &str) -> Result<StopRule, String> {
+pub fn parse_stop(s: &str) -> Result<StopRule, String> {
     StopRule::from_name(s).ok_or_else(|| format!("unknown stop rule {s:?}: use proven or explored"))
 }
 

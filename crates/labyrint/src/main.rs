@@ -6,6 +6,7 @@
 
 mod explore_cmd;
 mod maze_cmd;
+mod run_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -23,6 +24,8 @@ enum Command {
     /// Maze files: check, show, render, generate.
     #[command(subcommand)]
     Maze(maze_cmd::MazeCommand),
+    /// The main job: the whole timed mission in the physics simulator.
+    Run(run_cmd::RunArgs),
     /// Run one mission at cell level and report its phases.
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
@@ -33,6 +36,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Maze(cmd) => maze_cmd::run(cmd),
+        Command::Run(args) => run_cmd::run(args),
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => explore_cmd::bench(args),
     };

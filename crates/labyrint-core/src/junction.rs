@@ -1,0 +1,127 @@
+//! Junction detection (SPEC 4.3): a jump in the angle measurement against a wall.
+//!
+//! ```text
+//! dx_v = x_v1 - x_v2,  dx_h = x_h1 - x_h2
+//! Dx_v = |dx_v - dx_v,prev| / T_s,  Dx_h = |dx_h - dx_h,prev| / T_s      (eqs. 2, 3)
+//! ```
+//!
+//! When `Dx_v` or `Dx_h` passes the threshold, one sensor of that side has just passed a wall
+//! edge: the robot leaves `drive_and_map` / `drive_forward` for `step_forward` and back. This
+//! holds while `v < d / T_s` (eq. 4): here `d = 120 mm`, `T_s = 20 ms`, so `d / T_s = 6 m/s`,
+//! twenty times the cruise speed of 0.3 m/s.
+//!
+//! The detector also says which sensor jumped, so the robot knows where the edge is: wall
+//! edges stand on cell boundaries, which corrects its position along the corridor.
+
+use crate::sensor::T_S_MS;
+
+/// Default threshold on `Dx_v`, `Dx_h`, mm/s (a jump of 50 mm in one sample).
+pub const DEFAULT_THRESHOLD_MM_S: u32 = 2500;
+
+/// A wall edge passed by one sensor.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Edge {
+    /// Left side (else right).
+    pub left: bool,
+    /// The front sensor of the pair jumped (else the rear one).
+    pub front: bool,
+    /// The wall began (the reading fell) rather than ended.
+    pub wall_begins: bool,
+}
+
+/// The junction detector's memory: the last differences and readings.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct JunctionDetector {
+    prev: Option<[u16; 4]>,
+    /// `Dx_v`, `Dx_h` of the last sample, mm/s.
+    pub rates: (u32, u32),
+}
+
+impl JunctionDetector {
+    /// Forgets the last sample (after a turn the differences jump without a junction).
+    pub fn reset(&mut self) {
+        self.prev = None;
+        self.rates = (0, 0);
+    }
+
+    /// Takes one sample `[x_v1, x_v2, x_h1, x_h2]`; returns the edges passed on each side
+    /// (left, right) when `Dx_v` or `Dx_h` exceeds `threshold_mm_s`.
+    pub fn update(
+        &mut self,
+        side_mm: [u16; 4],
+        threshold_mm_s: u32,
+    ) -> (Option<Edge>, Option<Edge>) {
+        let Some(prev) = self.prev.replace(side_mm) else {
+            return (None, None);
+        };
+        let s = side_mm.map(|x| x as i32);
+        let p = prev.map(|x| x as i32);
+        let dx_v = s[0] - s[1];
+        let dx_h = s[2] - s[3];
+        let rate = |now: i32, before: i32| (now - before).unsigned_abs() * 1000 / T_S_MS;
+        self.rates = (rate(dx_v, p[0] - p[1]), rate(dx_h, p[2] - p[3]));
+        // Which sensor of the pair moved more, and which way.
+        let edge = |left: bool, a: usize, b: usize, front_index: usize| {
+            let (da, db) = (s[a] - p[a], s[b] - p[b]);
+            let (jump, idx) = if da.abs() >= db.abs() {
+                (da, a)
+            } else {
+                (db, b)
+            };
+            Edge {
+                left,
+                front: idx == front_index,
+                wall_begins: jump < 0,
+            }
+        };
+        let left = (self.rates.0 > threshold_mm_s).then(|| edge(true, 0, 1, 0));
+        // Right side: x_h1 is the rear sensor, x_h2 the front one (see `sensor`).
+        let right = (self.rates.1 > threshold_mm_s).then(|| edge(false, 2, 3, 3));
+        (left, right)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_opening_on_the_left_is_two_edges() {
+        let mut j = JunctionDetector::default();
+        let t = DEFAULT_THRESHOLD_MM_S;
+        assert_eq!(j.update([100, 100, 100, 100], t), (None, None));
+        assert_eq!(j.update([101, 100, 99, 100], t), (None, None), "noise");
+        // The front-left sensor passes the wall's end.
+        let (l, r) = j.update([300, 100, 100, 100], t);
+        assert_eq!(r, None);
+        assert_eq!(
+            l,
+            Some(Edge {
+                left: true,
+                front: true,
+                wall_begins: false
+            })
+        );
+        assert_eq!(j.rates.0, 199 * 50);
+        // Then the rear one.
+        let (l, _) = j.update([300, 300, 100, 100], t);
+        assert_eq!(
+            l,
+            Some(Edge {
+                left: true,
+                front: false,
+                wall_begins: false
+            })
+        );
+        // The wall comes back at the front-right... on the right side nothing changed.
+        let (_, r) = j.update([300, 300, 100, 300], t);
+        assert_eq!(
+            r,
+            Some(Edge {
+                left: false,
+                front: true,
+                wall_begins: false
+            })
+        );
+    }
+}
