@@ -480,10 +480,11 @@ impl Robot {
         tele.pd = terms;
         let both = terms.walls.0 || terms.walls.1;
         let u = if both && self.state != State::StepForward {
-            if terms.walls.0 && terms.walls.1 && terms.e_theta.abs() < 4 {
-                // The walls say we are straight: hold this heading through the next junction.
-                self.yaw_goal_mrad = self.yaw_mrad;
-            }
+            // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
+            // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
+            // through the next junction and the base of the next turn.
+            let corridor = self.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
+            self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
             terms.u
         } else {
             let err = self.yaw_mrad - self.yaw_goal_mrad;
