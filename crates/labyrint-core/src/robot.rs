@@ -483,8 +483,11 @@ impl Robot {
             // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
             // through the next junction and the base of the next turn.
-            let corridor = self.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
-            self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
+            // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
+            if self.quiet >= 3 && terms.e_theta.abs() < 40 {
+                let corridor = self.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
+                self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
+            }
             terms.u
         } else {
             let err = self.yaw_mrad - self.yaw_goal_mrad;

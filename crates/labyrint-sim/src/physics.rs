@@ -101,7 +101,8 @@ pub struct PhysicsRun {
     pub collisions: u32,
     /// The delivered route's cells, maze terms, start first.
     pub route: Vec<Pos>,
-    /// RMS lateral offset in straight corridors (after the first cell of each straight), m.
+    /// RMS lateral offset in straight corridors (walls on both sides), from the second
+    /// corridor cell of each straight run on, m.
     pub rms_lateral_m: f64,
     /// Largest such offset, m.
     pub max_lateral_m: f64,
@@ -276,14 +277,6 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
             pickup_since = None;
         }
         cmds = (o.left, o.right);
-        if std::env::var_os("LABYRINT_TRACE").is_some() && t < 300.0 {
-            eprintln!(
-                "t={t:.2} {:?} task={:?} s={} cell=({},{}) {:?} x={:.3} y={:.3} a={:.1} side={:?} front={} u={} L={}{} R={}{} dec={:?}",
-                state, o.telemetry.task, o.telemetry.s_mm, o.telemetry.cell.row(), o.telemetry.cell.col(), o.telemetry.heading,
-                body.x / CELL_M, -body.y / CELL_M, body.a.to_degrees(), f.side_mm, f.front_mm, o.telemetry.pd.u,
-                o.left.duty, if o.left.forward {'+'} else {'-'}, o.right.duty, if o.right.forward {'+'} else {'-'}, o.telemetry.decision
-            );
-        }
         // Phase clock, from the start button.
         if t >= start_at && state != State::Done && state != State::Failed {
             let phase = robot.mission().phase();
@@ -319,9 +312,14 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
                 let (sx, sy) = (cx - uy * s * CELL_M, cy + ux * s * CELL_M);
                 blocked(maze, sx, sy)
             };
+            // Straight corridors only, after their first cell (the PD needs one to take over
+            // from a turn, a junction or a room).
+            if !(side(1.0) && side(-1.0)) {
+                straight_since = (body.x, body.y);
+            }
             let moved =
                 ((body.x - straight_since.0).powi(2) + (body.y - straight_since.1).powi(2)).sqrt();
-            if side(1.0) && side(-1.0) && moved > CELL_M && state != State::StepForward {
+            if moved > CELL_M && state != State::StepForward {
                 lateral_sq += lateral * lateral;
                 heading_sq += (body.a - axis).powi(2);
                 lateral_n += 1;
@@ -546,9 +544,6 @@ impl Edges {
     /// (true, detected, false, missed): a detection within 3 samples of a true edge on the
     /// same side matches it.
     fn score(&self) -> (u32, u32, u32, u32) {
-        if std::env::var_os("LABYRINT_TRACE").is_some() {
-            eprintln!("EDGES truth {:?} detected {:?}", self.truth, self.detected);
-        }
         let near = |a: u64, b: u64| a.abs_diff(b) <= 3;
         let mut fa = 0;
         let mut mi = 0;

@@ -52,6 +52,15 @@ pub struct BenchArgs {
     /// Print one CSV row per run instead of the table.
     #[arg(long)]
     csv: bool,
+    /// Run the missions in the physics simulator instead of at cell level.
+    #[arg(long)]
+    physics: bool,
+    /// Seeds per maze in the physics simulator (seeds 1..=N).
+    #[arg(long, default_value_t = 1)]
+    seeds: u64,
+    /// Motor gain mismatch in the physics simulator.
+    #[arg(long, default_value_t = 0.05)]
+    mismatch: f64,
 }
 
 pub fn parse_strategy(s: &str) -> Result<Strategy, String> {
@@ -218,6 +227,16 @@ pub fn load_all(files: &[PathBuf]) -> Result<Vec<(String, Maze)>, String> {
 
 /// Runs `labyrint bench`.
 pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
+    if args.physics {
+        return crate::run_cmd::bench_physics(
+            &args.mazes,
+            &args.strategies,
+            &args.stop,
+            args.seeds,
+            args.mismatch,
+            args.json,
+        );
+    }
     let files = maze_files(&args.mazes)?;
     let mazes = load_all(&files)?;
     let strategies = if args.strategies.is_empty() {

@@ -206,3 +206,126 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
         ExitCode::FAILURE
     })
 }
+
+/// `labyrint bench --physics`: every maze x strategy x stop rule x seed in the physics
+/// simulator, in parallel, with a table per strategy.
+pub fn bench_physics(
+    inputs: &[PathBuf],
+    strategies: &[Strategy],
+    stops: &[StopRule],
+    seeds: u64,
+    mismatch: f64,
+    json: bool,
+) -> Result<ExitCode, String> {
+    use indicatif::{ProgressBar, ProgressStyle};
+    use rayon::prelude::*;
+    let mazes = crate::explore_cmd::load_all(&crate::explore_cmd::maze_files(inputs)?)?;
+    let strategies = if strategies.is_empty() {
+        vec![Strategy::Best]
+    } else {
+        strategies.to_vec()
+    };
+    let stops = if stops.is_empty() {
+        vec![StopRule::Proven]
+    } else {
+        stops.to_vec()
+    };
+    let mut jobs = Vec::new();
+    for i in 0..mazes.len() {
+        for &s in &strategies {
+            for &r in &stops {
+                for seed in 1..=seeds.max(1) {
+                    jobs.push((i, s, r, seed));
+                }
+            }
+        }
+    }
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} physics runs {elapsed_precise} eta {eta}",
+        )
+        .map_err(|e| e.to_string())?,
+    );
+    let started = std::time::Instant::now();
+    let reports: Vec<RunReport> = jobs
+        .par_iter()
+        .map(|&(i, strategy, stop, seed)| {
+            let (name, maze) = &mazes[i];
+            let cfg = Config {
+                seed,
+                mismatch,
+                strategy,
+                stop,
+                ..Config::default()
+            };
+            let rep = report(name, maze, &cfg, &physics::run(maze, &cfg));
+            bar.inc(1);
+            rep
+        })
+        .collect();
+    bar.finish_and_clear();
+    if json {
+        for r in &reports {
+            println!("{}", serde_json::to_string(r).map_err(|e| e.to_string())?);
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{:<11} {:<9} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7}",
+        "strategy",
+        "stop",
+        "completed",
+        "shortest%",
+        "mean s",
+        "worst s",
+        "contacts",
+        "rms mm",
+        "max mm",
+        "j.miss",
+        "j.false"
+    );
+    for &stop in &stops {
+        for &s in &strategies {
+            let runs: Vec<&RunReport> = reports
+                .iter()
+                .filter(|r| r.strategy == s.name() && r.stop == stop.name())
+                .collect();
+            let done: Vec<&&RunReport> = runs.iter().filter(|r| r.completed).collect();
+            let n = done.len().max(1) as f64;
+            let mean = done.iter().map(|r| r.mission_time_s).sum::<f64>() / n;
+            let worst = done.iter().map(|r| r.mission_time_s).fold(0.0, f64::max);
+            let rms = (runs
+                .iter()
+                .map(|r| r.rms_lateral_error_m.powi(2))
+                .sum::<f64>()
+                / runs.len().max(1) as f64)
+                .sqrt();
+            let max = runs
+                .iter()
+                .map(|r| r.max_lateral_error_m)
+                .fold(0.0, f64::max);
+            println!(
+                "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>8.1} {:>8.1} {:>9} {:>8.1} {:>8.1} {:>7} {:>7}",
+                s.name(),
+                stop.name(),
+                done.len(),
+                runs.len(),
+                100.0 * runs.iter().filter(|r| r.on_shortest).count() as f64 / runs.len().max(1) as f64,
+                mean,
+                worst,
+                runs.iter().map(|r| r.collisions).sum::<u32>(),
+                rms * 1000.0,
+                max * 1000.0,
+                runs.iter().map(|r| r.junctions_missed).sum::<u32>(),
+                runs.iter().map(|r| r.junctions_false).sum::<u32>(),
+            );
+        }
+    }
+    println!(
+        "{} physics runs in {:.1} s",
+        reports.len(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
