@@ -481,14 +481,6 @@ fn physics_step(
     if hit {
         if !b.in_contact {
             *contacts += 1;
-            if std::env::var_os("LABYRINT_TRACE").is_some() {
-                eprintln!(
-                    "CONTACT at x={:.3} y={:.3} a={:.1}",
-                    b.x / CELL_M,
-                    -b.y / CELL_M,
-                    b.a.to_degrees()
-                );
-            }
         }
         b.in_contact = true;
         (b.x, b.y, b.a) = (px, py, pa);

@@ -1,6 +1,7 @@
 //! # labyrint
 //!
-//! The Labyrint command line. `labyrint maze ...` reads, checks, shows, renders and generates
+//! The Labyrint command line. `labyrint run` (the main job) simulates a whole timed mission
+//! in the physics simulator; `labyrint tune` sweeps the PD gains. `labyrint maze ...` reads, checks, shows, renders and generates
 //! maze files; `labyrint explore` runs one mission at cell level and `labyrint bench`
 //! compares exploration strategies over many mazes. Run `labyrint --help` for the commands.
 
@@ -26,6 +27,8 @@ enum Command {
     Maze(maze_cmd::MazeCommand),
     /// The main job: the whole timed mission in the physics simulator.
     Run(run_cmd::RunArgs),
+    /// Sweep K_P x K_D in the physics simulator: RMS lateral error and contacts.
+    Tune(run_cmd::TuneArgs),
     /// Run one mission at cell level and report its phases.
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
@@ -37,6 +40,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Maze(cmd) => maze_cmd::run(cmd),
         Command::Run(args) => run_cmd::run(args),
+        Command::Tune(args) => run_cmd::tune(args),
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => explore_cmd::bench(args),
     };
