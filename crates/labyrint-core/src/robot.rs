@@ -529,11 +529,7 @@ impl Robot {
         let to_go = self.turn_target_mrad - self.yaw_mrad;
         // Stop early by what the spin-down will still turn (about 60 ms at this rate).
         let lead = rate * 60 / 1000;
-        let remaining = if to_go >= 0 {
-            to_go - lead
-        } else {
-            to_go - lead
-        };
+        let remaining = to_go - lead;
         let done = if self.turn_target_mrad >= self.turn_start_mrad {
             remaining <= 0
         } else {
@@ -588,14 +584,9 @@ impl Robot {
 /// centre of the cell it reads.
 pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
     let [v1, v2, h1, h2] = f.side_mm;
-    // Both sensors of a side agree, or the front one decides.
-    let blocked = |front: u16, rear: u16| {
-        if (front < WALL_MM) == (rear < WALL_MM) {
-            front < WALL_MM
-        } else {
-            front < WALL_MM
-        }
-    };
+    // The front sensor of each pair decides: at the reading point it is the one nearer the
+    // cell's centre (the rear one is 130 mm before it, near the cell's edge).
+    let blocked = |front: u16, _rear: u16| front < WALL_MM;
     let d = f.front_mm as i32;
     let (ahead_open, ahead_blocked) = if d < 400 + offset_mm {
         (0, true)
@@ -640,5 +631,101 @@ const fn backward(duty: u8) -> MotorCommand {
     MotorCommand {
         duty,
         forward: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{StopRule, Strategy};
+
+    fn robot() -> Robot {
+        Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        )
+    }
+
+    fn corridor_frame() -> SensorFrame {
+        SensorFrame {
+            side_mm: [100; 4],
+            front_mm: 800,
+            ..SensorFrame::default()
+        }
+    }
+
+    #[test]
+    fn idle_waits_for_the_start_button_with_motors_off() {
+        let mut r = robot();
+        let mut inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        for _ in 0..5 {
+            let o = r.step(&inputs);
+            assert_eq!(o.telemetry.state, State::Idle);
+            assert_eq!((o.left.duty, o.right.duty), (0, 0));
+        }
+        inputs.start = true;
+        assert_eq!(r.step(&inputs).telemetry.state, State::Decide);
+        // Decide reads the corridor ahead and sets off.
+        let o = r.step(&inputs);
+        assert_eq!(o.telemetry.state, State::DriveAndMap);
+        let (obs, motion) = o.telemetry.decision.unwrap();
+        assert!(obs.left_blocked && obs.right_blocked && obs.ahead_open == 2);
+        assert_eq!(motion, Motion::Forward);
+        // And accelerates, centred: equal duties in the middle of the corridor.
+        let o = r.step(&inputs);
+        assert!(o.left.duty > 0 && o.left.duty == o.right.duty && o.left.forward);
+    }
+
+    #[test]
+    fn manual_mode_follows_commands_and_returns_to_idle() {
+        let mut r = robot();
+        r.set_mode(Mode::Manual);
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        assert_eq!(r.step(&inputs).telemetry.state, State::Manual);
+        r.manual(ManualCommand::Forward(100));
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (forward(100), forward(100)));
+        r.manual(ManualCommand::Left(80));
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (backward(80), forward(80)));
+        r.manual(ManualCommand::Back(60));
+        assert_eq!(r.step(&inputs).left, backward(60));
+        r.manual(ManualCommand::Right(70));
+        assert_eq!(r.step(&inputs).right, backward(70));
+        r.manual(ManualCommand::Stop);
+        assert_eq!(r.step(&inputs).left.duty, 0);
+        r.set_mode(Mode::Autonomous);
+        assert_eq!(r.step(&inputs).telemetry.state, State::Idle);
+    }
+
+    #[test]
+    fn observation_thresholds() {
+        let mut f = corridor_frame();
+        f.front_mm = 210;
+        let o = observe(&f, 0);
+        assert_eq!((o.ahead_open, o.ahead_blocked), (0, true));
+        f.front_mm = 600;
+        assert_eq!(observe(&f, 0).ahead_open, 1);
+        f.front_mm = 670;
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 1);
+        f.front_mm = 800;
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 2);
+        f.side_mm = [300, 300, 100, 100];
+        let o = observe(&f, 0);
+        assert!(!o.left_blocked && o.right_blocked);
+    }
+
+    #[test]
+    fn duty_feed_forward_never_overflows() {
+        let p = Params::default();
+        assert_eq!(duty_for(&p, 0), 0);
+        assert_eq!(duty_for(&p, 10_000), 255);
+        assert_eq!(duty_for(&p, 300) as u32, 20 + 300 * 235 / 600);
     }
 }

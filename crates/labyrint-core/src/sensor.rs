@@ -81,11 +81,7 @@ const fn table(k: u32, c: u32, max: u16) -> [u16; 33] {
         } else {
             let mv = adc * VREF_MV / 1023;
             let d = k / if mv == 0 { 1 } else { mv };
-            if d > c {
-                d - c
-            } else {
-                0
-            }
+            d.saturating_sub(c)
         };
         t[i] = if d > max as u32 { max } else { d as u16 };
         i += 1;

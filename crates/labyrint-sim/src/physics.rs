@@ -20,10 +20,9 @@
 //! Deterministic: the same maze, settings and seed give the same run, bit for bit.
 
 use crate::frame::Frame;
-use labyrint_core::robot::{Inputs, Mode, MotorCommand, Params, Robot, State};
+use labyrint_core::robot::{Inputs, MotorCommand, Params, Robot, State};
 use labyrint_core::sensor::{
-    front_mm, sharp_adc, side_mm, SensorFrame, FRONT_C, FRONT_K, SIDE_C, SIDE_K, T_S_MS,
-    UM_PER_TICK,
+    front_mm, side_mm, SensorFrame, FRONT_C, FRONT_K, SIDE_C, SIDE_K, T_S_MS, UM_PER_TICK,
 };
 use labyrint_core::{Mission, Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::{Maze, Pos, Rng};
@@ -124,6 +123,8 @@ pub struct PhysicsRun {
     pub sim_wall_s: f64,
     /// Simulated seconds.
     pub sim_s: f64,
+    /// Every distinct change of state the control module made, in first-seen order.
+    pub transitions: Vec<(State, State)>,
 }
 
 impl PhysicsRun {
@@ -216,7 +217,6 @@ fn reading(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64, sid
     let mv = k as f64 / (d_mm + c as f64);
     let mv = mv * (1.0 + noise * 0.012 * rng.gauss()) + noise * 4.0 * rng.gauss();
     let adc = (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16;
-    let _ = sharp_adc; // the same curve as the core's tables
     if side {
         side_mm(adc)
     } else {
@@ -271,6 +271,9 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         };
         let o = robot.step(&inputs);
         let state = robot.state();
+        if state != last_state && !out.transitions.contains(&(last_state, state)) {
+            out.transitions.push((last_state, state));
+        }
         if state == State::PickUp {
             pickup_since.get_or_insert(t);
         } else {
@@ -379,7 +382,6 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         .flat_map(|r| (0..maze.cols()).map(move |c| Pos::new(r, c)))
         .map(|p| !robot.mission().map().is_unexplored(frame.to_map(p)))
         .collect();
-    let _ = Mode::Autonomous;
     out.sim_wall_s = started.elapsed().as_secs_f64();
     out
 }

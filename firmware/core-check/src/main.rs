@@ -1,13 +1,13 @@
 //! Links `labyrint-core` into an ATmega1284P binary, so that `cargo xtask avr-check` can prove
 //! the core builds for the chip and report its code size. It fills a map, reads a route and
-//! checks the proof once, takes a few mission steps, then spins; nothing is optimised away thanks to `black_box`.
+//! checks the proof once, takes a few mission steps and control steps, then spins; nothing is optimised away thanks to `black_box`.
 #![no_std]
 #![no_main]
 
 use core::hint::black_box;
 use labyrint_core::{
-    Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Observation, Proof, Route, Stop,
-    StopRule, Strategy,
+    Cell, FillMode, Flood, Heading, Inputs, Knowledge, Map, Mission, Observation, Params, Proof,
+    Robot, Route, SensorFrame, Stop, StopRule, Strategy,
 };
 
 #[panic_handler]
@@ -53,7 +53,23 @@ pub extern "C" fn main() -> ! {
         });
         black_box(mission.step(&obs).ok());
     }
-    black_box(&mission);
+    // The control module's step function, as the firmware will call it every T_s.
+    let mut robot = Robot::new(mission, Params::default());
+    for i in 0..black_box(8u16) {
+        let inputs = black_box(Inputs {
+            frame: SensorFrame {
+                side_mm: [100, 100, 100, 100],
+                front_mm: 800,
+                gyro_mrad_s: 0,
+                enc_left: i * 10,
+                enc_right: i * 10,
+                on_goal: false,
+            },
+            start: true,
+            loaded: false,
+        });
+        black_box(robot.step(&inputs));
+    }
     loop {
         black_box(&map);
     }

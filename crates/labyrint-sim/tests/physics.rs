@@ -1,0 +1,196 @@
+//! Whole missions in the physics simulator: the judged behaviour of the control module.
+
+use labyrint_core::robot::State;
+use labyrint_core::{StopRule, Strategy, TimeModel};
+use labyrint_maze::{parse_file, Maze};
+use labyrint_sim::physics::{run, Config, PhysicsRun};
+use std::path::{Path, PathBuf};
+
+fn corpus() -> PathBuf {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mazes");
+    assert!(dir.is_dir(), "maze corpus missing at {}", dir.display());
+    dir
+}
+
+fn mazes(sub: &str) -> Vec<(String, Maze)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus().join(sub))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.sort();
+    files
+        .into_iter()
+        .map(|f| (f.display().to_string(), parse_file(&f).unwrap()))
+        .collect()
+}
+
+fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
+    r.route.first() == Some(&maze.start())
+        && r.route.last() == Some(&maze.goal())
+        && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
+}
+
+/// The judgement: every `tsea56/` and `handmade/` maze, default noise, +-10 % motor
+/// mismatch, five seeds each: completed, no wall contact, a true shortest delivery, centring
+/// within 1.5 cm RMS and 5 cm max, junction edges all found and none invented.
+#[test]
+fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
+    let mut n = 0;
+    let (mut sq, mut samples_max) = (0.0, 0.0f64);
+    for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
+        for seed in 1..=5 {
+            let cfg = Config {
+                seed,
+                mismatch: 0.10,
+                ..Config::default()
+            };
+            let r = run(&maze, &cfg);
+            let what = format!("{name} seed {seed}");
+            assert!(r.completed, "{what}: {:?}", r.failure);
+            assert_eq!(r.collisions, 0, "{what}");
+            assert!(on_shortest(&maze, &r), "{what}: route {:?}", r.route);
+            assert_eq!(r.junctions_missed, 0, "{what}");
+            assert_eq!(r.junctions_false, 0, "{what}");
+            assert_eq!(r.junctions_detected, r.junctions_true, "{what}");
+            assert!(r.max_lateral_m <= 0.05, "{what}: max {}", r.max_lateral_m);
+            sq += r.rms_lateral_m * r.rms_lateral_m;
+            samples_max = samples_max.max(r.max_lateral_m);
+            n += 1;
+        }
+    }
+    assert_eq!(n, 65 * 5);
+    let rms = (sq / n as f64).sqrt();
+    assert!(rms <= 0.015, "RMS lateral error {rms}");
+    assert!(samples_max <= 0.05);
+}
+
+#[test]
+fn same_maze_and_seed_give_the_same_run_bit_for_bit() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-004.maze")).unwrap();
+    let cfg = Config {
+        seed: 7,
+        record: true,
+        ..Config::default()
+    };
+    let (a, b) = (run(&maze, &cfg), run(&maze, &cfg));
+    assert_eq!(a.phase_s, b.phase_s);
+    assert_eq!(a.trajectory, b.trajectory);
+    assert_eq!(a.route, b.route);
+    assert_eq!(a.rms_lateral_m.to_bits(), b.rms_lateral_m.to_bits());
+    let c = run(&maze, &Config { seed: 8, ..cfg });
+    assert_ne!(a.trajectory, c.trajectory, "another seed, another run");
+}
+
+/// A golden run of the built-in maze's twin: if the control module or the physics change,
+/// this changes, on purpose. Update the figures with `labyrint run --maze ... --json`.
+#[test]
+fn golden_run_of_tsea56_000() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-000.maze")).unwrap();
+    let r = run(&maze, &Config::default());
+    assert!(r.completed);
+    let total = (r.mission_s() * 100.0).round() / 100.0;
+    assert_eq!(total, 172.84, "mission time");
+    assert_eq!(r.route.len(), 21);
+    assert_eq!(r.junctions_true, 142);
+}
+
+/// The cell-level time model predicts the physics mission time within 10 % on every
+/// `tsea56/` maze (the calibration of `TimeModel::DEFAULT`).
+#[test]
+fn cell_level_time_model_is_calibrated_against_physics() {
+    for (name, maze) in mazes("tsea56") {
+        let cell =
+            labyrint_sim::cell::run(&maze, Strategy::Best, StopRule::Proven, &TimeModel::DEFAULT);
+        let phys = run(&maze, &Config::default());
+        let ratio = cell.mission_ms() as f64 / 1000.0 / phys.mission_s();
+        assert!(
+            (0.9..=1.1).contains(&ratio),
+            "{name}: cell/physics = {ratio:.3}"
+        );
+    }
+}
+
+/// Every transition of the state machine that a mission goes through, seen in real runs.
+#[test]
+fn every_state_transition_occurs() {
+    let mut seen = Vec::new();
+    for (_, maze) in mazes("handmade") {
+        for strategy in [Strategy::Best, Strategy::Nearest] {
+            let r = run(
+                &maze,
+                &Config {
+                    strategy,
+                    ..Config::default()
+                },
+            );
+            assert!(r.completed);
+            for t in r.transitions {
+                if !seen.contains(&t) {
+                    seen.push(t);
+                }
+            }
+        }
+    }
+    use State::*;
+    for t in [
+        (Idle, Decide),
+        (Decide, DriveAndMap),
+        (Decide, DriveForward),
+        (Decide, TurnLeft),
+        (Decide, TurnRight),
+        (Decide, TurnAround),
+        (DriveAndMap, StepForward),
+        (StepForward, DriveAndMap),
+        (DriveForward, StepForward),
+        (StepForward, DriveForward),
+        (DriveAndMap, Stop),
+        (DriveForward, Stop),
+        (StepForward, Stop),
+        (Stop, TurnLeft),
+        (Stop, TurnRight),
+        (Stop, TurnAround),
+        (Stop, PickUp),
+        (Stop, Drop),
+        (Stop, Done),
+        (TurnLeft, Decide),
+        (TurnRight, Decide),
+        (TurnAround, Decide),
+        (PickUp, Decide),
+        (Drop, Decide),
+    ] {
+        assert!(seen.contains(&t), "{t:?} never happened; seen {seen:?}");
+    }
+}
+
+#[test]
+fn a_blind_robot_hits_the_wall_and_the_contact_is_counted() {
+    // With the PD switched off and a large mismatch the robot drifts into a wall.
+    let maze = parse_file(&corpus().join("handmade/corridor.maze")).unwrap();
+    let mut cfg = Config {
+        mismatch: 0.25,
+        time_limit_s: 60.0,
+        ..Config::default()
+    };
+    cfg.params.gains.k_p = 0;
+    cfg.params.gains.k_d = 0;
+    cfg.params.heading_gain = 0;
+    let r = run(&maze, &cfg);
+    assert!(r.collisions > 0);
+    assert!(!r.completed);
+}
+
+#[test]
+fn a_failed_mission_ends_in_the_failed_state_with_motors_off() {
+    let maze = parse_file(&corpus().join("handmade/island-goal.maze")).unwrap();
+    let r = run(
+        &maze,
+        &Config {
+            strategy: Strategy::WallLeft,
+            ..Config::default()
+        },
+    );
+    assert!(!r.completed);
+    assert!(r.failure.unwrap().contains("loop"));
+    assert!(r.transitions.iter().any(|&(_, to)| to == State::Failed));
+    assert_eq!(r.collisions, 0);
+}
