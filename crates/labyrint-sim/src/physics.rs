@@ -224,166 +224,264 @@ fn reading(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64, sid
     }
 }
 
-/// Simulates a whole mission in the physics simulator.
-pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
-    let started = Instant::now();
-    let mut rng = Rng::new(cfg.seed);
-    let frame = Frame::of(maze);
-    let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
-    let start = maze.start();
-    let a0 = heading_angle(maze.heading());
-    let mut body = Body {
-        x: start.col as f64 * CELL_M + CELL_M / 2.0,
-        y: -(start.row as f64 * CELL_M + CELL_M / 2.0),
-        a: a0,
-        vl: 0.0,
-        vr: 0.0,
-        gain_l: 1.0 + sign * cfg.mismatch,
-        gain_r: 1.0 - sign * cfg.mismatch,
-        travel_l: 0.0,
-        travel_r: 0.0,
-        in_contact: false,
-    };
-    let bias = cfg.noise * 0.02 * rng.gauss();
-    let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
-    let mut out = PhysicsRun::default();
-    let mut cmds;
-    let mut t = 0.0;
-    let start_at = 0.2;
-    let mut pickup_since: Option<f64> = None;
-    let mut lateral_sq = 0.0;
-    let mut heading_sq = 0.0;
-    let mut lateral_n = 0u64;
-    let mut straight_since = (body.x, body.y);
-    let mut last_state = State::Idle;
-    let mut truth = Edges::default();
-    let steps_per_sample = (T_S_MS as f64 / 1000.0 / DT).round() as usize;
-    let mut sample = 0u64;
-    let mut last_cell = (start.row as isize, start.col as isize);
-    let mut delivering = false;
-    loop {
-        // One control sample.
-        let f = sense(maze, &body, &mut rng, cfg.noise, bias);
-        let inputs = Inputs {
-            frame: f,
-            start: t >= start_at,
-            loaded: pickup_since.is_some_and(|s| t - s >= cfg.load_s),
+/// What the control module reported in one step, for the world's bookkeeping.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Report {
+    /// Its state after the step.
+    pub state: State,
+    /// The mission's phase.
+    pub phase: Phase,
+    /// Junction edges it detected this step (left, right).
+    pub junction: (bool, bool),
+}
+
+/// The simulated world of one run: the maze, the robot's body, the clock and the scoring.
+/// A control module, in process ([`run`]) or on the simulated chip (`labyrint-hil`), is
+/// coupled to it through [`World::inputs`], [`World::report`] and [`World::advance`].
+pub struct World<'a> {
+    maze: &'a Maze,
+    cfg: Config,
+    rng: Rng,
+    body: Body,
+    bias: f64,
+    t: f64,
+    sample: u64,
+    pickup_since: Option<f64>,
+    lateral_sq: f64,
+    heading_sq: f64,
+    lateral_n: u64,
+    straight_since: (f64, f64),
+    last_state: State,
+    truth: Edges,
+    last_cell: (isize, isize),
+    delivering: bool,
+    started: Instant,
+    out: PhysicsRun,
+}
+
+/// When the start button is pressed, s.
+const START_AT_S: f64 = 0.2;
+
+impl<'a> World<'a> {
+    /// The robot at rest on the maze's start, facing its start heading.
+    pub fn new(maze: &'a Maze, cfg: &Config) -> World<'a> {
+        let mut rng = Rng::new(cfg.seed);
+        let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
+        let start = maze.start();
+        let body = Body {
+            x: start.col as f64 * CELL_M + CELL_M / 2.0,
+            y: -(start.row as f64 * CELL_M + CELL_M / 2.0),
+            a: heading_angle(maze.heading()),
+            vl: 0.0,
+            vr: 0.0,
+            gain_l: 1.0 + sign * cfg.mismatch,
+            gain_r: 1.0 - sign * cfg.mismatch,
+            travel_l: 0.0,
+            travel_r: 0.0,
+            in_contact: false,
         };
-        let o = robot.step(&inputs);
-        let state = robot.state();
-        if state != last_state && !out.transitions.contains(&(last_state, state)) {
-            out.transitions.push((last_state, state));
+        let bias = cfg.noise * 0.02 * rng.gauss();
+        World {
+            maze,
+            cfg: *cfg,
+            rng,
+            straight_since: (body.x, body.y),
+            body,
+            bias,
+            t: 0.0,
+            sample: 0,
+            pickup_since: None,
+            lateral_sq: 0.0,
+            heading_sq: 0.0,
+            lateral_n: 0,
+            last_state: State::Idle,
+            truth: Edges::default(),
+            last_cell: (start.row as isize, start.col as isize),
+            delivering: false,
+            started: Instant::now(),
+            out: PhysicsRun::default(),
+        }
+    }
+
+    /// Simulated time, s.
+    pub fn time_s(&self) -> f64 {
+        self.t
+    }
+
+    /// This sample's sensor frame and buttons: the start button is pressed from 0.2 s on,
+    /// the package-loaded button once the robot has waited the loading time in `pick_up`.
+    pub fn inputs(&mut self) -> Inputs {
+        let f = sense(
+            self.maze,
+            &self.body,
+            &mut self.rng,
+            self.cfg.noise,
+            self.bias,
+        );
+        Inputs {
+            frame: f,
+            start: self.t >= START_AT_S,
+            loaded: self
+                .pickup_since
+                .is_some_and(|s| self.t - s >= self.cfg.load_s),
+        }
+    }
+
+    /// Takes note of what the control module did this sample. Returns whether the run is
+    /// over (mission done or failed, or the time limit reached).
+    pub fn report(&mut self, r: Report) -> bool {
+        let state = r.state;
+        let (maze, body, out) = (self.maze, &self.body, &mut self.out);
+        if state != self.last_state && !out.transitions.contains(&(self.last_state, state)) {
+            out.transitions.push((self.last_state, state));
         }
         if state == State::PickUp {
-            pickup_since.get_or_insert(t);
+            self.pickup_since.get_or_insert(self.t);
         } else {
-            pickup_since = None;
+            self.pickup_since = None;
         }
-        cmds = (o.left, o.right);
         // Phase clock, from the start button.
-        if t >= start_at && state != State::Done && state != State::Failed {
-            let phase = robot.mission().phase();
-            let i = Phase::ALL.iter().position(|&p| p == phase).unwrap_or(0);
+        if self.t >= START_AT_S && state != State::Done && state != State::Failed {
+            let i = Phase::ALL.iter().position(|&p| p == r.phase).unwrap_or(0);
             out.phase_s[i] += T_S_MS as f64 / 1000.0;
-            delivering = phase == Phase::Deliver;
+            self.delivering = r.phase == Phase::Deliver;
         }
         // Ground truth in straight driving.
-        let driving = matches!(
-            state,
-            State::DriveAndMap | State::DriveForward | State::StepForward
-        );
-        if !driving
-            || last_state != state
-                && !matches!(
-                    last_state,
-                    State::DriveAndMap | State::DriveForward | State::StepForward
-                )
-        {
-            straight_since = (body.x, body.y);
+        let driving = |s: State| {
+            matches!(
+                s,
+                State::DriveAndMap | State::DriveForward | State::StepForward
+            )
+        };
+        if !driving(state) || state != self.last_state && !driving(self.last_state) {
+            self.straight_since = (body.x, body.y);
         }
-        last_state = state;
-        if !driving {
-            truth.pause();
+        self.last_state = state;
+        if !driving(state) {
+            self.truth.pause();
         } else {
-            truth.sample(maze, &body, sample, o.telemetry.junction);
+            self.truth.sample(maze, body, self.sample, r.junction);
             let axis = (body.a / std::f64::consts::FRAC_PI_2).round() * std::f64::consts::FRAC_PI_2;
-            let (r, c) = cell_at(body.x, body.y);
-            let (cx, cy) = (c as f64 * CELL_M + 0.2, -(r as f64 * CELL_M + 0.2));
+            let (row, col) = cell_at(body.x, body.y);
+            let (cx, cy) = (col as f64 * CELL_M + 0.2, -(row as f64 * CELL_M + 0.2));
             let (ux, uy) = (axis.cos(), axis.sin());
             let lateral = -(body.x - cx) * uy + (body.y - cy) * ux;
-            let side = |s: f64| {
-                let (sx, sy) = (cx - uy * s * CELL_M, cy + ux * s * CELL_M);
-                blocked(maze, sx, sy)
-            };
+            let side = |s: f64| blocked(maze, cx - uy * s * CELL_M, cy + ux * s * CELL_M);
             // Straight corridors only, after their first cell (the PD needs one to take over
             // from a turn, a junction or a room).
             if !(side(1.0) && side(-1.0)) {
-                straight_since = (body.x, body.y);
+                self.straight_since = (body.x, body.y);
             }
-            let moved =
-                ((body.x - straight_since.0).powi(2) + (body.y - straight_since.1).powi(2)).sqrt();
+            let (sx, sy) = self.straight_since;
+            let moved = ((body.x - sx).powi(2) + (body.y - sy).powi(2)).sqrt();
             if moved > CELL_M && state != State::StepForward {
-                lateral_sq += lateral * lateral;
-                heading_sq += (body.a - axis).powi(2);
-                lateral_n += 1;
+                self.lateral_sq += lateral * lateral;
+                self.heading_sq += (body.a - axis).powi(2);
+                self.lateral_n += 1;
                 out.max_lateral_m = out.max_lateral_m.max(lateral.abs());
             }
         }
-        if cfg.record && sample % 5 == 0 {
+        if self.cfg.record && self.sample % 5 == 0 {
             out.trajectory.push((body.x / CELL_M, -body.y / CELL_M));
         }
         // The delivered route: cells entered while delivering.
         let here = cell_at(body.x, body.y);
-        if delivering && out.route.is_empty() {
-            out.route
-                .push(Pos::new(here.0.max(0) as usize, here.1.max(0) as usize));
+        let pos = Pos::new(here.0.max(0) as usize, here.1.max(0) as usize);
+        if self.delivering && out.route.is_empty() {
+            out.route.push(pos);
         }
-        if here != last_cell {
-            if delivering {
-                out.route
-                    .push(Pos::new(here.0.max(0) as usize, here.1.max(0) as usize));
+        if here != self.last_cell {
+            if self.delivering {
+                out.route.push(pos);
             }
-            last_cell = here;
+            self.last_cell = here;
         }
         if matches!(state, State::Done | State::Failed) {
+            return true;
+        }
+        if self.t > self.cfg.time_limit_s {
+            out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
+            return true;
+        }
+        false
+    }
+
+    /// The physics until the next sample, with these motor commands.
+    pub fn advance(&mut self, cmds: (MotorCommand, MotorCommand)) {
+        let steps = (T_S_MS as f64 / 1000.0 / DT).round() as usize;
+        for _ in 0..steps {
+            physics_step(
+                self.maze,
+                &mut self.body,
+                cmds,
+                self.cfg.slip,
+                &mut self.out.collisions,
+            );
+        }
+        self.t += T_S_MS as f64 / 1000.0;
+        self.sample += 1;
+    }
+
+    /// The run's result. `failure` is the control module's own reason, if it gave one;
+    /// `known(pos)` says whether the robot knew a maze cell at the end.
+    pub fn finish(mut self, failure: Option<String>, known: impl Fn(Pos) -> bool) -> PhysicsRun {
+        let maze = self.maze;
+        let start = maze.start();
+        let out = &mut self.out;
+        out.sim_s = self.t;
+        let at_start =
+            cell_at(self.body.x, self.body.y) == (start.row as isize, start.col as isize);
+        out.completed = self.last_state == State::Done && at_start;
+        if out.failure.is_none() {
+            out.failure = failure.or_else(|| {
+                (self.last_state == State::Done && !at_start)
+                    .then(|| "stopped away from the start".into())
+            });
+            if !out.completed && out.failure.is_none() {
+                out.failure = Some(format!("ended in state {:?}", self.last_state));
+            }
+        }
+        if self.lateral_n > 0 {
+            out.rms_lateral_m = (self.lateral_sq / self.lateral_n as f64).sqrt();
+            out.rms_heading_rad = (self.heading_sq / self.lateral_n as f64).sqrt();
+        }
+        let (tr, det, fa, mi) = self.truth.score();
+        (
+            out.junctions_true,
+            out.junctions_detected,
+            out.junctions_false,
+            out.junctions_missed,
+        ) = (tr, det, fa, mi);
+        out.known = (0..maze.rows())
+            .flat_map(|r| (0..maze.cols()).map(move |c| Pos::new(r, c)))
+            .map(known)
+            .collect();
+        out.sim_wall_s = self.started.elapsed().as_secs_f64();
+        self.out
+    }
+}
+
+/// Simulates a whole mission in the physics simulator, the control module in process.
+pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
+    let frame = Frame::of(maze);
+    let mut world = World::new(maze, cfg);
+    let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
+    loop {
+        let inputs = world.inputs();
+        let o = robot.step(&inputs);
+        let over = world.report(Report {
+            state: robot.state(),
+            phase: robot.mission().phase(),
+            junction: o.telemetry.junction,
+        });
+        if over {
             break;
         }
-        if t > cfg.time_limit_s {
-            out.failure = Some(format!("time limit of {} s reached", cfg.time_limit_s));
-            break;
-        }
-        // The physics until the next sample.
-        for _ in 0..steps_per_sample {
-            physics_step(maze, &mut body, cmds, cfg.slip, &mut out.collisions);
-        }
-        t += T_S_MS as f64 / 1000.0;
-        sample += 1;
+        world.advance((o.left, o.right));
     }
-    out.sim_s = t;
-    let at_start = cell_at(body.x, body.y) == (start.row as isize, start.col as isize);
-    out.completed = robot.state() == State::Done && at_start;
-    if out.failure.is_none() {
-        if let Some(f) = robot.mission().failure() {
-            out.failure = Some(f.to_string());
-        } else if robot.state() == State::Done && !at_start {
-            out.failure = Some("stopped away from the start".into());
-        }
-    }
-    if lateral_n > 0 {
-        out.rms_lateral_m = (lateral_sq / lateral_n as f64).sqrt();
-        out.rms_heading_rad = (heading_sq / lateral_n as f64).sqrt();
-    }
-    let (tr, det, fa, mi) = truth.score();
-    out.junctions_true = tr;
-    out.junctions_detected = det;
-    out.junctions_false = fa;
-    out.junctions_missed = mi;
-    out.known = (0..maze.rows())
-        .flat_map(|r| (0..maze.cols()).map(move |c| Pos::new(r, c)))
-        .map(|p| !robot.mission().map().is_unexplored(frame.to_map(p)))
-        .collect();
-    out.sim_wall_s = started.elapsed().as_secs_f64();
-    out
+    let failure = robot.mission().failure().map(|f| f.to_string());
+    let map = robot.mission().map();
+    world.finish(failure, |p| !map.is_unexplored(frame.to_map(p)))
 }
 
 fn heading_angle(h: labyrint_core::Heading) -> f64 {
