@@ -11,18 +11,29 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-/// Debian packages the checks need, and a file each one provides.
-const SYSTEM_PACKAGES: &[(&str, &str)] = &[
-    ("rustc-web", "/usr/bin/rustc"),
-    ("cargo-web", "/usr/bin/cargo"),
-    (
-        "rust-web-src",
-        "/usr/lib/rustlib/src/rust/library/core/Cargo.toml",
-    ),
-    ("gcc-avr", "/usr/bin/avr-gcc"),
-    ("binutils-avr", "/usr/bin/avr-size"),
-    ("avr-libc", "/usr/lib/avr/include/avr/io.h"),
+/// Debian packages the checks need: the AVR toolchain (Debian's Rust with its source, for
+/// `build-std`), and what `avr-tester` needs to build simavr.
+const SYSTEM_PACKAGES: &[&str] = &[
+    "rustc-web",
+    "cargo-web",
+    "rust-web-src",
+    "gcc-avr",
+    "binutils-avr",
+    "avr-libc",
+    "libclang-dev",
+    "libelf-dev",
+    "libzstd-dev",
+    "zlib1g-dev",
+    "pkg-config",
 ];
+
+/// Whether a Debian package is installed.
+fn installed(pkg: &str) -> bool {
+    Command::new("dpkg-query")
+        .args(["-W", "-f=${Status}", pkg])
+        .output()
+        .is_ok_and(|o| String::from_utf8_lossy(&o.stdout).contains("install ok installed"))
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -90,8 +101,8 @@ fn debian_cargo(dir: &Path) -> Command {
 fn install_deps() -> Result<(), String> {
     let missing: Vec<&str> = SYSTEM_PACKAGES
         .iter()
-        .filter(|(_, file)| !Path::new(file).exists())
-        .map(|(pkg, _)| *pkg)
+        .copied()
+        .filter(|pkg| !installed(pkg))
         .collect();
     if missing.is_empty() {
         eprintln!("system packages: all present");
@@ -205,14 +216,18 @@ fn cargo_test(root: &Path) -> Result<(u64, u64), String> {
     Ok((passed, failed))
 }
 
-fn avr_check() -> Result<(), String> {
-    for (pkg, file) in SYSTEM_PACKAGES {
-        if !Path::new(file).exists() {
-            return Err(format!(
-                "{file} is missing: run `cargo xtask install-deps` (Debian package {pkg})"
-            ));
-        }
+/// Fails, naming the package, if a system package is missing.
+fn require_packages() -> Result<(), String> {
+    match SYSTEM_PACKAGES.iter().find(|p| !installed(p)) {
+        Some(pkg) => Err(format!(
+            "Debian package {pkg} is missing: run `cargo xtask install-deps` (as root)"
+        )),
+        None => Ok(()),
     }
+}
+
+fn avr_check() -> Result<(), String> {
+    require_packages()?;
     let fw = root().join("firmware");
     eprintln!("+ /usr/bin/cargo build --release -p core-check (avr-none, atmega1284p)");
     let status = debian_cargo(&fw)

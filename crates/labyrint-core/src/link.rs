@@ -81,6 +81,8 @@ pub struct Status {
     pub left: (u8, bool),
     /// Right duty and direction.
     pub right: (u8, bool),
+    /// Junction edges detected this step (left, right).
+    pub junction: (bool, bool),
     /// The state, as `robot::State as u8`.
     pub state: u8,
     /// The task, as `mission::Task as u8`.
@@ -100,7 +102,10 @@ impl Status {
     pub fn to_bytes(&self) -> [u8; STATUS_LEN] {
         let mut out = [0u8; STATUS_LEN];
         out[..2].copy_from_slice(&STATUS_SYNC);
-        let flags = self.left.1 as u8 | (self.right.1 as u8) << 1;
+        let flags = self.left.1 as u8
+            | (self.right.1 as u8) << 1
+            | (self.junction.0 as u8) << 2
+            | (self.junction.1 as u8) << 3;
         let p = [
             self.left.0,
             self.right.0,
@@ -124,6 +129,7 @@ impl Status {
         Status {
             left: (p[0], p[2] & 1 != 0),
             right: (p[1], p[2] & 2 != 0),
+            junction: (p[2] & 4 != 0, p[2] & 8 != 0),
             state: p[3],
             task: p[4],
             phase: p[5],
@@ -253,6 +259,7 @@ mod tests {
         let s = Status {
             left: (200, true),
             right: (3, false),
+            junction: (true, false),
             state: 4,
             task: 1,
             phase: 2,

@@ -83,6 +83,16 @@ impl Map {
         }
     }
 
+    /// A map from its 1024 bytes (as [`Map::bytes`] gave them).
+    pub const fn from_bytes(bytes: [u8; CELLS]) -> Map {
+        Map { bytes }
+    }
+
+    /// The 1024 bytes, row-major.
+    pub fn bytes(&self) -> &[u8; CELLS] {
+        &self.bytes
+    }
+
     /// The seed's byte for `cell` (see the module docs).
     #[inline]
     pub fn raw(&self, cell: Cell) -> u8 {

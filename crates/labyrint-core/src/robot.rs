@@ -65,6 +65,31 @@ pub enum State {
     Manual,
 }
 
+impl State {
+    /// Every state, in the order of their codes (`state as u8`).
+    pub const ALL: [State; 14] = [
+        State::Idle,
+        State::Decide,
+        State::DriveAndMap,
+        State::DriveForward,
+        State::StepForward,
+        State::Stop,
+        State::TurnLeft,
+        State::TurnRight,
+        State::TurnAround,
+        State::PickUp,
+        State::Drop,
+        State::Done,
+        State::Failed,
+        State::Manual,
+    ];
+
+    /// The state with this code, as sent on the status link.
+    pub fn from_code(code: u8) -> Option<State> {
+        State::ALL.get(code as usize).copied()
+    }
+}
+
 /// Manual drive commands (from the PC link).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ManualCommand {
@@ -719,6 +744,14 @@ mod tests {
         f.side_mm = [300, 300, 100, 100];
         let o = observe(&f, 0);
         assert!(!o.left_blocked && o.right_blocked);
+    }
+
+    #[test]
+    fn state_codes_round_trip() {
+        for s in State::ALL {
+            assert_eq!(State::from_code(s as u8), Some(s));
+        }
+        assert_eq!(State::from_code(200), None);
     }
 
     #[test]

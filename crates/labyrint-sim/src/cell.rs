@@ -172,6 +172,25 @@ pub fn run(maze: &Maze, strategy: Strategy, stop: StopRule, time: &TimeModel) ->
     out
 }
 
+/// The mission after `steps` steps of `strategy` on `maze` (for benchmarks that need a
+/// map as a robot really has it half way through exploring).
+pub fn mission_after(maze: &Maze, strategy: Strategy, stop: StopRule, steps: u32) -> Mission {
+    let mut mission = Mission::new(strategy, stop);
+    let (mut pos, mut heading) = (maze.start(), maze.heading());
+    for _ in 0..steps {
+        match mission.step(&observe(maze, pos, heading)) {
+            Ok(Motion::Forward) => {
+                if let Some(n) = pos.step(heading).filter(|&n| maze.is_open(n)) {
+                    pos = n;
+                }
+            }
+            Ok(Motion::Turn(t)) => heading = heading.turned(t),
+            _ => break,
+        }
+    }
+    mission
+}
+
 /// The time of the mission's lower bound: four legs of the true shortest distance, each a
 /// straight run from rest to rest (no turns), plus loading the package. No mission can be
 /// faster.

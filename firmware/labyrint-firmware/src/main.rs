@@ -96,7 +96,9 @@ fn main() -> ! {
     dp.TC0.ocr0b().write(|w| unsafe { w.bits(0) });
     // Timer1: CTC on OCR1A, prescaler 64.
     dp.TC1.tccr1a().write(|w| unsafe { w.bits(0) });
-    dp.TC1.ocr1a().write(|w| unsafe { w.bits(TICKS_PER_STEP - 1) });
+    dp.TC1
+        .ocr1a()
+        .write(|w| unsafe { w.bits(TICKS_PER_STEP - 1) });
     dp.TC1.tccr1b().write(|w| unsafe { w.bits(0b0000_1011) });
     // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 transmits, USART1 receives.
     dp.USART0.ubrr0().write(|w| unsafe { w.bits(UBRR) });
@@ -108,7 +110,10 @@ fn main() -> ! {
     dp.USART1.ucsr1c().write(|w| unsafe { w.bits(0b0000_0110) });
     dp.USART1.ucsr1b().write(|w| unsafe { w.bits(0b0001_0000) });
 
-    let mut robot = Robot::new(Mission::new(Strategy::Best, StopRule::Proven), Params::default());
+    let mut robot = Robot::new(
+        Mission::new(Strategy::Best, StopRule::Proven),
+        Params::default(),
+    );
     let mut reader = SensorReader::new(SENSOR_SYNC);
     let mut frame = None;
     loop {
@@ -120,8 +125,11 @@ fn main() -> ! {
                 frame = Some(sensor_frame(&p));
             }
         }
-        // The tick.
+        // The tick. Between polls, wait 1500 cycles: a byte takes 800 cycles at 250 kbaud and
+        // the USART holds two plus the one being shifted in (2400 cycles), so nothing is lost,
+        // and the register polls (slow in simavr) stay few.
         if dp.TC1.tifr1().read().bits() & 0b10 == 0 {
+            avr_device::asm::delay_cycles(1500);
             continue;
         }
         dp.TC1.tifr1().write(|w| unsafe { w.bits(0b10) });
@@ -137,7 +145,11 @@ fn main() -> ! {
         });
         set_motors(&dp, out.left, out.right);
         let t1 = dp.TC1.tcnt1().read().bits();
-        let busy = if t1 >= t0 { t1 - t0 } else { t1 + TICKS_PER_STEP - t0 };
+        let busy = if t1 >= t0 {
+            t1 - t0
+        } else {
+            t1 + TICKS_PER_STEP - t0
+        };
         let tele = out.telemetry;
         let running = !matches!(
             tele.state,
@@ -151,6 +163,7 @@ fn main() -> ! {
         let status = Status {
             left: (out.left.duty, out.left.forward),
             right: (out.right.duty, out.right.forward),
+            junction: tele.junction,
             state: tele.state as u8,
             task: tele.task as u8,
             phase,

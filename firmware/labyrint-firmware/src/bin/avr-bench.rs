@@ -1,0 +1,207 @@
+//! Cycle benchmarks of `labyrint-core` on the ATmega1284P, run in simavr by
+//! `cargo xtask avr-bench`.
+//!
+//! Each measured piece of code is framed by PA0 going high and low; the benchmark's number
+//! stands on PA1..PA4 meanwhile, so the runner on the PC, counting simavr's cycles between the
+//! edges, knows which benchmark a pulse belongs to. After the last one, the number 15.
+//!
+//! | id | benchmark |
+//! | --- | --- |
+//! | 1 | full flood fill of an empty (all open) 32 x 32 map |
+//! | 2 | early-stop flood on a half-explored corpus map (`benches/half-explored.map`) |
+//! | 3 | the proof check (two fills) on that map |
+//! | 4 | the planner's decision at each cell of a whole cell-level mission on `tsea56-000` |
+//! | 5 | the control step in a corridor |
+//! | 6 | the control step at a junction (an opening on both sides) |
+#![no_std]
+#![no_main]
+
+use avr_device::atmega1284p::Peripherals;
+use core::hint::black_box;
+use labyrint_core::robot::{Inputs, Params, Robot};
+use labyrint_core::{
+    Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Motion, Observation, Proof,
+    SensorFrame, Stop, StopRule, Strategy, Turn,
+};
+
+static HALF: &[u8; 1024] = include_bytes!("../../benches/half-explored.map");
+static MAZE: &str = include_str!("../../benches/tsea56-000.maze");
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
+
+struct Bench {
+    dp: Peripherals,
+    id: u8,
+}
+
+impl Bench {
+    fn id(&mut self, id: u8) {
+        self.id = id << 1;
+        self.dp.PORTA.porta().write(|w| unsafe { w.bits(self.id) });
+    }
+
+    fn measure<T>(&self, f: impl FnOnce() -> T) -> T {
+        self.dp
+            .PORTA
+            .porta()
+            .write(|w| unsafe { w.bits(self.id | 1) });
+        let r = f();
+        self.dp.PORTA.porta().write(|w| unsafe { w.bits(self.id) });
+        black_box(r)
+    }
+}
+
+/// The embedded maze, as a grid: open cells, start, heading, goal.
+struct Grid {
+    rows: i16,
+    cols: i16,
+}
+
+impl Grid {
+    fn at(&self, r: i16, c: i16) -> u8 {
+        if r < 0 || c < 0 || r >= self.rows || c >= self.cols {
+            return b'#';
+        }
+        let mut row = 0;
+        for line in MAZE.lines().filter(|l| !l.starts_with(';')) {
+            if row == r {
+                return line.as_bytes().get(c as usize).copied().unwrap_or(b'#');
+            }
+            row += 1;
+        }
+        b'#'
+    }
+
+    fn open(&self, r: i16, c: i16) -> bool {
+        self.at(r, c) != b'#'
+    }
+
+    fn observe(&self, r: i16, c: i16, h: Heading) -> Observation {
+        let d = |h: Heading| h.delta();
+        let side = |t: Turn| {
+            let (dr, dc) = d(h.turned(t));
+            !self.open(r + dr, c + dc)
+        };
+        let (dr, dc) = d(h);
+        let mut ahead = 0;
+        while ahead < 2 && self.open(r + dr * (ahead + 1), c + dc * (ahead + 1)) {
+            ahead += 1;
+        }
+        Observation {
+            left_blocked: side(Turn::Left),
+            right_blocked: side(Turn::Right),
+            ahead_open: ahead as u8,
+            ahead_blocked: !self.open(r + dr * (ahead + 1), c + dc * (ahead + 1)),
+            on_goal: self.at(r, c) == b'G',
+        }
+    }
+}
+
+#[avr_device::entry]
+fn main() -> ! {
+    let dp = Peripherals::take().unwrap();
+    dp.PORTA.ddra().write(|w| unsafe { w.bits(0b1_1111) });
+    let mut b = Bench { dp, id: 0 };
+    let mut flood = Flood::new();
+
+    b.id(1);
+    let mut map = Map::new();
+    for i in 0..1024 {
+        map.set(Cell::from_index(i), Knowledge::Open);
+    }
+    b.measure(|| {
+        flood
+            .fill(&mut map, Cell::new(0, 0), FillMode::Known, Stop::Full)
+            .ok()
+    });
+
+    b.id(2);
+    let mut half = Map::from_bytes(*HALF);
+    b.measure(|| {
+        flood
+            .fill(
+                &mut half,
+                Cell::ORIGIN,
+                FillMode::Known,
+                Stop::FirstUnexplored,
+            )
+            .ok()
+    });
+
+    b.id(3);
+    // The goal: the known-open cell farthest down the map (any far cell will do).
+    let goal = (0..1024u16)
+        .rev()
+        .map(Cell::from_index)
+        .find(|&c| half.is_open(c))
+        .unwrap_or(Cell::ORIGIN);
+    b.measure(|| Proof::check(&mut flood, &mut half, Cell::ORIGIN, goal).ok());
+
+    b.id(4);
+    let mut grid = Grid { rows: 0, cols: 0 };
+    let (mut r, mut c, mut h) = (0i16, 0i16, Heading::North);
+    for (row, line) in MAZE.lines().filter(|l| !l.starts_with(';')).enumerate() {
+        grid.rows = row as i16 + 1;
+        grid.cols = line.len() as i16;
+        for (col, ch) in line.bytes().enumerate() {
+            if let Some(k) = b"^>v<".iter().position(|&s| s == ch) {
+                (r, c, h) = (row as i16, col as i16, Heading::from_code(k as u8));
+            }
+        }
+    }
+    let mut mission = Mission::new(Strategy::Best, StopRule::Proven);
+    let mut heading_maze = h;
+    for _ in 0..400 {
+        let obs = grid.observe(r, c, heading_maze);
+        let motion = b.measure(|| mission.step(&obs));
+        match motion {
+            Ok(Motion::Forward) => {
+                let (dr, dc) = heading_maze.delta();
+                (r, c) = (r + dr, c + dc);
+            }
+            Ok(Motion::Turn(t)) => heading_maze = heading_maze.turned(t),
+            Ok(Motion::Done) | Err(_) => break,
+            Ok(_) => {}
+        }
+    }
+
+    b.id(5);
+    let mut robot = Robot::new(
+        Mission::new(Strategy::Best, StopRule::Proven),
+        Params::default(),
+    );
+    let mut frame = SensorFrame {
+        side_mm: [100; 4],
+        front_mm: 800,
+        ..SensorFrame::default()
+    };
+    let mut inputs = Inputs {
+        frame,
+        start: true,
+        loaded: false,
+    };
+    for i in 0..30u16 {
+        inputs.frame.enc_left = i * 11;
+        inputs.frame.enc_right = i * 11;
+        b.measure(|| robot.step(&inputs));
+    }
+
+    b.id(6);
+    for i in 30..60u16 {
+        frame.side_mm = if i % 4 < 2 {
+            [300, 100, 100, 300]
+        } else {
+            [300, 300, 300, 300]
+        };
+        frame.enc_left = i * 11;
+        frame.enc_right = i * 11;
+        inputs.frame = frame;
+        b.measure(|| robot.step(&inputs));
+    }
+
+    b.id(15);
+    loop {}
+}
