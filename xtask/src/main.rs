@@ -7,6 +7,11 @@
 //!   denied, and `avr-check`. `.ci/run` calls exactly this.
 //! - `avr-check`: builds `labyrint-core` for the ATmega1284P (`avr-none`) with Debian's Rust
 //!   toolchain and prints its code size with `avr-size`.
+//! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF), prints `avr-size`
+//!   and checks the budgets: flash <= 64 KB, `.data + .bss` <= 6 KB. `--json` prints
+//!   `flash_bytes` and `data_bss_bytes`.
+//! - `avr-bench [--json]`: runs the cycle benchmarks on the simulated chip (simavr, 20 MHz).
+//! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -40,9 +45,16 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
         Some("avr-check") => avr_check(),
+        Some("firmware") => {
+            firmware(Report::from_json(args.iter().any(|a| a == "--json"))).map(|_| ())
+        }
+        Some("avr-bench") => avr_bench(args.iter().any(|a| a == "--json")),
+        Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
         _ => {
-            eprintln!("usage: cargo xtask <ci | avr-check | install-deps>");
+            eprintln!(
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] | flash --port PORT [--programmer P] | install-deps>"
+            );
             return ExitCode::from(2);
         }
     };
@@ -157,6 +169,8 @@ fn ci() -> Result<(), String> {
         ],
         &[],
     )?;
+    // The firmware first: the hardware-in-the-loop tests run its ELF.
+    firmware(Report::Text)?;
     let (passed, failed) = cargo_test(&root)?;
     run(
         &root,
@@ -165,6 +179,7 @@ fn ci() -> Result<(), String> {
         &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
     avr_check()?;
+    avr_bench(false)?;
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
@@ -242,6 +257,139 @@ fn avr_check() -> Result<(), String> {
         &fw,
         "avr-size",
         &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
+        &[],
+    )
+}
+
+/// The firmware workspace and its ELF files.
+fn firmware_dir() -> PathBuf {
+    root().join("firmware")
+}
+
+fn firmware_elf(name: &str) -> PathBuf {
+    firmware_dir().join(format!("target/avr-none/release/{name}.elf"))
+}
+
+/// Flash and static-RAM budgets (issue: flash <= 64 KB, .data + .bss <= 6 KB).
+const FLASH_BUDGET: u64 = 64 * 1024;
+const DATA_BSS_BUDGET: u64 = 6 * 1024;
+
+/// How `firmware` reports the sizes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Report {
+    Text,
+    Json,
+    Quiet,
+}
+
+impl Report {
+    fn from_json(json: bool) -> Report {
+        if json {
+            Report::Json
+        } else {
+            Report::Text
+        }
+    }
+}
+
+/// Builds the firmware and checks its sizes. Returns (flash, data + bss).
+fn firmware(report: Report) -> Result<(u64, u64), String> {
+    require_packages()?;
+    eprintln!("+ /usr/bin/cargo build --release -p labyrint-firmware (avr-none, atmega1284p)");
+    let status = debian_cargo(&firmware_dir())
+        .args(["build", "--release", "-p", "labyrint-firmware"])
+        .status()
+        .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
+    if !status.success() {
+        return Err("the firmware does not build".into());
+    }
+    let elf = firmware_elf("labyrint-firmware");
+    let out = Command::new("avr-size")
+        .args(["-A", &elf.display().to_string()])
+        .output()
+        .map_err(|e| format!("cannot start avr-size: {e}"))?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let section = |name: &str| -> u64 {
+        text.lines()
+            .find_map(|l| {
+                let mut f = l.split_whitespace();
+                (f.next() == Some(name))
+                    .then(|| f.next()?.parse().ok())
+                    .flatten()
+            })
+            .unwrap_or(0)
+    };
+    let flash = section(".text") + section(".data");
+    let data_bss = section(".data") + section(".bss");
+    if report == Report::Json {
+        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss}}}");
+    } else if report == Report::Text {
+        run(
+            &firmware_dir(),
+            "avr-size",
+            &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
+            &[],
+        )?;
+        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET})");
+    }
+    if flash > FLASH_BUDGET || data_bss > DATA_BSS_BUDGET {
+        return Err(format!(
+            "firmware over budget: flash {flash} B, .data + .bss {data_bss} B"
+        ));
+    }
+    Ok((flash, data_bss))
+}
+
+/// The chip benchmarks in simavr.
+fn avr_bench(json: bool) -> Result<(), String> {
+    firmware(Report::Quiet)?;
+    let elf = firmware_elf("avr-bench");
+    let mut args = vec![
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "labyrint-hil",
+        "--bin",
+        "avr-bench",
+        "--",
+    ];
+    let elf_s = elf.display().to_string();
+    args.push(&elf_s);
+    if json {
+        args.push("--json");
+    }
+    run(&root(), "cargo", &args, &[])
+}
+
+/// Writes the firmware to a real board with avrdude.
+fn flash(args: &[String]) -> Result<(), String> {
+    let value = |flag: &str| {
+        args.iter()
+            .position(|a| a == flag)
+            .and_then(|i| args.get(i + 1))
+            .cloned()
+    };
+    let port = value("--port").ok_or("usage: cargo xtask flash --port PORT [--programmer P]")?;
+    let programmer = value("--programmer").unwrap_or_else(|| "avrisp2".into());
+    if !installed("avrdude") {
+        return Err("avrdude is missing: apt-get install -y avrdude".into());
+    }
+    firmware(Report::Text)?;
+    let elf = firmware_elf("labyrint-firmware");
+    run(
+        &root(),
+        "avrdude",
+        &[
+            "-p",
+            "atmega1284p",
+            "-c",
+            &programmer,
+            "-P",
+            &port,
+            "-U",
+            &format!("flash:w:{}:e", elf.display()),
+        ],
         &[],
     )
 }

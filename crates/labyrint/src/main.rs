@@ -27,6 +27,8 @@ enum Command {
     Maze(maze_cmd::MazeCommand),
     /// The main job: the whole timed mission in the physics simulator.
     Run(run_cmd::RunArgs),
+    /// The mission with the firmware in simavr (hardware in the loop).
+    Hil(run_cmd::HilArgs),
     /// Sweep K_P x K_D in the physics simulator: RMS lateral error and contacts.
     Tune(run_cmd::TuneArgs),
     /// Run one mission at cell level and report its phases.
@@ -41,6 +43,7 @@ fn main() -> ExitCode {
         Command::Maze(cmd) => maze_cmd::run(cmd),
         Command::Run(args) => run_cmd::run(args),
         Command::Tune(args) => run_cmd::tune(args),
+        Command::Hil(args) => run_cmd::hil(args),
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => explore_cmd::bench(args),
     };
