@@ -20,6 +20,7 @@
 //! | [`sensor`] | the sensor frame, sensor geometry and the ADC linearisation tables | 3 |
 //! | [`pd`] | the PD centring law: `e_x`, `e_theta`, `u_max`, `u` | 4.2 |
 //! | [`junction`] | junction detection from the jumps of `dx_v`, `dx_h` | 4.3 |
+//! | [`hal`] | the `Hardware` trait (frame, buttons, motors, status) and `control_step`, implemented by the firmware and the simulator | 5 |
 //! | [`link`] | the sensor and status links byte for byte: frames, CRC-8, a resynchronising reader | 3 |
 //! | [`robot`] | Mode, State, and the one step function: frame in, duties out | 4.1 |
 //!
@@ -46,6 +47,7 @@ pub mod cell;
 pub mod cellset;
 pub mod explore;
 pub mod flood;
+pub mod hal;
 pub mod junction;
 pub mod link;
 pub mod map;

@@ -20,6 +20,7 @@
 //! Deterministic: the same maze, settings and seed give the same run, bit for bit.
 
 use crate::frame::Frame;
+use labyrint_core::hal::{control_step, Hardware};
 use labyrint_core::robot::{Inputs, MotorCommand, Params, Robot, State};
 use labyrint_core::sensor::{
     front_mm, side_mm, SensorFrame, FRONT_C, FRONT_K, SIDE_C, SIDE_K, T_S_MS, UM_PER_TICK,
@@ -461,14 +462,47 @@ impl<'a> World<'a> {
     }
 }
 
+/// The simulator's side of [`Hardware`]: the world's frame and buttons in, the motor
+/// commands out (the status is the firmware's concern; here the world reads the robot).
+struct SimHardware<'w, 'a> {
+    world: &'w mut World<'a>,
+    buttons: (bool, bool),
+    cmds: (MotorCommand, MotorCommand),
+}
+
+impl Hardware for SimHardware<'_, '_> {
+    fn sensor_frame(&mut self) -> Option<SensorFrame> {
+        let i = self.world.inputs();
+        self.buttons = (i.start, i.loaded);
+        Some(i.frame)
+    }
+
+    fn buttons(&mut self) -> (bool, bool) {
+        self.buttons
+    }
+
+    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
+        self.cmds = (left, right);
+    }
+
+    fn send_status(&mut self, _: &labyrint_core::link::Status) {}
+}
+
 /// Simulates a whole mission in the physics simulator, the control module in process.
 pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let frame = Frame::of(maze);
     let mut world = World::new(maze, cfg);
     let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
     loop {
-        let inputs = world.inputs();
-        let o = robot.step(&inputs);
+        let mut hw = SimHardware {
+            world: &mut world,
+            buttons: (false, false),
+            cmds: Default::default(),
+        };
+        let Some(o) = control_step(&mut robot, &mut hw) else {
+            break;
+        };
+        let cmds = hw.cmds;
         let over = world.report(Report {
             state: robot.state(),
             phase: robot.mission().phase(),
@@ -477,7 +511,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         if over {
             break;
         }
-        world.advance((o.left, o.right));
+        world.advance(cmds);
     }
     let failure = robot.mission().failure().map(|f| f.to_string());
     let map = robot.mission().map();

@@ -1,7 +1,8 @@
 //! # labyrint-firmware
 //!
 //! The Labyrint control module on the ATmega1284P (20 MHz, 16 KB SRAM). Everything it decides
-//! is `labyrint_core::Robot::step`; this file only moves bytes and bits:
+//! is `labyrint_core::Robot::step`, called through `labyrint_core::hal::control_step`; this file
+//! implements the core's `Hardware` trait on the chip's registers and only moves bytes and bits:
 //!
 //! | what | where |
 //! | --- | --- |
@@ -20,9 +21,10 @@
 #![no_main]
 
 use avr_device::atmega1284p::Peripherals;
+use labyrint_core::hal::{control_step, Hardware};
 use labyrint_core::link::{sensor_frame, SensorReader, Status, SENSOR_SYNC};
-use labyrint_core::robot::{Inputs, MotorCommand, Params, Robot};
-use labyrint_core::{Mission, Phase, StopRule, Strategy};
+use labyrint_core::robot::{MotorCommand, Params, Robot};
+use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
 
 /// Timer1 ticks of one `T_s` (20 MHz / 64 = 312.5 kHz, 20 ms = 6250).
 const TICKS_PER_STEP: u16 = 6250;
@@ -114,75 +116,99 @@ fn main() -> ! {
         Mission::new(Strategy::Best, StopRule::Proven),
         Params::default(),
     );
-    let mut reader = SensorReader::new(SENSOR_SYNC);
-    let mut frame = None;
+    let mut chip = Chip {
+        dp,
+        reader: SensorReader::new(SENSOR_SYNC),
+        frame: None,
+        tick_start: 0,
+    };
     loop {
         avr_device::asm::wdr();
-        // Drain the sensor link.
-        while dp.USART1.ucsr1a().read().bits() & 0x80 != 0 {
-            let b = dp.USART1.udr1().read().bits();
-            if let Some(Ok(p)) = reader.push(b) {
-                frame = Some(sensor_frame(&p));
-            }
-        }
+        chip.drain_sensor_link();
         // The tick. Between polls, wait 1500 cycles: a byte takes 800 cycles at 250 kbaud and
         // the USART holds two plus the one being shifted in (2400 cycles), so nothing is lost,
         // and the register polls (slow in simavr) stay few.
-        if dp.TC1.tifr1().read().bits() & 0b10 == 0 {
+        if chip.dp.TC1.tifr1().read().bits() & 0b10 == 0 {
             avr_device::asm::delay_cycles(1500);
             continue;
         }
-        dp.TC1.tifr1().write(|w| unsafe { w.bits(0b10) });
-        let Some(f) = frame.take() else {
-            continue;
-        };
-        let t0 = dp.TC1.tcnt1().read().bits();
-        let pins = dp.PORTD.pind().read().bits();
-        let out = robot.step(&Inputs {
-            frame: f,
-            start: pins & (1 << 4) == 0,
-            loaded: pins & (1 << 5) == 0,
-        });
-        set_motors(&dp, out.left, out.right);
-        let t1 = dp.TC1.tcnt1().read().bits();
-        let busy = if t1 >= t0 {
-            t1 - t0
-        } else {
-            t1 + TICKS_PER_STEP - t0
-        };
-        let tele = out.telemetry;
-        let running = !matches!(
-            tele.state,
-            labyrint_core::State::Idle | labyrint_core::State::Done | labyrint_core::State::Failed
-        );
-        dp.PORTC.portc().write(|w| unsafe { w.bits(running as u8) });
-        let phase = Phase::ALL
-            .iter()
-            .position(|&p| p == robot.mission().phase())
-            .unwrap_or(0) as u8;
-        let status = Status {
-            left: (out.left.duty, out.left.forward),
-            right: (out.right.duty, out.right.forward),
-            junction: tele.junction,
-            state: tele.state as u8,
-            task: tele.task as u8,
-            phase,
-            cell: tele.cell.index() as u16,
-            step_ticks: busy,
-            stack_free: stack_free(),
-        };
-        for b in status.to_bytes() {
-            while dp.USART0.ucsr0a().read().bits() & 0x20 == 0 {}
-            dp.USART0.udr0().write(|w| unsafe { w.bits(b) });
+        chip.dp.TC1.tifr1().write(|w| unsafe { w.bits(0b10) });
+        chip.tick_start = chip.dp.TC1.tcnt1().read().bits();
+        if let Some(out) = control_step(&mut robot, &mut chip) {
+            let running = !matches!(
+                out.telemetry.state,
+                labyrint_core::State::Idle
+                    | labyrint_core::State::Done
+                    | labyrint_core::State::Failed
+            );
+            chip.dp
+                .PORTC
+                .portc()
+                .write(|w| unsafe { w.bits(running as u8) });
         }
     }
 }
 
-/// Duties to the compare registers, directions to PB0 and PB1.
-fn set_motors(dp: &Peripherals, left: MotorCommand, right: MotorCommand) {
-    dp.TC0.ocr0a().write(|w| unsafe { w.bits(left.duty) });
-    dp.TC0.ocr0b().write(|w| unsafe { w.bits(right.duty) });
-    let dir = left.forward as u8 | (right.forward as u8) << 1;
-    let keep = dp.PORTB.portb().read().bits() & !0b11;
-    dp.PORTB.portb().write(|w| unsafe { w.bits(keep | dir) });
+/// The chip's side of [`Hardware`]: registers, the sensor link's reader, the tick's start.
+struct Chip {
+    dp: Peripherals,
+    reader: SensorReader,
+    frame: Option<SensorFrame>,
+    tick_start: u16,
+}
+
+impl Chip {
+    /// Takes every byte the USART1 holds into the frame reader.
+    fn drain_sensor_link(&mut self) {
+        while self.dp.USART1.ucsr1a().read().bits() & 0x80 != 0 {
+            let b = self.dp.USART1.udr1().read().bits();
+            if let Some(Ok(p)) = self.reader.push(b) {
+                self.frame = Some(sensor_frame(&p));
+            }
+        }
+    }
+}
+
+impl Hardware for Chip {
+    fn sensor_frame(&mut self) -> Option<SensorFrame> {
+        self.drain_sensor_link();
+        self.frame.take()
+    }
+
+    fn buttons(&mut self) -> (bool, bool) {
+        let pins = self.dp.PORTD.pind().read().bits();
+        (pins & (1 << 4) == 0, pins & (1 << 5) == 0)
+    }
+
+    /// Duties to the compare registers, directions to PB0 and PB1.
+    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
+        self.dp.TC0.ocr0a().write(|w| unsafe { w.bits(left.duty) });
+        self.dp.TC0.ocr0b().write(|w| unsafe { w.bits(right.duty) });
+        let dir = left.forward as u8 | (right.forward as u8) << 1;
+        let keep = self.dp.PORTB.portb().read().bits() & !0b11;
+        self.dp
+            .PORTB
+            .portb()
+            .write(|w| unsafe { w.bits(keep | dir) });
+    }
+
+    fn send_status(&mut self, status: &Status) {
+        for b in status.to_bytes() {
+            while self.dp.USART0.ucsr0a().read().bits() & 0x20 == 0 {}
+            self.dp.USART0.udr0().write(|w| unsafe { w.bits(b) });
+        }
+    }
+
+    fn step_ticks(&mut self) -> u16 {
+        let now = self.dp.TC1.tcnt1().read().bits();
+        if now >= self.tick_start {
+            now - self.tick_start
+        } else {
+            now + TICKS_PER_STEP - self.tick_start
+        }
+    }
+
+    fn stack_free(&mut self) -> u16 {
+        stack_free()
+    }
 }
