@@ -135,6 +135,25 @@ pub fn report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> RunRepor
     }
 }
 
+/// The phases, the total, the delivered route and the wall contacts, as text.
+fn print_mission(rep: &RunReport, phase_s: &[f64; 5]) {
+    for (p, s) in Phase::ALL.iter().zip(phase_s) {
+        println!("  {:<12} {:>8.1} s", p.name(), s);
+    }
+    println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
+    println!(
+        "  delivered route {} cells, true shortest {}: {}",
+        rep.route_cells,
+        rep.true_shortest_cells,
+        if rep.on_shortest {
+            "a true shortest path"
+        } else {
+            "NOT a true shortest path"
+        }
+    );
+    println!("  wall contacts {}", rep.collisions);
+}
+
 /// Runs `labyrint run`.
 pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
@@ -166,21 +185,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             rep.seed,
             cfg.mismatch * 100.0
         );
-        for (p, s) in Phase::ALL.iter().zip(r.phase_s) {
-            println!("  {:<12} {:>8.1} s", p.name(), s);
-        }
-        println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
-        println!(
-            "  delivered route {} cells, true shortest {}: {}",
-            rep.route_cells,
-            rep.true_shortest_cells,
-            if rep.on_shortest {
-                "a true shortest path"
-            } else {
-                "NOT a true shortest path"
-            }
-        );
-        println!("  wall contacts {}", rep.collisions);
+        print_mission(&rep, &r.phase_s);
         println!(
             "  lateral error in corridors: RMS {:.1} mm, max {:.1} mm",
             rep.rms_lateral_error_m * 1000.0,
@@ -507,21 +512,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
             "{name}: firmware in simavr (ATmega1284P, 20 MHz), seed {}",
             r.seed
         );
-        for (p, s) in Phase::ALL.iter().zip(h.physics.phase_s) {
-            println!("  {:<12} {:>8.1} s", p.name(), s);
-        }
-        println!("  {:<12} {:>8.1} s", "total", r.mission_time_s);
-        println!(
-            "  delivered route {} cells, true shortest {}: {}",
-            r.route_cells,
-            r.true_shortest_cells,
-            if r.on_shortest {
-                "a true shortest path"
-            } else {
-                "NOT a true shortest path"
-            }
-        );
-        println!("  wall contacts {}", r.collisions);
+        print_mission(r, &h.physics.phase_s);
         println!(
             "  control step: max {} cycles ({:.2} ms), mean {:.0} cycles",
             rep.cycles_per_step_max,
