@@ -10,7 +10,7 @@
 //! Cells the fill did not reach are reset to "not reached" before it starts, so no stale
 //! number ever survives a fill.
 
-use crate::cell::{Cell, Heading};
+use crate::cell::Cell;
 use crate::cellset::CellSet;
 use crate::map::{Knowledge, Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
@@ -288,8 +288,17 @@ impl Flood {
                 head + 1
             };
             len -= 1;
-            for heading in Heading::ALL {
-                let n = cell.step(heading);
+            let i = cell.index() as u16;
+            // The four neighbours on the torus, by bit arithmetic (no match in the loop).
+            let row = i & 0x3E0;
+            let neighbours = [
+                i.wrapping_sub(32) & 0x3FF,
+                row | ((i + 1) & 0x1F),
+                (i + 32) & 0x3FF,
+                row | (i.wrapping_sub(1) & 0x1F),
+            ];
+            for n in neighbours {
+                let n = Cell::from_index(n);
                 let Some(unexplored) = marks.fresh(n) else {
                     continue;
                 };
@@ -298,9 +307,9 @@ impl Flood {
                     continue;
                 }
                 marks.mark(n, next_mod);
-                out.reached += 1;
-                out.max_dist = level + 1;
                 if endpoint {
+                    out.reached += next_level + 1;
+                    out.max_dist = level + 1;
                     out.found = Some((n, level + 1));
                     return Ok(out);
                 }
@@ -318,6 +327,10 @@ impl Flood {
             out.peak_queue = out.peak_queue.max(len as u16);
             level_left -= 1;
             if level_left == 0 {
+                out.reached += next_level;
+                if next_level > 0 {
+                    out.max_dist = level + 1;
+                }
                 level += 1;
                 level_left = next_level;
                 next_level = 0;

@@ -96,7 +96,8 @@ impl Map {
     /// The seed's byte for `cell` (see the module docs).
     #[inline]
     pub fn raw(&self, cell: Cell) -> u8 {
-        self.bytes[cell.index()]
+        // The mask proves the index in range: no bounds check in the flood's inner loop.
+        self.bytes[cell.index() & (CELLS - 1)]
     }
 
     /// What is known of `cell`.
@@ -155,7 +156,7 @@ impl Map {
     /// Writes distance `dist` (taken modulo 126) into `cell`, keeping its knowledge.
     #[inline]
     pub(crate) fn write_number(&mut self, cell: Cell, dist_mod: u8) {
-        let b = &mut self.bytes[cell.index()];
+        let b = &mut self.bytes[cell.index() & (CELLS - 1)];
         *b = (*b & UNEXPLORED_BIT) | dist_mod;
     }
 
