@@ -147,13 +147,8 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
             .iter()
             .map(|p| (p.col as f64 + 0.5, p.row as f64 + 0.5))
             .collect();
-        let cols = maze.cols();
-        let svg = Svg::new(&maze)
-            .fog(|p| r.known[p.row * cols + p.col])
-            .trail(&trail, "#1f6feb", 2.0)
-            .route(&r.route, "#d1242f", 4.0)
-            .finish(&format!("{name}: {} / {}", rep.strategy, rep.stop));
-        std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))?;
+        let title = format!("{name}: {} / {}", rep.strategy, rep.stop);
+        write_mission_svg(path, &maze, &r.known, &trail, &r.route, &title)?;
     }
     if args.json {
         println!(
@@ -192,6 +187,29 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// Writes the picture of a mission: the maze, the cells the robot never knew greyed
+/// (`known` is row-major), the path it drove (blue) and the delivered route (red).
+///
+/// # Errors
+///
+/// If the file cannot be written (the message names it).
+pub fn write_mission_svg(
+    path: &std::path::Path,
+    maze: &Maze,
+    known: &[bool],
+    trail: &[(f64, f64)],
+    route: &[labyrint_maze::Pos],
+    title: &str,
+) -> Result<(), String> {
+    let cols = maze.cols();
+    let svg = Svg::new(maze)
+        .fog(|p| known.get(p.row * cols + p.col).copied().unwrap_or(true))
+        .trail(trail, "#1f6feb", 2.0)
+        .route(route, "#d1242f", 4.0)
+        .finish(title);
+    std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Expands directories into the maze files in them (sorted).

@@ -4,7 +4,6 @@ use crate::explore_cmd::{parse_stop, parse_strategy};
 use crate::maze_cmd;
 use clap::Args;
 use labyrint_core::{Phase, StopRule, Strategy};
-use labyrint_maze::render::Svg;
 use labyrint_maze::Maze;
 use labyrint_sim::physics::{self, Config, PhysicsRun};
 use serde::Serialize;
@@ -161,16 +160,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let r = physics::run(&maze, &cfg);
     let rep = report(&name, &maze, &cfg, &r);
     if let Some(path) = &args.svg {
-        let cols = maze.cols();
-        let svg = Svg::new(&maze)
-            .fog(|p| r.known[p.row * cols + p.col])
-            .trail(&r.trajectory, "#1f6feb", 1.5)
-            .route(&r.route, "#d1242f", 3.0)
-            .finish(&format!(
-                "{name}: physics run, {} / {}",
-                rep.strategy, rep.stop
-            ));
-        std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))?;
+        let title = format!("{name}: physics run, {} / {}", rep.strategy, rep.stop);
+        crate::explore_cmd::write_mission_svg(
+            path,
+            &maze,
+            &r.known,
+            &r.trajectory,
+            &r.route,
+            &title,
+        )?;
     }
     if args.json {
         println!(
