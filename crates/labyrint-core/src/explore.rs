@@ -254,10 +254,7 @@ impl Mission {
                 false
             })?;
         let far = self.params.far_permille as i64;
-        let cands: &[(Cell, u16)] = cands;
-        let mut copy = [(self.cell, 0u16); CANDIDATES];
-        copy[..cands.len()].copy_from_slice(cands);
-        self.cheapest(&copy[..cands.len()], far)
+        self.cheapest(cands, far)
     }
 
     /// Up to [`BestParams::candidates`] cells, nearest first, at most

@@ -608,10 +608,9 @@ impl Robot {
 /// The cell-level observation from a frame, the robot's centre `offset` mm before the
 /// centre of the cell it reads.
 pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
-    let [v1, v2, h1, h2] = f.side_mm;
-    // The front sensor of each pair decides: at the reading point it is the one nearer the
-    // cell's centre (the rear one is 130 mm before it, near the cell's edge).
-    let blocked = |front: u16, _rear: u16| front < WALL_MM;
+    // The front sensor of each pair (x_v1 left, x_h2 right) decides: at the reading point it
+    // is the one nearer the cell's centre (the rear one is 130 mm before it, near the edge).
+    let [v1, _, _, h2] = f.side_mm;
     let d = f.front_mm as i32;
     let (ahead_open, ahead_blocked) = if d < 400 + offset_mm {
         (0, true)
@@ -621,8 +620,8 @@ pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
         (2, false)
     };
     Observation {
-        left_blocked: blocked(v1, v2),
-        right_blocked: blocked(h2, h1),
+        left_blocked: v1 < WALL_MM,
+        right_blocked: h2 < WALL_MM,
         ahead_open,
         ahead_blocked,
         on_goal: f.on_goal,
