@@ -163,6 +163,7 @@ fn ci() -> Result<(), String> {
             "clippy",
             "--workspace",
             "--all-targets",
+            "--all-features",
             "--",
             "-D",
             "warnings",
@@ -175,7 +176,7 @@ fn ci() -> Result<(), String> {
     run(
         &root,
         "cargo",
-        &["doc", "--workspace", "--no-deps"],
+        &["doc", "--workspace", "--all-features", "--no-deps"],
         &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
     avr_check()?;
@@ -190,9 +191,9 @@ fn ci() -> Result<(), String> {
 /// "test result" lines of all test binaries.
 fn cargo_test(root: &Path) -> Result<(u64, u64), String> {
     use std::io::{BufRead, BufReader};
-    eprintln!("+ cargo test --workspace --release");
+    eprintln!("+ cargo test --workspace --all-features --release");
     let mut child = Command::new("cargo")
-        .args(["test", "--workspace", "--release"])
+        .args(["test", "--workspace", "--all-features", "--release"])
         .current_dir(root)
         .stdout(std::process::Stdio::piped())
         .spawn()

@@ -446,6 +446,7 @@ pub struct HilArgs {
     json: bool,
 }
 
+#[cfg(feature = "hil")]
 #[derive(Serialize)]
 struct HilReport {
     #[serde(flatten)]
@@ -459,6 +460,7 @@ struct HilReport {
 }
 
 /// `.data + .bss` of an ELF, from `avr-size -A`.
+#[cfg(feature = "hil")]
 fn data_bss(elf: &std::path::Path) -> Option<u32> {
     let out = std::process::Command::new("avr-size")
         .arg("-A")
@@ -479,6 +481,18 @@ fn data_bss(elf: &std::path::Path) -> Option<u32> {
     Some(size(".data") + size(".bss"))
 }
 
+/// Without the `hil` feature: says how to get it.
+#[cfg(not(feature = "hil"))]
+pub fn hil(_: HilArgs) -> Result<ExitCode, String> {
+    Err(
+        "this labyrint was built without hardware in the loop: build it with \
+         `cargo build --release --features hil` (needs libclang-dev, libelf-dev, zlib1g-dev, \
+         pkg-config; `cargo xtask install-deps` installs them)"
+            .into(),
+    )
+}
+
+#[cfg(feature = "hil")]
 /// Runs `labyrint hil`: the firmware in simavr, the robot in the physics simulator.
 pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
     let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
