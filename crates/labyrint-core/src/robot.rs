@@ -503,8 +503,8 @@ impl Robot {
         let v = duty_for(&p, self.v_ref_mm_s);
         let terms = pd(v, f.side_mm, p.gains);
         tele.pd = terms;
-        let both = terms.walls.0 || terms.walls.1;
-        let u = if both && self.state != State::StepForward {
+        let wall_beside = terms.walls.0 || terms.walls.1;
+        let u = if wall_beside && self.state != State::StepForward {
             // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
             // through the next junction and the base of the next turn.
@@ -529,7 +529,7 @@ impl Robot {
             self.state = match self.state {
                 State::DriveAndMap | State::DriveForward if any_edge => State::StepForward,
                 // On the far side: no edge for a few samples and a whole wall beside us.
-                State::StepForward if self.quiet >= 3 && both => self.drive_state(),
+                State::StepForward if self.quiet >= 3 && wall_beside => self.drive_state(),
                 other => other,
             };
         }
