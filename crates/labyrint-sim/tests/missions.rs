@@ -3,25 +3,9 @@
 use labyrint_core::{Heading, StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::cell::{lower_bound_ms, run, Run, STEP_LIMIT};
-use std::path::{Path, PathBuf};
 
-fn corpus() -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mazes");
-    assert!(dir.is_dir(), "maze corpus missing at {}", dir.display());
-    dir
-}
-
-fn mazes(sub: &str) -> Vec<(String, Maze)> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus().join(sub))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|f| (f.display().to_string(), parse_file(&f).unwrap()))
-        .collect()
-}
+mod common;
+use common::{corpus, mazes};
 
 /// The delivered route is a path of open, adjacent cells from start to goal, as long as the
 /// true shortest path.

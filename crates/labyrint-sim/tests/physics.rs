@@ -4,25 +4,9 @@ use labyrint_core::robot::State;
 use labyrint_core::{StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::physics::{run, Config, PhysicsRun};
-use std::path::{Path, PathBuf};
 
-fn corpus() -> PathBuf {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mazes");
-    assert!(dir.is_dir(), "maze corpus missing at {}", dir.display());
-    dir
-}
-
-fn mazes(sub: &str) -> Vec<(String, Maze)> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(corpus().join(sub))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    files.sort();
-    files
-        .into_iter()
-        .map(|f| (f.display().to_string(), parse_file(&f).unwrap()))
-        .collect()
-}
+mod common;
+use common::{corpus, mazes};
 
 fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
     r.route.first() == Some(&maze.start())
