@@ -169,14 +169,8 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
             rep.cells_visited, rep.open_cells, rep.moves, rep.turns
         );
         println!(
-            "  delivered route {} cells, true shortest {}: {}",
-            rep.route_cells,
-            rep.true_shortest_cells,
-            if rep.on_shortest {
-                "a true shortest path"
-            } else {
-                "NOT a true shortest path"
-            }
+            "{}",
+            route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
         );
         if let Some(f) = &rep.failure {
             println!("  FAILED: {f}");
@@ -187,6 +181,18 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// The report line on the delivered route.
+pub fn route_line(route_cells: usize, true_shortest: u32, on_shortest: bool) -> String {
+    format!(
+        "  delivered route {route_cells} cells, true shortest {true_shortest}: {}",
+        if on_shortest {
+            "a true shortest path"
+        } else {
+            "NOT a true shortest path"
+        }
+    )
 }
 
 /// Writes the picture of a mission: the maze, the cells the robot never knew greyed

@@ -141,14 +141,8 @@ fn print_mission(rep: &RunReport, phase_s: &[f64; 5]) {
     }
     println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
     println!(
-        "  delivered route {} cells, true shortest {}: {}",
-        rep.route_cells,
-        rep.true_shortest_cells,
-        if rep.on_shortest {
-            "a true shortest path"
-        } else {
-            "NOT a true shortest path"
-        }
+        "{}",
+        crate::explore_cmd::route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
     );
     println!("  wall contacts {}", rep.collisions);
 }
