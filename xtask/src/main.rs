@@ -10,7 +10,8 @@
 //! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF), prints `avr-size`
 //!   and checks the budgets: flash <= 64 KB, `.data + .bss` <= 6 KB. `--json` prints
 //!   `flash_bytes` and `data_bss_bytes`.
-//! - `avr-bench [--json]`: runs the cycle benchmarks on the simulated chip (simavr, 20 MHz).
+//! - `avr-bench [--json] [--decisions]`: runs the cycle benchmarks on the simulated chip
+//!   (simavr, 20 MHz); `--decisions` lists the cycles of every planner decision.
 //! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
 
 use std::path::{Path, PathBuf};
@@ -48,12 +49,15 @@ fn main() -> ExitCode {
         Some("firmware") => {
             firmware(Report::from_json(args.iter().any(|a| a == "--json"))).map(|_| ())
         }
-        Some("avr-bench") => avr_bench(args.iter().any(|a| a == "--json")),
+        Some("avr-bench") => avr_bench(
+            args.iter().any(|a| a == "--json"),
+            args.iter().any(|a| a == "--decisions"),
+        ),
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] | flash --port PORT [--programmer P] | install-deps>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps>"
             );
             return ExitCode::from(2);
         }
@@ -180,7 +184,7 @@ fn ci() -> Result<(), String> {
         &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
     avr_check()?;
-    avr_bench(false)?;
+    avr_bench(false, false)?;
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
@@ -342,7 +346,7 @@ fn firmware(report: Report) -> Result<(u64, u64), String> {
 }
 
 /// The chip benchmarks in simavr.
-fn avr_bench(json: bool) -> Result<(), String> {
+fn avr_bench(json: bool, decisions: bool) -> Result<(), String> {
     firmware(Report::Quiet)?;
     let elf = firmware_elf("avr-bench");
     let mut args = vec![
@@ -359,6 +363,9 @@ fn avr_bench(json: bool) -> Result<(), String> {
     args.push(&elf_s);
     if json {
         args.push("--json");
+    }
+    if decisions {
+        args.push("--decisions");
     }
     run(&root(), "cargo", &args, &[])
 }

@@ -69,6 +69,17 @@ impl Cell {
         )
     }
 
+    /// Steps between `self` and `other` on the open torus (no walls): a lower bound on every
+    /// path between them, whatever the map holds.
+    #[inline]
+    pub fn torus_distance(self, other: Cell) -> u16 {
+        let wrap = |a: u16, b: u16| {
+            let d = a.abs_diff(b);
+            d.min(SIDE - d)
+        };
+        wrap(self.row(), other.row()) + wrap(self.col(), other.col())
+    }
+
     /// The heading that leads from `self` to the neighbour `other`, if they are neighbours.
     pub fn heading_to(self, other: Cell) -> Option<Heading> {
         Heading::ALL.into_iter().find(|&h| self.step(h) == other)

@@ -20,6 +20,22 @@ impl core::fmt::Debug for CellSet {
     }
 }
 
+/// The bit of cell index `i` in its byte. A match, not `1 << (i & 7)`: the AVR has no barrel
+/// shifter, and a variable shift is a loop there.
+#[inline]
+fn bit(i: usize) -> u8 {
+    match i & 7 {
+        0 => 0x01,
+        1 => 0x02,
+        2 => 0x04,
+        3 => 0x08,
+        4 => 0x10,
+        5 => 0x20,
+        6 => 0x40,
+        _ => 0x80,
+    }
+}
+
 impl CellSet {
     /// The empty set.
     pub const fn new() -> CellSet {
@@ -32,7 +48,7 @@ impl CellSet {
     #[inline]
     pub fn contains(&self, cell: Cell) -> bool {
         let i = cell.index();
-        self.bits[i >> 3] & (1 << (i & 7)) != 0
+        self.bits[i >> 3] & bit(i) != 0
     }
 
     /// Adds `cell`; returns whether it was new.
@@ -40,7 +56,7 @@ impl CellSet {
     pub fn insert(&mut self, cell: Cell) -> bool {
         let i = cell.index();
         let new = !self.contains(cell);
-        self.bits[i >> 3] |= 1 << (i & 7);
+        self.bits[i >> 3] |= bit(i);
         new
     }
 

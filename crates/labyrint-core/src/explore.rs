@@ -28,7 +28,7 @@
 
 use crate::cell::{Cell, Heading, Turn};
 use crate::cellset::CellSet;
-use crate::flood::{FillMode, Stop};
+use crate::flood::{FillMode, Visit};
 use crate::map::DIST_MOD;
 use crate::mission::{Failure, Mission};
 
@@ -112,6 +112,20 @@ pub struct Follower {
 
 /// How many candidate cells [`Strategy::Best`] weighs before the goal is seen.
 const CANDIDATES: usize = 8;
+
+/// A cell [`Strategy::Best`] weighs going to.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    cell: Cell,
+    /// Cells from the robot through known cells.
+    dist: u16,
+    /// Quarter turns on the way, the turn onto it included.
+    turns: u16,
+    /// The way's first heading.
+    first: Heading,
+    /// Known distance from the start (0 where not used).
+    depth: u16,
+}
 
 /// Tuning of [`Strategy::Best`] (the defaults are what the corpus benchmark chose).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -245,26 +259,26 @@ impl Mission {
         }
         let (mut cands, count) = self.candidates(false)?;
         let cands = &mut cands[..count];
-        // Depth of each candidate: its known distance from the start.
+        // Depth of each candidate: its known distance from the start (the fill stops once
+        // every candidate has one).
+        let mut left = cands.len();
         self.flood
             .fill_until(&mut self.map, self.start, FillMode::Known, |c, _, d| {
-                if let Some(slot) = cands.iter_mut().find(|(x, _)| *x == c) {
-                    slot.1 = d;
+                if let Some(slot) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
+                    slot.depth = d;
+                    left -= 1;
                 }
-                false
+                left == 0
             })?;
-        let far = self.params.far_permille as i64;
-        self.cheapest(cands, far)
+        Ok(self.cheapest(cands, self.params.far_permille as i64))
     }
 
     /// Up to [`BestParams::candidates`] cells, nearest first, at most
     /// [`BestParams::slack_cells`] farther than the nearest, reached through known cells:
-    /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. The
-    /// second field of each is 0, for the caller's use.
-    fn candidates(
-        &mut self,
-        relevant: bool,
-    ) -> Result<([(Cell, u16); CANDIDATES], usize), Failure> {
+    /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. Each with
+    /// its distance, the quarter turns of a shortest route to it and that route's first
+    /// heading, all read from the one fill (depth 0, for the caller's use).
+    fn candidates(&mut self, relevant: bool) -> Result<([Candidate; CANDIDATES], usize), Failure> {
         let (visited, set) = (&self.visited, &self.relevant);
         let wanted = |c: Cell, unexplored: bool| {
             if relevant {
@@ -274,7 +288,14 @@ impl Mission {
             }
         };
         let p = self.params;
-        let mut cands = [(self.cell, 0u16); CANDIDATES];
+        let none = Candidate {
+            cell: self.cell,
+            dist: 0,
+            turns: 0,
+            first: self.heading,
+            depth: 0,
+        };
+        let mut cands = [none; CANDIDATES];
         let mut count = 0;
         let mut nearest = None;
         let max = (p.candidates as usize).clamp(1, CANDIDATES);
@@ -286,36 +307,78 @@ impl Mission {
                 if !wanted(c, unexplored) {
                     return false;
                 }
+                // Unexplored cells are offered once per numbered neighbour: count each once.
+                if cands[..count].iter().any(|x| x.cell == c) {
+                    return false;
+                }
                 let dmin = *nearest.get_or_insert(d);
                 if d > dmin + p.slack_cells || count == max {
                     return true;
                 }
-                cands[count] = (c, 0);
+                cands[count] = Candidate {
+                    cell: c,
+                    dist: d,
+                    ..none
+                };
                 count += 1;
                 false
             },
         )?;
-        Ok((cands, count))
+        // The numbers are distances from the robot: walk each candidate's route backwards.
+        let mut kept = 0;
+        for i in 0..count {
+            if let Some((first, turns)) = self.back_route(cands[i].cell, cands[i].dist) {
+                cands[kept] = Candidate {
+                    first,
+                    turns,
+                    ..cands[i]
+                };
+                kept += 1;
+            }
+        }
+        Ok((cands, kept))
+    }
+
+    /// A shortest known route from the robot to `target`, `dist` away, read backwards from
+    /// `target` down the numbers of a fill from the robot's cell (keeping the heading where it
+    /// can): its first heading and its quarter turns, counting the turn onto it.
+    fn back_route(&self, target: Cell, dist: u16) -> Option<(Heading, u16)> {
+        let (mut cell, mut d) = (target, dist);
+        let mut last: Option<Heading> = None;
+        let mut turns = 0;
+        while d > 0 {
+            d -= 1;
+            let want = (d % DIST_MOD as u16) as u8;
+            let order = match last {
+                Some(h) => [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()],
+                None => Heading::ALL,
+            };
+            let h = order
+                .into_iter()
+                .find(|&h| self.map.number(cell.step(h)) == Some(want))?;
+            if let Some(l) = last {
+                turns += crate::route::quarter_turns(l, h);
+            }
+            last = Some(h);
+            cell = cell.step(h);
+        }
+        let first = last?.reversed();
+        Some((
+            first,
+            turns + crate::route::quarter_turns(self.heading, first),
+        ))
     }
 
     /// The candidate cheapest to reach in time (cells and turns), less `far_permille` of a
-    /// cell for each unit of its second field (its depth).
-    fn cheapest(
-        &mut self,
-        cands: &[(Cell, u16)],
-        far_permille: i64,
-    ) -> Result<Option<(Cell, Heading)>, Failure> {
+    /// cell for each unit of its depth.
+    fn cheapest(&self, cands: &[Candidate], far_permille: i64) -> Option<(Cell, Heading)> {
         let turn = self.params.turn_permille as i64;
-        let mut best: Option<(i64, Cell, Heading)> = None;
-        for &(target, depth) in cands {
-            if let Some((h, turns, dist)) = self.route_to(target)? {
-                let cost = dist as i64 * 1000 + turns as i64 * turn - depth as i64 * far_permille;
-                if best.is_none_or(|(b, _, _)| cost < b) {
-                    best = Some((cost, target, h));
-                }
-            }
-        }
-        Ok(best.map(|(_, t, h)| (t, h)))
+        cands
+            .iter()
+            .min_by_key(|c| {
+                c.dist as i64 * 1000 + c.turns as i64 * turn - c.depth as i64 * far_permille
+            })
+            .map(|c| (c.cell, c.first))
     }
 
     /// After the goal is seen: the nearest unexplored cell that could still lie on a
@@ -331,38 +394,52 @@ impl Mission {
         let Some(goal) = self.goal else {
             return Ok(None);
         };
+        if self.proof.is_some() && self.proof_fill != self.flood.fills() {
+            // The proof's start distances were overwritten since: compute it again.
+            self.proof = None;
+        }
         let Some(proof) = self.proof()? else {
             return Ok(None);
         };
         let (Some(lo_len), Some(known)) = (proof.optimistic, proof.pessimistic) else {
             return Ok(None);
         };
-        self.flood
-            .fill(&mut self.map, self.start, FillMode::Optimistic, Stop::Full)?;
+        // The map now holds the proof's start distances, pruned A*-style: a cell that even
+        // the open torus cannot join to the goal in under `known` steps is not relevant, nor
+        // is any cell behind it only.
         let relevant = &mut self.relevant;
         *relevant = CellSet::new();
         let map = &self.map;
         let modulus = DIST_MOD as u16;
+        // Goal distances, through relevant cells only: every cell on a shortest path from the
+        // goal to a relevant cell is itself within the bound, so pruning the rest loses none.
         self.flood.search(
             map,
             &mut self.reached,
             goal,
             FillMode::Optimistic,
             |c, unexplored, k| {
-                if let (true, Some(v), true) = (unexplored, map.number(c), k < known) {
-                    let lo = lo_len.saturating_sub(k);
-                    let hi = known - k;
-                    // The smallest x >= lo with x = v (mod 126).
-                    let x = lo + (v as u16 + modulus - lo % modulus) % modulus;
-                    if x < hi || hi - lo >= modulus {
-                        relevant.insert(c);
+                let within = match map.number(c) {
+                    Some(v) if k < known => {
+                        let lo = lo_len.saturating_sub(k);
+                        let hi = known - k;
+                        // The smallest x >= lo with x = v (mod 126).
+                        let x = lo + (v as u16 + modulus - lo % modulus) % modulus;
+                        x < hi || hi - lo >= modulus
                     }
+                    _ => false,
+                };
+                if !within {
+                    return Visit::Prune;
                 }
-                false
+                if unexplored {
+                    relevant.insert(c);
+                }
+                Visit::Pass
             },
         )?;
         let (cands, count) = self.candidates(true)?;
-        self.cheapest(&cands[..count], 0)
+        Ok(self.cheapest(&cands[..count], 0))
     }
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to

@@ -11,10 +11,11 @@
 //! number ever survives a fill.
 
 use crate::cell::Cell;
+use crate::cell::CELLS;
 use crate::cellset::CellSet;
-use crate::map::{Knowledge, Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
+use crate::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
-/// Capacity of the flood queue, in cells: 683 (1366 bytes).
+/// Capacity of the flood queue, in cells: 683 (1368 bytes: the ring has one spare slot).
 ///
 /// # Why 683 always suffices
 ///
@@ -56,6 +57,18 @@ pub enum Stop {
     Target(Cell),
 }
 
+/// What a fill does with a cell it reaches ([`Flood::fill_with`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Visit {
+    /// Number it and go on through it.
+    Pass,
+    /// Leave it unnumbered and do not go through it (it cannot matter to the caller, nor can
+    /// any cell that is reached only through it).
+    Prune,
+    /// Number it and stop: it is the [`Fill::found`] cell.
+    Stop,
+}
+
 /// What a fill did.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Fill {
@@ -66,7 +79,9 @@ pub struct Fill {
     /// The cell the fill stopped at ([`Stop::FirstUnexplored`], [`Stop::Target`]) and its
     /// true distance from the source.
     pub found: Option<(Cell, u16)>,
-    /// The most cells the queue held at once.
+    /// The widest level of the fill: the most cells the queue held between two levels (it
+    /// may hold more while one level is popped and the next pushed; the capacity is checked
+    /// on every push).
     pub peak_queue: u16,
 }
 
@@ -100,10 +115,13 @@ trait Marks {
     fn blocked(&self, cell: Cell) -> bool;
     /// Forgets every mark and marks `source` at distance 0.
     fn reset(&mut self, source: Cell);
-    /// `None` if `cell` is blocked or already reached, else whether it is unexplored.
-    fn fresh(&self, cell: Cell) -> Option<bool>;
-    /// Marks `cell` reached at distance `dist_mod` (modulo 126).
-    fn mark(&mut self, cell: Cell, dist_mod: u8);
+    /// The byte of cell index `i` as a map with this fill's marks would hold it: its low seven
+    /// bits are [`OPEN_UNREACHED`] exactly when the cell is passable and not reached yet, and
+    /// then bit 7 says whether it is unexplored.
+    fn byte(&self, i: u16) -> u8;
+    /// Marks cell index `i`, whose [`Marks::byte`] was `byte`, reached at distance `dist_mod`
+    /// (modulo 126).
+    fn mark(&mut self, i: u16, byte: u8, dist_mod: u8);
 }
 
 /// The seed's way: the numbers go into the map bytes.
@@ -119,16 +137,15 @@ impl Marks for MapMarks<'_> {
         self.0.write_number(source, 0);
     }
 
-    #[inline]
-    fn fresh(&self, cell: Cell) -> Option<bool> {
-        let b = self.0.raw(cell);
+    #[inline(always)]
+    fn byte(&self, i: u16) -> u8 {
         // Blocked cells have all seven low bits set; reached cells hold a distance.
-        (b & !UNEXPLORED_BIT == OPEN_UNREACHED).then_some(b & UNEXPLORED_BIT != 0)
+        self.0.bytes()[i as usize & (CELLS - 1)]
     }
 
-    #[inline]
-    fn mark(&mut self, cell: Cell, dist_mod: u8) {
-        self.0.write_number(cell, dist_mod);
+    #[inline(always)]
+    fn mark(&mut self, i: u16, byte: u8, dist_mod: u8) {
+        self.0.write_byte(i, (byte & UNEXPLORED_BIT) | dist_mod);
     }
 }
 
@@ -148,24 +165,39 @@ impl Marks for SetMarks<'_> {
         self.reached.insert(source);
     }
 
-    #[inline]
-    fn fresh(&self, cell: Cell) -> Option<bool> {
-        match self.map.knowledge(cell) {
-            Knowledge::Blocked => None,
-            _ if self.reached.contains(cell) => None,
-            k => Some(k == Knowledge::Unexplored),
+    #[inline(always)]
+    fn byte(&self, i: u16) -> u8 {
+        let cell = Cell::from_index(i);
+        match self.map.raw(cell) {
+            BLOCKED => BLOCKED,
+            _ if self.reached.contains(cell) => 0,
+            b => (b & UNEXPLORED_BIT) | OPEN_UNREACHED,
         }
     }
 
-    #[inline]
-    fn mark(&mut self, cell: Cell, _: u8) {
-        self.reached.insert(cell);
+    #[inline(always)]
+    fn mark(&mut self, i: u16, _: u8, _: u8) {
+        self.reached.insert(Cell::from_index(i));
     }
 }
 
 /// The flood-fill engine: just its queue, reused by every fill.
 pub struct Flood {
-    queue: [u16; QUEUE_CAPACITY],
+    queue: [u16; QUEUE_SLOTS],
+    fills: u16,
+}
+
+/// Slots of the ring: one more than it may hold, so that full and empty differ.
+const QUEUE_SLOTS: usize = QUEUE_CAPACITY + 1;
+
+/// Cells held by the ring from `from` up to (not including) `to`.
+#[inline]
+fn ring_len(from: usize, to: usize) -> u16 {
+    (if to >= from {
+        to - from
+    } else {
+        to + QUEUE_SLOTS - from
+    }) as u16
 }
 
 impl Default for Flood {
@@ -178,8 +210,15 @@ impl Flood {
     /// A flood engine with an empty queue.
     pub const fn new() -> Flood {
         Flood {
-            queue: [0; QUEUE_CAPACITY],
+            queue: [0; QUEUE_SLOTS],
+            fills: 0,
         }
+    }
+
+    /// How many fills this engine has run (wrapping): a caller that left numbers in a map can
+    /// tell whether they are still there.
+    pub fn fills(&self) -> u16 {
+        self.fills
     }
 
     /// Numbers the cells of `map` by breadth-first distance from `source`.
@@ -200,10 +239,13 @@ impl Flood {
             Stop::FirstUnexplored => {
                 self.fill_until(map, source, mode, |_, unexplored, _| unexplored)
             }
-            Stop::Target(t) if t == source => Ok(Fill {
-                found: Some((source, 0)),
-                ..Self::begin(map, source)?
-            }),
+            Stop::Target(t) if t == source => {
+                self.fills = self.fills.wrapping_add(1);
+                Ok(Fill {
+                    found: Some((source, 0)),
+                    ..Self::begin(map, source)?
+                })
+            }
             Stop::Target(t) => self.fill_until(map, source, mode, |c, _, _| c == t),
         }
     }
@@ -241,13 +283,40 @@ impl Flood {
         map: &mut Map,
         source: Cell,
         mode: FillMode,
-        is_target: impl FnMut(Cell, bool, u16) -> bool,
+        mut is_target: impl FnMut(Cell, bool, u16) -> bool,
     ) -> Result<Fill, FloodError> {
-        self.run(&mut MapMarks(map), source, mode, is_target)
+        self.fill_with(map, source, mode, |c, u, d| {
+            if is_target(c, u, d) {
+                Visit::Stop
+            } else {
+                Visit::Pass
+            }
+        })
     }
 
-    /// A breadth-first search like [`Flood::fill_until`] that leaves the map's numbers alone:
-    /// it marks the cells it reaches in `reached` instead, so that `is_target` can read the
+    /// Numbers cells like [`Flood::fill_until`], asking `visit(cell, unexplored, distance)`
+    /// what to do with each cell it reaches: go on, prune it (an A*-style bound: a cell that
+    /// cannot lie on any path the caller wants is left out with everything behind it), or
+    /// stop there. A pruned cell may be offered again from another neighbour.
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`].
+    pub fn fill_with(
+        &mut self,
+        map: &mut Map,
+        source: Cell,
+        mode: FillMode,
+        visit: impl FnMut(Cell, bool, u16) -> Visit,
+    ) -> Result<Fill, FloodError> {
+        match mode {
+            FillMode::Known => self.run::<_, true>(&mut MapMarks(map), source, visit),
+            FillMode::Optimistic => self.run::<_, false>(&mut MapMarks(map), source, visit),
+        }
+    }
+
+    /// A breadth-first search like [`Flood::fill_with`] that leaves the map's numbers alone:
+    /// it marks the cells it reaches in `reached` instead, so that `visit` can read the
     /// numbers of an earlier fill while this one runs (two distance fields from one byte map
     /// and a 128-byte set).
     ///
@@ -260,88 +329,89 @@ impl Flood {
         reached: &mut CellSet,
         source: Cell,
         mode: FillMode,
-        is_target: impl FnMut(Cell, bool, u16) -> bool,
+        visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
-        self.run(&mut SetMarks { map, reached }, source, mode, is_target)
+        let mut marks = SetMarks { map, reached };
+        match mode {
+            FillMode::Known => self.run::<_, true>(&mut marks, source, visit),
+            FillMode::Optimistic => self.run::<_, false>(&mut marks, source, visit),
+        }
     }
 
-    fn run<M: Marks>(
+    /// The fill; `KNOWN_ONLY` is [`FillMode::Known`] (a constant, so that each mode gets its
+    /// own tight loop).
+    fn run<M: Marks, const KNOWN_ONLY: bool>(
         &mut self,
         marks: &mut M,
         source: Cell,
-        mode: FillMode,
-        mut is_target: impl FnMut(Cell, bool, u16) -> bool,
+        mut visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
+        self.fills = self.fills.wrapping_add(1);
         let mut out = Self::start(marks, source)?;
+        let q = &mut self.queue;
+        q[0] = source.index() as u16;
+        // A ring of QUEUE_SLOTS = QUEUE_CAPACITY + 1 slots: `head == tail` only when empty.
+        // The cells of the level being popped end at `level_end`; the next level's follow.
         let mut head = 0usize;
-        let mut len = 1usize;
-        self.queue[0] = source.index() as u16;
-        let mut level: u16 = 0;
-        let mut level_left: u16 = 1;
-        let mut next_level: u16 = 0;
+        let mut tail = 1usize;
+        let mut level_end = 1usize;
+        // The distance of the cells pushed now, and its residue modulo 126.
+        let mut dist: u16 = 1;
         let mut next_mod: u8 = 1;
-        while len > 0 {
-            let cell = Cell::from_index(self.queue[head]);
-            head = if head + 1 == QUEUE_CAPACITY {
-                0
-            } else {
-                head + 1
-            };
-            len -= 1;
-            let i = cell.index() as u16;
-            // The four neighbours on the torus, by bit arithmetic (no match in the loop).
-            let row = i & 0x3E0;
-            let neighbours = [
-                i.wrapping_sub(32) & 0x3FF,
-                row | ((i + 1) & 0x1F),
-                (i + 32) & 0x3FF,
-                row | (i.wrapping_sub(1) & 0x1F),
-            ];
-            for n in neighbours {
-                let n = Cell::from_index(n);
-                let Some(unexplored) = marks.fresh(n) else {
-                    continue;
-                };
-                let endpoint = is_target(n, unexplored, level + 1);
-                if unexplored && mode == FillMode::Known && !endpoint {
-                    continue;
-                }
-                marks.mark(n, next_mod);
-                if endpoint {
-                    out.reached += next_level + 1;
-                    out.max_dist = level + 1;
-                    out.found = Some((n, level + 1));
+        loop {
+            if head == level_end {
+                // A level is popped: the queue holds exactly the cells at `dist`.
+                let size = ring_len(head, tail);
+                if size == 0 {
                     return Ok(out);
                 }
-                if len == QUEUE_CAPACITY {
-                    return Err(FloodError::QueueFull);
-                }
-                let mut tail = head + len;
-                if tail >= QUEUE_CAPACITY {
-                    tail -= QUEUE_CAPACITY;
-                }
-                self.queue[tail] = n.index() as u16;
-                len += 1;
-                next_level += 1;
-            }
-            out.peak_queue = out.peak_queue.max(len as u16);
-            level_left -= 1;
-            if level_left == 0 {
-                out.reached += next_level;
-                if next_level > 0 {
-                    out.max_dist = level + 1;
-                }
-                level += 1;
-                level_left = next_level;
-                next_level = 0;
+                out.reached += size;
+                out.max_dist = dist;
+                out.peak_queue = out.peak_queue.max(size);
+                dist += 1;
+                level_end = tail;
                 next_mod = if next_mod + 1 == DIST_MOD {
                     0
                 } else {
                     next_mod + 1
                 };
             }
+            let i = q[head];
+            head = if head == QUEUE_SLOTS - 1 { 0 } else { head + 1 };
+            // One neighbour: a load and a compare when it is numbered or blocked already.
+            macro_rules! visit {
+                ($n:expr) => {{
+                    let n: u16 = $n;
+                    let b = marks.byte(n);
+                    if b & !UNEXPLORED_BIT == OPEN_UNREACHED {
+                        let unexplored = b >= UNEXPLORED_BIT;
+                        let cell = Cell::from_index(n);
+                        let v = visit(cell, unexplored, dist);
+                        let endpoint = v == Visit::Stop;
+                        if endpoint || (v == Visit::Pass && !(unexplored && KNOWN_ONLY)) {
+                            marks.mark(n, b, next_mod);
+                            if endpoint {
+                                out.reached += ring_len(level_end, tail) + 1;
+                                out.max_dist = dist;
+                                out.found = Some((cell, dist));
+                                return Ok(out);
+                            }
+                            q[tail] = n;
+                            tail = if tail == QUEUE_SLOTS - 1 { 0 } else { tail + 1 };
+                            if tail == head {
+                                return Err(FloodError::QueueFull);
+                            }
+                        }
+                    }
+                }};
+            }
+            // The four neighbours on the torus by bit arithmetic, unrolled.
+            let row = i & 0x3E0;
+            visit!(i.wrapping_sub(32) & 0x3FF);
+            visit!(row | ((i + 1) & 0x1F));
+            visit!((i + 32) & 0x3FF);
+            visit!(row | (i.wrapping_sub(1) & 0x1F));
         }
-        Ok(out)
     }
 
     /// The length of the shortest path from `from` to `to` in `mode`, or `None` if there is
@@ -365,6 +435,7 @@ impl Flood {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::map::Knowledge;
 
     fn open_all(map: &mut Map) {
         for i in 0..1024 {

@@ -63,7 +63,7 @@ pub mod time;
 pub use cell::{Cell, Heading, Turn};
 pub use cellset::CellSet;
 pub use explore::{StopRule, Strategy};
-pub use flood::{Fill, FillMode, Flood, FloodError, Stop};
+pub use flood::{Fill, FillMode, Flood, FloodError, Stop, Visit};
 pub use map::{Knowledge, Map};
 pub use mission::{Failure, Mission, Motion, Phase, Task};
 pub use observe::{Observation, FRONT_RANGE_CELLS};

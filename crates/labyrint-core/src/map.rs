@@ -160,6 +160,12 @@ impl Map {
         *b = (*b & UNEXPLORED_BIT) | dist_mod;
     }
 
+    /// Writes the raw byte of cell index `i` (wrapped modulo 1024).
+    #[inline(always)]
+    pub(crate) fn write_byte(&mut self, i: u16, byte: u8) {
+        self.bytes[i as usize & (CELLS - 1)] = byte;
+    }
+
     /// How many cells are known open, known blocked and unexplored.
     pub fn counts(&self) -> (u16, u16, u16) {
         let (mut open, mut blocked, mut unexplored) = (0, 0, 0);

@@ -155,7 +155,7 @@ impl From<RouteError> for Failure {
 
 /// The robot's mind at cell level: map, flood engine, pose, task and strategy.
 ///
-/// Memory: map 1024 B, flood queue 1366 B, visited set 128 B, and some 40 B of pose, task
+/// Memory: map 1024 B, flood queue 1370 B, visited set 128 B, and some 40 B of pose, task
 /// and strategy state: about 2.5 KB on the chip.
 pub struct Mission {
     pub(crate) map: Map,
@@ -178,7 +178,10 @@ pub struct Mission {
     pub(crate) target: Option<Cell>,
     pub(crate) relevant: CellSet,
     pub(crate) reached: CellSet,
-    proof: Option<Proof>,
+    pub(crate) proof: Option<Proof>,
+    /// [`Flood::fills`] when the proof was computed: while it is unchanged, the map holds the
+    /// proof's start distances.
+    pub(crate) proof_fill: u16,
     pub(crate) moves: u32,
     failure: Option<Failure>,
 }
@@ -206,6 +209,7 @@ impl Mission {
             relevant: CellSet::new(),
             reached: CellSet::new(),
             proof: None,
+            proof_fill: 0,
             moves: 0,
             failure: None,
         }
@@ -289,6 +293,7 @@ impl Mission {
                 self.start,
                 goal,
             )?);
+            self.proof_fill = self.flood.fills();
         }
         Ok(self.proof)
     }
@@ -581,13 +586,13 @@ mod tests {
 
 #[cfg(test)]
 mod size {
-    /// The planner's whole state is static and small: map 1024 B, queue 1366 B, three cell
+    /// The planner's whole state is static and small: map 1024 B, queue 1370 B (683 cells, a spare slot and a fill counter), three cell
     /// sets 384 B, and a few words.
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
-        assert!(size <= 2880, "Mission is {size} bytes");
+        assert!(size <= 2890, "Mission is {size} bytes");
         assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
-        assert_eq!(core::mem::size_of::<crate::Flood>(), 1366);
+        assert_eq!(core::mem::size_of::<crate::Flood>(), 1370);
     }
 }

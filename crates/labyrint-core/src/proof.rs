@@ -7,7 +7,7 @@
 //! pessimistic path is a real path; when they are equal, no unexplored cell can shorten it.
 
 use crate::cell::Cell;
-use crate::flood::{FillMode, Flood, FloodError};
+use crate::flood::{FillMode, Flood, FloodError, Visit};
 use crate::map::Map;
 
 /// The two bounds on the start-goal distance.
@@ -38,7 +38,11 @@ pub enum ProofStatus {
 }
 
 impl Proof {
-    /// Computes both bounds with two fills (the map's numbers are those of the last one).
+    /// Computes both bounds with two fills: the pessimistic length first, then one optimistic
+    /// fill from `start`, pruned A*-style to the cells that could lie on a start-goal path
+    /// shorter than the pessimistic one (`d_start + torus distance to the goal < known`). If
+    /// the goal is not among them, no path is shorter: the optimistic length is the known one.
+    /// The map keeps that fill's numbers: the start distances of every such cell.
     ///
     /// # Errors
     ///
@@ -50,7 +54,23 @@ impl Proof {
         goal: Cell,
     ) -> Result<Proof, FloodError> {
         let pessimistic = flood.distance(map, start, goal, FillMode::Known)?;
-        let optimistic = flood.distance(map, start, goal, FillMode::Optimistic)?;
+        let bound = pessimistic.unwrap_or(u16::MAX);
+        let mut reached = None;
+        flood.fill_with(map, start, FillMode::Optimistic, |c, _, d| {
+            if d + c.torus_distance(goal) >= bound {
+                Visit::Prune
+            } else {
+                if c == goal {
+                    reached = Some(d);
+                }
+                Visit::Pass
+            }
+        })?;
+        let optimistic = if start == goal {
+            Some(0)
+        } else {
+            reached.or(pessimistic)
+        };
         Ok(Proof {
             optimistic,
             pessimistic,

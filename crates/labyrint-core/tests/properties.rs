@@ -178,6 +178,36 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The proof's pruned optimistic fill loses nothing: both lengths equal plain BFS, and
+    /// every cell that could lie on a path shorter than the known one keeps its start distance.
+    #[test]
+    fn pruned_proof_matches_plain_fills((map, start) in map_strategy(), g in 0u16..1024) {
+        let mut map = map;
+        let goal = Cell::from_index(g);
+        map.set(goal, Knowledge::Open);
+        let known = |c: Cell| map.knowledge(c) == Knowledge::Open;
+        let optimistic = |c: Cell| map.knowledge(c) != Knowledge::Blocked;
+        let pess = reference_bfs(&known, start)[goal.index()];
+        let opt_field = reference_bfs(&optimistic, start);
+        let proof = Proof::check(&mut Flood::new(), &mut map, start, goal).unwrap();
+        prop_assert_eq!(proof.pessimistic.map(u32::from), pess);
+        prop_assert_eq!(proof.optimistic.map(u32::from), opt_field[goal.index()]);
+        if let Some(p) = pess {
+            for i in 0..1024u16 {
+                let c = Cell::from_index(i);
+                if let Some(d) = opt_field[c.index()] {
+                    if d + (c.torus_distance(goal) as u32) < p {
+                        prop_assert_eq!(map.number(c).map(u32::from), Some(d % 126));
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// A comb of long teeth reached at the same depth: a wide BFS frontier, well within the bound.
 #[test]
 fn comb_frontier_stays_within_the_proven_bound() {

@@ -1,5 +1,6 @@
-//! `avr-bench ELF [--json]`: the chip benchmarks' cycle counts (simavr, 20 MHz), as a table or
-//! one JSON object. `cargo xtask avr-bench` builds the ELF and calls this.
+//! `avr-bench ELF [--json] [--decisions]`: the chip benchmarks' cycle counts (simavr, 20 MHz),
+//! as a table or one JSON object; `--decisions` first lists every planner decision's cycles.
+//! `cargo xtask avr-bench` builds the ELF and calls this.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -12,7 +13,7 @@ fn main() -> ExitCode {
         .find(|a| !a.starts_with("--"))
         .map(PathBuf::from)
     else {
-        eprintln!("usage: avr-bench ELF [--json]");
+        eprintln!("usage: avr-bench ELF [--json] [--decisions]");
         return ExitCode::from(2);
     };
     let r = match labyrint_hil::bench(&elf, 2_000_000_000) {
@@ -22,6 +23,12 @@ fn main() -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
+    if args.iter().any(|a| a == "--decisions") {
+        // Every decision of the mission, in order: where the planner's time goes.
+        for (i, c) in r.of(4).iter().enumerate() {
+            println!("decision {i:3}: {c:7} cycles");
+        }
+    }
     let max = |id: u8| r.of(id).iter().copied().max().unwrap_or(0);
     let mean = |id: u8| {
         let v = r.of(id);
