@@ -1,4 +1,4 @@
-//! Links `labyrint-core` into an ATmega1284P binary, so that `cargo xtask avr-check` can prove
+//! Links `labyrint-core` and `labyrint-proto` into an ATmega1284P binary, so that `cargo xtask avr-check` can prove
 //! the core builds for the chip and report its code size. It fills a map, reads a route and
 //! checks the proof once, takes a few mission steps and control steps, then spins; nothing is optimised away thanks to `black_box`.
 #![no_std]
@@ -69,6 +69,19 @@ pub extern "C" fn main() -> ! {
             loaded: false,
         });
         black_box(robot.step(&inputs));
+    }
+    // The link protocol: a telemetry frame out, a command frame in.
+    let mut out = [0u8; labyrint_proto::MAX_FRAME];
+    let n = labyrint_proto::encode(
+        &labyrint_proto::ToPc::Heartbeat {
+            t_ms: black_box(20),
+        },
+        black_box(1),
+        &mut out,
+    );
+    let mut decoder = labyrint_proto::Decoder::<labyrint_proto::ToRobot>::new();
+    for &b in &out[..n] {
+        black_box(decoder.push(black_box(b)));
     }
     loop {
         black_box(&map);

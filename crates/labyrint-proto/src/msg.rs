@@ -1,0 +1,366 @@
+//! The messages. Codes of modes, tasks, states and phases are those of `labyrint-core`
+//! (`State::ALL` order and so on); this crate depends on nothing, so the chip links only what
+//! it uses.
+
+#[cfg(feature = "serde")]
+use serde::{Deserialize, Serialize};
+
+/// A cell field that holds no cell.
+pub const NO_CELL: u16 = 0xFFFF;
+
+/// Robot to PC: telemetry.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+pub enum ToPc {
+    /// Alive; the robot's clock.
+    Heartbeat {
+        /// Milliseconds since power-up.
+        t_ms: u32,
+    },
+    /// The sensor module's frame of this step.
+    Sensors {
+        /// Side distances `[x_v1, x_v2, x_h1, x_h2]`, mm.
+        side_mm: [u16; 4],
+        /// Forward distance, mm.
+        front_mm: u16,
+        /// Yaw rate, mrad/s.
+        gyro_mrad_s: i16,
+        /// Left encoder, ticks (wrapping).
+        enc_left: u16,
+        /// Right encoder, ticks (wrapping).
+        enc_right: u16,
+        /// The floor sensor sees the goal.
+        on_goal: bool,
+    },
+    /// Mode, task, state, pose and the phase clock.
+    Status {
+        /// 0 autonomous, 1 manual.
+        mode: u8,
+        /// Task code (Explore, Return, PickUp, Deliver, Done).
+        task: u8,
+        /// State code.
+        state: u8,
+        /// Mission phase code (Explore, Return, PickUp, Deliver, ReturnHome).
+        phase: u8,
+        /// The robot's map cell.
+        cell: u16,
+        /// Heading code (north, east, south, west).
+        heading: u8,
+        /// The goal's map cell, or [`NO_CELL`].
+        goal: u16,
+        /// The cell the planner is heading for, or [`NO_CELL`].
+        target: u16,
+        /// Manual mode stopped the motors: no command or heartbeat for too long.
+        link_lost: bool,
+        /// 0, or the failure's code.
+        failure: u8,
+        /// Milliseconds since the start button.
+        mission_ms: u32,
+    },
+    /// The controller's terms and the motor duties.
+    Control {
+        /// `e_x`, mm.
+        e_x: i16,
+        /// `e_theta`, mm.
+        e_theta: i16,
+        /// `u`, duty steps.
+        u: i16,
+        /// Left duty, signed: positive forward.
+        duty_left: i16,
+        /// Right duty, signed.
+        duty_right: i16,
+    },
+    /// One row of the robot's map: the seed's bytes (knowledge and flood numbers).
+    MapRow {
+        /// Row 0..32.
+        row: u8,
+        /// Its 32 bytes.
+        bytes: [u8; 32],
+    },
+    /// The tunable settings in force.
+    Gains {
+        /// `K_P`, Q8.
+        k_p: i16,
+        /// `K_D`, Q8.
+        k_d: i16,
+        /// Cruise speed, mm/s.
+        speed_mm_s: u16,
+        /// Junction threshold, mm/s.
+        junction_mm_s: u16,
+    },
+    /// The robot's side of the link: command frames taken and dropped.
+    LinkStats {
+        /// Frames decoded and acted on.
+        rx_ok: u16,
+        /// Malformed frames dropped.
+        rx_dropped: u16,
+    },
+}
+
+/// A manual drive direction.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+pub enum Drive {
+    /// Both wheels forward.
+    Forward,
+    /// Both wheels back.
+    Back,
+    /// Spin left on the spot.
+    Left,
+    /// Spin right on the spot.
+    Right,
+    /// Motors off.
+    Stop,
+}
+
+impl Drive {
+    const ALL: [Drive; 5] = [
+        Drive::Forward,
+        Drive::Back,
+        Drive::Left,
+        Drive::Right,
+        Drive::Stop,
+    ];
+}
+
+/// PC to robot: commands.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(Serialize, Deserialize))]
+pub enum ToRobot {
+    /// Switch mode.
+    SetMode {
+        /// Manual (else autonomous).
+        manual: bool,
+    },
+    /// Manual drive.
+    Drive {
+        /// Which way.
+        motion: Drive,
+        /// Duty 0..=255.
+        speed: u8,
+    },
+    /// New PD gains.
+    SetGains {
+        /// `K_P`, Q8.
+        k_p: i16,
+        /// `K_D`, Q8.
+        k_d: i16,
+    },
+    /// New cruise speed.
+    SetSpeed {
+        /// mm/s.
+        mm_s: u16,
+    },
+    /// New junction threshold.
+    SetJunction {
+        /// mm/s.
+        mm_s: u16,
+    },
+    /// The start button.
+    StartMission,
+    /// The package-loaded button.
+    PackageLoaded,
+    /// The PC is alive (keeps Manual mode driving).
+    Heartbeat,
+}
+
+use crate::wire::{FrameError, Reader, Wire, Writer};
+
+impl Wire for ToPc {
+    fn kind(&self) -> u8 {
+        match self {
+            ToPc::Heartbeat { .. } => 0x01,
+            ToPc::Sensors { .. } => 0x02,
+            ToPc::Status { .. } => 0x03,
+            ToPc::Control { .. } => 0x04,
+            ToPc::MapRow { .. } => 0x05,
+            ToPc::Gains { .. } => 0x06,
+            ToPc::LinkStats { .. } => 0x07,
+        }
+    }
+
+    fn write_body(&self, w: &mut Writer<'_>) {
+        match *self {
+            ToPc::Heartbeat { t_ms } => w.u32(t_ms),
+            ToPc::Sensors {
+                side_mm,
+                front_mm,
+                gyro_mrad_s,
+                enc_left,
+                enc_right,
+                on_goal,
+            } => {
+                for s in side_mm {
+                    w.u16(s);
+                }
+                w.u16(front_mm);
+                w.i16(gyro_mrad_s);
+                w.u16(enc_left);
+                w.u16(enc_right);
+                w.bool(on_goal);
+            }
+            ToPc::Status {
+                mode,
+                task,
+                state,
+                phase,
+                cell,
+                heading,
+                goal,
+                target,
+                link_lost,
+                failure,
+                mission_ms,
+            } => {
+                w.u8(mode);
+                w.u8(task);
+                w.u8(state);
+                w.u8(phase);
+                w.u16(cell);
+                w.u8(heading);
+                w.u16(goal);
+                w.u16(target);
+                w.bool(link_lost);
+                w.u8(failure);
+                w.u32(mission_ms);
+            }
+            ToPc::Control {
+                e_x,
+                e_theta,
+                u,
+                duty_left,
+                duty_right,
+            } => {
+                for v in [e_x, e_theta, u, duty_left, duty_right] {
+                    w.i16(v);
+                }
+            }
+            ToPc::MapRow { row, bytes } => {
+                w.u8(row);
+                w.bytes(&bytes);
+            }
+            ToPc::Gains {
+                k_p,
+                k_d,
+                speed_mm_s,
+                junction_mm_s,
+            } => {
+                w.i16(k_p);
+                w.i16(k_d);
+                w.u16(speed_mm_s);
+                w.u16(junction_mm_s);
+            }
+            ToPc::LinkStats { rx_ok, rx_dropped } => {
+                w.u16(rx_ok);
+                w.u16(rx_dropped);
+            }
+        }
+    }
+
+    fn read(kind: u8, r: &mut Reader<'_>) -> Result<ToPc, FrameError> {
+        Ok(match kind {
+            0x01 => ToPc::Heartbeat { t_ms: r.u32()? },
+            0x02 => ToPc::Sensors {
+                side_mm: [r.u16()?, r.u16()?, r.u16()?, r.u16()?],
+                front_mm: r.u16()?,
+                gyro_mrad_s: r.i16()?,
+                enc_left: r.u16()?,
+                enc_right: r.u16()?,
+                on_goal: r.bool()?,
+            },
+            0x03 => ToPc::Status {
+                mode: r.u8()?,
+                task: r.u8()?,
+                state: r.u8()?,
+                phase: r.u8()?,
+                cell: r.u16()?,
+                heading: r.u8()?,
+                goal: r.u16()?,
+                target: r.u16()?,
+                link_lost: r.bool()?,
+                failure: r.u8()?,
+                mission_ms: r.u32()?,
+            },
+            0x04 => ToPc::Control {
+                e_x: r.i16()?,
+                e_theta: r.i16()?,
+                u: r.i16()?,
+                duty_left: r.i16()?,
+                duty_right: r.i16()?,
+            },
+            0x05 => {
+                let row = r.u8()?;
+                if row >= 32 {
+                    return Err(FrameError::BadField);
+                }
+                let mut bytes = [0; 32];
+                r.fill(&mut bytes)?;
+                ToPc::MapRow { row, bytes }
+            }
+            0x06 => ToPc::Gains {
+                k_p: r.i16()?,
+                k_d: r.i16()?,
+                speed_mm_s: r.u16()?,
+                junction_mm_s: r.u16()?,
+            },
+            0x07 => ToPc::LinkStats {
+                rx_ok: r.u16()?,
+                rx_dropped: r.u16()?,
+            },
+            _ => return Err(FrameError::UnknownKind),
+        })
+    }
+}
+
+impl Wire for ToRobot {
+    fn kind(&self) -> u8 {
+        match self {
+            ToRobot::SetMode { .. } => 0x81,
+            ToRobot::Drive { .. } => 0x82,
+            ToRobot::SetGains { .. } => 0x83,
+            ToRobot::SetSpeed { .. } => 0x84,
+            ToRobot::SetJunction { .. } => 0x85,
+            ToRobot::StartMission => 0x86,
+            ToRobot::PackageLoaded => 0x87,
+            ToRobot::Heartbeat => 0x88,
+        }
+    }
+
+    fn write_body(&self, w: &mut Writer<'_>) {
+        match *self {
+            ToRobot::SetMode { manual } => w.bool(manual),
+            ToRobot::Drive { motion, speed } => {
+                w.u8(motion as u8);
+                w.u8(speed);
+            }
+            ToRobot::SetGains { k_p, k_d } => {
+                w.i16(k_p);
+                w.i16(k_d);
+            }
+            ToRobot::SetSpeed { mm_s } | ToRobot::SetJunction { mm_s } => w.u16(mm_s),
+            ToRobot::StartMission | ToRobot::PackageLoaded | ToRobot::Heartbeat => {}
+        }
+    }
+
+    fn read(kind: u8, r: &mut Reader<'_>) -> Result<ToRobot, FrameError> {
+        Ok(match kind {
+            0x81 => ToRobot::SetMode { manual: r.bool()? },
+            0x82 => ToRobot::Drive {
+                motion: *Drive::ALL
+                    .get(r.u8()? as usize)
+                    .ok_or(FrameError::BadField)?,
+                speed: r.u8()?,
+            },
+            0x83 => ToRobot::SetGains {
+                k_p: r.i16()?,
+                k_d: r.i16()?,
+            },
+            0x84 => ToRobot::SetSpeed { mm_s: r.u16()? },
+            0x85 => ToRobot::SetJunction { mm_s: r.u16()? },
+            0x86 => ToRobot::StartMission,
+            0x87 => ToRobot::PackageLoaded,
+            0x88 => ToRobot::Heartbeat,
+            _ => return Err(FrameError::UnknownKind),
+        })
+    }
+}
