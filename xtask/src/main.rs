@@ -13,12 +13,14 @@
 //! - `avr-bench [--json] [--decisions]`: runs the cycle benchmarks on the simulated chip
 //!   (simavr, 20 MHz); `--decisions` lists the cycles of every planner decision.
 //! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
+//! - `fuzz [--runs N]`: the link protocol's decoder under cargo-fuzz (default a million runs).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 /// Debian packages the checks need: the AVR toolchain (Debian's Rust with its source, for
-/// `build-std`), and what `avr-tester` needs to build simavr.
+/// `build-std`), what `avr-tester` needs to build simavr, and Chromium with its WebDriver
+/// for the ground station's browser tests (and OpenSSL's headers for the WebDriver client).
 const SYSTEM_PACKAGES: &[&str] = &[
     "rustc-web",
     "cargo-web",
@@ -31,6 +33,9 @@ const SYSTEM_PACKAGES: &[&str] = &[
     "libzstd-dev",
     "zlib1g-dev",
     "pkg-config",
+    "chromium",
+    "chromium-driver",
+    "libssl-dev",
 ];
 
 /// Whether a Debian package is installed.
@@ -55,9 +60,10 @@ fn main() -> ExitCode {
         ),
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
+        Some("fuzz") => fuzz(&args[1..]),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N]>"
             );
             return ExitCode::from(2);
         }
@@ -368,6 +374,33 @@ fn avr_bench(json: bool, decisions: bool) -> Result<(), String> {
         args.push("--decisions");
     }
     run(&root(), "cargo", &args, &[])
+}
+
+/// The link decoder under cargo-fuzz (libFuzzer) for a fixed number of runs.
+fn fuzz(args: &[String]) -> Result<(), String> {
+    let runs = match args.iter().position(|a| a == "--runs") {
+        Some(i) => args
+            .get(i + 1)
+            .and_then(|v| v.parse::<u64>().ok())
+            .ok_or("usage: cargo xtask fuzz [--runs N]")?,
+        None => 1_000_000,
+    };
+    let has_fuzz = Command::new("cargo")
+        .args(["fuzz", "--version"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !has_fuzz {
+        return Err("cargo-fuzz is missing: cargo install cargo-fuzz".into());
+    }
+    let runs = format!("-runs={runs}");
+    // libFuzzer's instrumentation needs unstable flags: the stable toolchain allows them with
+    // RUSTC_BOOTSTRAP.
+    run(
+        &root().join("crates/labyrint-proto"),
+        "cargo",
+        &["fuzz", "run", "decode", "--", &runs, "-max_len=512"],
+        &[("RUSTC_BOOTSTRAP", "1")],
+    )
 }
 
 /// Writes the firmware to a real board with avrdude.

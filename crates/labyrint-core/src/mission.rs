@@ -247,6 +247,11 @@ impl Mission {
         self.start
     }
 
+    /// The cell [`Strategy::Best`] is heading for, if it has chosen one.
+    pub fn target(&self) -> Option<Cell> {
+        self.target
+    }
+
     /// The goal, once seen.
     pub fn goal(&self) -> Option<Cell> {
         self.goal

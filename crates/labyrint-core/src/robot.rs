@@ -187,6 +187,8 @@ pub struct Telemetry {
     pub decision: Option<(Observation, Motion)>,
     /// Why the mission failed, if it did.
     pub failure: Option<Failure>,
+    /// Manual mode stopped the motors: the link went quiet ([`LINK_TIMEOUT_MS`]).
+    pub link_lost: bool,
 }
 
 /// The step function's answer.
@@ -204,6 +206,11 @@ pub struct Output {
 pub const DECIDE_BEFORE_MM: i32 = 70;
 /// Side sensors sit this far before and behind the robot's centre, mm.
 const HALF_D: i32 = D_MM as i32 / 2;
+/// In [`Mode::Manual`], the motors stop when no command or heartbeat came over the link for
+/// this long, ms: two of the ground station's heartbeats (one every 100 ms) missed. The robot
+/// then stands still within 500 ms of losing the link, the wheels' run-down included.
+pub const LINK_TIMEOUT_MS: u16 = 200;
+
 /// Half a turn and a quarter turn, mrad.
 const QUARTER_MRAD: i32 = 1571;
 
@@ -234,6 +241,8 @@ pub struct Robot {
     /// Samples since the last junction edge.
     quiet: u8,
     manual: ManualCommand,
+    /// Milliseconds since the link was last heard.
+    link_quiet_ms: u16,
     failure: Option<Failure>,
 }
 
@@ -263,6 +272,7 @@ impl Robot {
             junction: JunctionDetector::default(),
             quiet: 0,
             manual: ManualCommand::Stop,
+            link_quiet_ms: 0,
             failure: None,
         }
     }
@@ -295,6 +305,7 @@ impl Robot {
     /// Switches mode. Into Manual the motors stop until a command comes; back to Autonomous
     /// the robot waits for the start button again.
     pub fn set_mode(&mut self, mode: Mode) {
+        self.link_heard();
         if mode != self.mode {
             self.mode = mode;
             self.manual = ManualCommand::Stop;
@@ -305,9 +316,21 @@ impl Robot {
         }
     }
 
-    /// A manual drive command (used in Manual mode only).
+    /// A manual drive command (used in Manual mode only). It counts as hearing the link.
     pub fn manual(&mut self, cmd: ManualCommand) {
         self.manual = cmd;
+        self.link_heard();
+    }
+
+    /// Something good came over the link (any command, or a heartbeat): Manual mode keeps
+    /// driving for another [`LINK_TIMEOUT_MS`].
+    pub fn link_heard(&mut self) {
+        self.link_quiet_ms = 0;
+    }
+
+    /// Whether Manual mode has stopped the motors for want of the link.
+    pub fn link_lost(&self) -> bool {
+        self.mode == Mode::Manual && self.link_quiet_ms >= LINK_TIMEOUT_MS
     }
 
     /// One control step: a frame in, two motor commands and telemetry out.
@@ -326,6 +349,11 @@ impl Robot {
         // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost.
         self.yaw_urad += rate * T_S_MS as i32;
         self.yaw_mrad = self.yaw_urad / 1000;
+        self.link_quiet_ms = self.link_quiet_ms.saturating_add(T_S_MS as u16);
+        if self.link_lost() {
+            // The link watchdog: a robot driven by hand must not drive on blind.
+            self.manual = ManualCommand::Stop;
+        }
         let mut tele = Telemetry {
             mode: self.mode,
             task: self.mission.task(),
@@ -337,6 +365,7 @@ impl Robot {
             junction: (false, false),
             decision: None,
             failure: self.failure,
+            link_lost: self.link_lost(),
         };
         let (left, right) = match self.state {
             State::Idle => self.idle(inputs),
@@ -701,6 +730,57 @@ mod tests {
         // And accelerates, centred: equal duties in the middle of the corridor.
         let o = r.step(&inputs);
         assert!(o.left.duty > 0 && o.left.duty == o.right.duty && o.left.forward);
+    }
+
+    #[test]
+    fn manual_mode_stops_when_the_link_goes_quiet() {
+        let mut r = robot();
+        r.set_mode(Mode::Manual);
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        r.manual(ManualCommand::Forward(100));
+        let quiet_steps = (LINK_TIMEOUT_MS as u32 / T_S_MS) as usize;
+        for i in 1..quiet_steps {
+            let o = r.step(&inputs);
+            assert_eq!(o.left, forward(100), "step {i}");
+            assert!(!o.telemetry.link_lost);
+        }
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (stopped(), stopped()));
+        assert!(o.telemetry.link_lost);
+        // Stays stopped, even when the link comes back, until a new command.
+        r.link_heard();
+        let o = r.step(&inputs);
+        assert_eq!(o.left, stopped());
+        assert!(!o.telemetry.link_lost);
+        // A heartbeat a tick keeps a command alive for as long as they come.
+        r.manual(ManualCommand::Left(80));
+        for _ in 0..3 * quiet_steps {
+            r.link_heard();
+            assert_eq!(r.step(&inputs).right, forward(80));
+        }
+    }
+
+    #[test]
+    fn autonomous_mode_drives_on_without_the_link() {
+        let mut r = robot();
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            start: true,
+            ..Inputs::default()
+        };
+        for i in 0..100u16 {
+            let mut f = inputs;
+            f.frame.enc_left = i * 11;
+            f.frame.enc_right = i * 11;
+            let o = r.step(&f);
+            assert!(!o.telemetry.link_lost);
+            if i > 5 {
+                assert!(o.left.duty > 0, "step {i}: {:?}", o.telemetry.state);
+            }
+        }
     }
 
     #[test]

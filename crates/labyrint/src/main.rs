@@ -3,11 +3,13 @@
 //! The Labyrint command line. `labyrint run` (the main job) simulates a whole timed mission
 //! in the physics simulator; `labyrint tune` sweeps the PD gains. `labyrint maze ...` reads, checks, shows, renders and generates
 //! maze files; `labyrint explore` runs one mission at cell level and `labyrint bench`
-//! compares exploration strategies over many mazes. Run `labyrint --help` for the commands.
+//! compares exploration strategies over many mazes; `labyrint station` is the ground station
+//! in the browser and `labyrint replay` plays a recorded session back in it. Run `labyrint --help` for the commands.
 
 mod explore_cmd;
 mod maze_cmd;
 mod run_cmd;
+mod station_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -35,6 +37,10 @@ enum Command {
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
     Bench(explore_cmd::BenchArgs),
+    /// The ground station in the browser: live map, sensors, manual driving, tuning.
+    Station(station_cmd::StationArgs),
+    /// Play a recorded station session back in the station.
+    Replay(station_cmd::ReplayArgs),
 }
 
 fn main() -> ExitCode {
@@ -46,6 +52,8 @@ fn main() -> ExitCode {
         Command::Hil(args) => run_cmd::hil(args),
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => explore_cmd::bench(args),
+        Command::Station(args) => station_cmd::station(args),
+        Command::Replay(args) => station_cmd::replay(args),
     };
     match result {
         Ok(code) => code,

@@ -1,0 +1,246 @@
+//! The station's model of the robot, fed by telemetry, and what it tells the pages.
+
+use crate::record::{Entry, Recorder};
+use labyrint_core::{Cell, FillMode, Flood, Map, Stop};
+use labyrint_proto::{Stats, ToPc, ToRobot, NO_CELL};
+use serde::Serialize;
+
+/// What the station adds to the robot's own messages, for the pages.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub enum StationMsg {
+    /// The planned route: the robot's cell first, then each cell to its target (the
+    /// planner's target while exploring, the start or the goal on the fixed legs).
+    Route {
+        /// Map cell indices.
+        cells: Vec<u16>,
+    },
+    /// The station's side of the link.
+    Link {
+        /// Frames decoded.
+        ok: u32,
+        /// Malformed frames dropped.
+        dropped: u32,
+        /// Frames lost, by sequence numbers.
+        lost: u32,
+    },
+    /// What this station shows.
+    Source {
+        /// Where the telemetry comes from.
+        name: String,
+        /// A replay: commands are not sent anywhere.
+        replay: bool,
+    },
+}
+
+/// One message for the pages: the robot's, or the station's.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+#[serde(untagged)]
+pub enum PageMsg {
+    /// From the robot.
+    Robot(ToPc),
+    /// From the station.
+    Station(StationMsg),
+}
+
+/// The last of everything the robot said, and the map it is building.
+#[derive(Clone)]
+pub struct Model {
+    /// The robot's map bytes, as received row by row.
+    pub map: Map,
+    /// The last status.
+    pub status: Option<ToPc>,
+    /// The last gains.
+    pub gains: Option<ToPc>,
+    /// The last sensor frame.
+    pub sensors: Option<ToPc>,
+    /// The last controller terms.
+    pub control: Option<ToPc>,
+    /// The last route.
+    pub route: Vec<u16>,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model {
+            map: Map::new(),
+            status: None,
+            gains: None,
+            sensors: None,
+            control: None,
+            route: Vec::new(),
+        }
+    }
+}
+
+impl Model {
+    /// Takes in one telemetry message.
+    pub fn apply(&mut self, msg: &ToPc) {
+        match *msg {
+            ToPc::MapRow { row, bytes } => {
+                let mut all = *self.map.bytes();
+                let r = (row as usize % 32) * 32;
+                all[r..r + 32].copy_from_slice(&bytes);
+                self.map = Map::from_bytes(all);
+            }
+            ToPc::Status { .. } => self.status = Some(*msg),
+            ToPc::Gains { .. } => self.gains = Some(*msg),
+            ToPc::Sensors { .. } => self.sensors = Some(*msg),
+            ToPc::Control { .. } => self.control = Some(*msg),
+            ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } => {}
+        }
+    }
+
+    /// Where the robot is heading: the planner's target, else the start or the goal by task.
+    fn destination(&self) -> Option<(Cell, Cell)> {
+        let Some(ToPc::Status {
+            cell,
+            task,
+            goal,
+            target,
+            ..
+        }) = self.status
+        else {
+            return None;
+        };
+        let here = Cell::from_index(cell);
+        let dest = match task {
+            0 if target != NO_CELL => target,
+            1 | 2 | 4 => Cell::ORIGIN.index() as u16,
+            3 if goal != NO_CELL => goal,
+            _ => return None,
+        };
+        Some((here, Cell::from_index(dest)))
+    }
+
+    /// The shortest route through known cells from the robot to its destination.
+    pub fn plan(&self) -> Vec<u16> {
+        let Some((here, dest)) = self.destination() else {
+            return Vec::new();
+        };
+        let mut map = self.map.clone();
+        let mut flood = Flood::new();
+        let Ok(fill) = flood.fill(&mut map, dest, FillMode::Known, Stop::Target(here)) else {
+            return Vec::new();
+        };
+        let Some((_, dist)) = fill.found else {
+            return Vec::new();
+        };
+        let mut cells = vec![here.index() as u16];
+        let _ =
+            labyrint_core::route::walk(&map, here, labyrint_core::Heading::North, dist, |c, _| {
+                cells.push(c.index() as u16);
+                false
+            });
+        cells
+    }
+
+    /// Everything a page that just connected needs, as messages.
+    pub fn snapshot(&self) -> Vec<PageMsg> {
+        let mut out = Vec::new();
+        let bytes = self.map.bytes();
+        for row in 0..32 {
+            let mut r = [0u8; 32];
+            r.copy_from_slice(&bytes[row * 32..row * 32 + 32]);
+            out.push(PageMsg::Robot(ToPc::MapRow {
+                row: row as u8,
+                bytes: r,
+            }));
+        }
+        for m in [self.status, self.gains, self.sensors, self.control]
+            .into_iter()
+            .flatten()
+        {
+            out.push(PageMsg::Robot(m));
+        }
+        out.push(PageMsg::Station(StationMsg::Route {
+            cells: self.route.clone(),
+        }));
+        out
+    }
+}
+
+/// The station's core: the model, the recording, and the messages for the pages.
+pub struct Hub {
+    /// The model.
+    pub model: Model,
+    recorder: Option<Recorder>,
+    /// The first error writing the recording, if any.
+    pub record_error: Option<String>,
+    last_plan_key: Option<(u16, u16, u16)>,
+    map_changed: bool,
+}
+
+impl Hub {
+    /// A hub recording to `recorder`, if given.
+    pub fn new(recorder: Option<Recorder>) -> Hub {
+        Hub {
+            model: Model::default(),
+            recorder,
+            record_error: None,
+            last_plan_key: None,
+            map_changed: false,
+        }
+    }
+
+    fn record(&mut self, entry: Entry) {
+        if let Some(r) = &mut self.recorder {
+            if let Err(e) = r.write(&entry) {
+                self.record_error.get_or_insert(e);
+            }
+        }
+    }
+
+    fn now(&self) -> u64 {
+        self.recorder.as_ref().map_or(0, |r| r.now_ms())
+    }
+
+    /// A telemetry message: recorded, applied, and turned into messages for the pages.
+    pub fn telemetry(&mut self, msg: ToPc) -> Vec<PageMsg> {
+        self.record(Entry::Robot {
+            t_ms: self.now(),
+            msg,
+        });
+        self.replayed(msg)
+    }
+
+    /// Like [`Hub::telemetry`] but not recorded (a replay).
+    pub fn replayed(&mut self, msg: ToPc) -> Vec<PageMsg> {
+        self.model.apply(&msg);
+        let mut out = vec![PageMsg::Robot(msg)];
+        match msg {
+            ToPc::MapRow { .. } => self.map_changed = true,
+            ToPc::Status {
+                cell, target, task, ..
+            } => {
+                let key = (cell, target, task as u16);
+                if self.last_plan_key != Some(key) || self.map_changed {
+                    self.last_plan_key = Some(key);
+                    self.map_changed = false;
+                    self.model.route = self.model.plan();
+                    out.push(PageMsg::Station(StationMsg::Route {
+                        cells: self.model.route.clone(),
+                    }));
+                }
+            }
+            _ => {}
+        }
+        out
+    }
+
+    /// A command from a page: recorded.
+    pub fn command(&mut self, msg: ToRobot) {
+        self.record(Entry::Station {
+            t_ms: self.now(),
+            msg,
+        });
+    }
+
+    /// The link's counts, for the pages.
+    pub fn link(stats: &Stats) -> PageMsg {
+        PageMsg::Station(StationMsg::Link {
+            ok: stats.ok,
+            dropped: stats.dropped(),
+            lost: stats.seq_gaps,
+        })
+    }
+}

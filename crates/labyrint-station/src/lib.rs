@@ -1,0 +1,96 @@
+//! The ground station: a web page that shows what the robot knows and does, live, and drives
+//! and tunes it (SPEC 1 manual mode, SPEC 4.2 gains found by experiment).
+//!
+//! - [`robot`]: a simulated robot speaking the link protocol (the physics simulator and the
+//!   core's control module, with the firmware's side of the link).
+//! - [`link`]: where the robot is: in process, or behind a serial port.
+//! - [`hub`]: the station's model of the robot and the messages for the pages.
+//! - [`record`]: every session recorded, and read back for replay.
+//! - [`server`]: axum, the page, one WebSocket per page.
+//!
+//! [`run`] puts them together for `labyrint station` and `labyrint replay`.
+
+pub mod hub;
+pub mod link;
+pub mod record;
+pub mod robot;
+pub mod server;
+
+use hub::{Hub, StationMsg};
+use labyrint_proto::ToPc;
+use link::Link;
+use record::{Entry, Recorder, Recording};
+use std::path::PathBuf;
+use std::sync::mpsc::channel;
+use std::time::{Duration, Instant};
+
+/// What `labyrint station` and `labyrint replay` were asked for.
+pub struct Options {
+    /// TCP port on 127.0.0.1 (0: any free one).
+    pub port: u16,
+    /// Where to record the session (`None`: not recorded; a replay never is).
+    pub record: Option<PathBuf>,
+    /// Called with the page's address once the server listens.
+    pub on_listen: Box<dyn FnOnce(std::net::SocketAddr) + Send>,
+}
+
+/// A link that plays back the telemetry of `recording` at `speed` times its pace; commands
+/// go nowhere.
+pub fn replay(recording: Recording, speed: f64) -> Link {
+    let (cmd_tx, cmd_rx) = channel();
+    let (tele_tx, tele_rx) = channel::<ToPc>();
+    std::thread::spawn(move || {
+        let _keep = cmd_rx;
+        let start = Instant::now();
+        for e in recording.entries {
+            if let Entry::Robot { t_ms, msg } = e {
+                let at = Duration::from_secs_f64(t_ms as f64 / 1000.0 / speed.max(0.01));
+                if let Some(wait) = at.checked_sub(start.elapsed()) {
+                    std::thread::sleep(wait);
+                }
+                if tele_tx.send(msg).is_err() {
+                    return;
+                }
+            }
+        }
+        // Keep the link open so the pages keep their last picture.
+        loop {
+            std::thread::sleep(Duration::from_secs(3600));
+        }
+    });
+    Link {
+        telemetry: tele_rx,
+        commands: cmd_tx,
+        stats: Default::default(),
+    }
+}
+
+/// Serves the station for `link` until the process ends.
+///
+/// # Errors
+///
+/// If the port cannot be bound, the recording cannot be created, or the server fails.
+pub fn run(link: Link, source: StationMsg, opts: Options) -> Result<(), String> {
+    let name = match &source {
+        StationMsg::Source { name, .. } => name.clone(),
+        _ => String::new(),
+    };
+    let recorder = match &opts.record {
+        Some(p) => Some(Recorder::create(p, &name)?),
+        None => None,
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| format!("cannot start the server's runtime: {e}"))?;
+    rt.block_on(async move {
+        let listener = tokio::net::TcpListener::bind(("127.0.0.1", opts.port))
+            .await
+            .map_err(|e| format!("127.0.0.1:{}: {e}", opts.port))?;
+        let addr = listener.local_addr().map_err(|e| e.to_string())?;
+        (opts.on_listen)(addr);
+        server::serve(listener, link, Hub::new(recorder), source)
+            .await
+            .map_err(|e| format!("server: {e}"))
+    })
+}

@@ -1,0 +1,167 @@
+//! Session recordings: every message both ways, with its time, one JSON object a line.
+//!
+//! ```text
+//! {"labyrint_recording":1,"source":"simulated: built-in maze","started_unix_ms":1765670400000}
+//! {"t_ms":0,"from":"robot","msg":{"Status":{"mode":0,"task":0,...}}}
+//! {"t_ms":20,"from":"station","msg":{"SetGains":{"k_p":320,"k_d":600}}}
+//! ```
+//!
+//! `t_ms` counts from the start of the session; `from` is `robot` (a [`ToPc`]) or `station`
+//! (a [`ToRobot`]). Each line is written and flushed as it happens, so a crash of the station
+//! loses at most the line being written.
+
+use labyrint_proto::{ToPc, ToRobot};
+use serde::{Deserialize, Serialize};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Instant, SystemTime, UNIX_EPOCH};
+
+/// The format's version, in the header line.
+pub const FORMAT: u32 = 1;
+
+/// The first line.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Header {
+    /// [`FORMAT`].
+    pub labyrint_recording: u32,
+    /// What the station was connected to.
+    pub source: String,
+    /// When the session started, ms since 1970.
+    pub started_unix_ms: u64,
+}
+
+/// One message.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(tag = "from", rename_all = "lowercase")]
+pub enum Entry {
+    /// Telemetry.
+    Robot {
+        /// ms since the session started.
+        t_ms: u64,
+        /// The message.
+        msg: ToPc,
+    },
+    /// A command.
+    Station {
+        /// ms since the session started.
+        t_ms: u64,
+        /// The message.
+        msg: ToRobot,
+    },
+}
+
+impl Entry {
+    /// Its time, ms since the session started.
+    pub fn t_ms(&self) -> u64 {
+        match self {
+            Entry::Robot { t_ms, .. } | Entry::Station { t_ms, .. } => *t_ms,
+        }
+    }
+}
+
+/// Writes a recording as the session goes.
+pub struct Recorder {
+    file: File,
+    path: PathBuf,
+    started: Instant,
+}
+
+impl Recorder {
+    /// Creates `path` and writes the header.
+    ///
+    /// # Errors
+    ///
+    /// If the file cannot be created or written.
+    pub fn create(path: &Path, source: &str) -> Result<Recorder, String> {
+        let mut file = File::create(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let header = Header {
+            labyrint_recording: FORMAT,
+            source: source.into(),
+            started_unix_ms: SystemTime::now()
+                .duration_since(UNIX_EPOCH)
+                .map_or(0, |d| d.as_millis() as u64),
+        };
+        let line = serde_json::to_string(&header).map_err(|e| e.to_string())?;
+        writeln!(file, "{line}").map_err(|e| format!("{}: {e}", path.display()))?;
+        Ok(Recorder {
+            file,
+            path: path.into(),
+            started: Instant::now(),
+        })
+    }
+
+    /// Where it writes.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// ms since the session started.
+    pub fn now_ms(&self) -> u64 {
+        self.started.elapsed().as_millis() as u64
+    }
+
+    /// Appends one entry, written through to the file.
+    ///
+    /// # Errors
+    ///
+    /// If the file cannot be written.
+    pub fn write(&mut self, entry: &Entry) -> Result<(), String> {
+        let line = serde_json::to_string(entry).map_err(|e| e.to_string())?;
+        writeln!(self.file, "{line}").map_err(|e| format!("{}: {e}", self.path.display()))
+    }
+}
+
+/// A recording read back.
+#[derive(Clone, Debug)]
+pub struct Recording {
+    /// Its header.
+    pub header: Header,
+    /// Its messages, in order.
+    pub entries: Vec<Entry>,
+}
+
+impl Recording {
+    /// Reads `path`.
+    ///
+    /// # Errors
+    ///
+    /// `FILE:LINE:COLUMN: what` for the first line that is not an entry, or if the file cannot
+    /// be read. A recording cut short by a crash (its last line incomplete) is read up to
+    /// that line, which is reported as an error only if it is not the last.
+    pub fn read(path: &Path) -> Result<Recording, String> {
+        let f = File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut lines = BufReader::new(f).lines().enumerate().peekable();
+        let at = |n: usize, e: &serde_json::Error| {
+            format!("{}:{}:{}: {e}", path.display(), n + 1, e.column())
+        };
+        let header: Header = match lines.next() {
+            Some((n, line)) => {
+                let line = line.map_err(|e| format!("{}:{}: {e}", path.display(), n + 1))?;
+                serde_json::from_str(&line).map_err(|e| at(n, &e))?
+            }
+            None => return Err(format!("{}:1:1: empty file, no header", path.display())),
+        };
+        if header.labyrint_recording != FORMAT {
+            return Err(format!(
+                "{}:1:1: recording format {}, this station reads {FORMAT}",
+                path.display(),
+                header.labyrint_recording
+            ));
+        }
+        let mut entries = Vec::new();
+        while let Some((n, line)) = lines.next() {
+            let line = line.map_err(|e| format!("{}:{}: {e}", path.display(), n + 1))?;
+            if line.trim().is_empty() {
+                continue;
+            }
+            match serde_json::from_str::<Entry>(&line) {
+                Ok(e) => entries.push(e),
+                // The last line of a crashed session may be cut: keep what came before.
+                Err(e) if e.is_eof() && lines.peek().is_none() => break,
+                Err(e) => return Err(at(n, &e)),
+            }
+        }
+        Ok(Recording { header, entries })
+    }
+}

@@ -1,0 +1,232 @@
+//! The station in a real browser: headless Chromium driven over WebDriver (chromedriver).
+//! The page loads; a mission started from the page updates the map; a gain slider changes
+//! the gain the robot reports; a manual drive by key presses moves the robot. A screenshot
+//! of the station during the mission is saved to `target/station-screenshot.png`.
+//!
+//! Needs Debian's `chromium` and `chromium-driver` (`cargo xtask install-deps`); fails, and
+//! says so, without them.
+
+use fantoccini::actions::{InputSource, KeyAction, KeyActions};
+use fantoccini::key::Key;
+use fantoccini::{Client, ClientBuilder, Locator};
+use labyrint_sim::physics::Config;
+use labyrint_station::hub::{Hub, StationMsg};
+use labyrint_station::record::Recorder;
+use labyrint_station::{link, server};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+
+fn target_dir() -> PathBuf {
+    let dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    std::fs::create_dir_all(&dir).expect("target directory");
+    // Chromium wants a plain absolute path for its profile.
+    std::fs::canonicalize(&dir).expect("target directory")
+}
+
+async fn js(c: &Client, script: &str) -> Value {
+    c.execute(script, vec![]).await.expect(script)
+}
+
+/// Waits until `script` returns true, or fails after `secs` with `what`.
+async fn wait_for(c: &Client, script: &str, secs: u64, what: &str) {
+    let t = Instant::now();
+    while t.elapsed() < Duration::from_secs(secs) {
+        if js(c, script).await == Value::Bool(true) {
+            return;
+        }
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    panic!("{what}: `{script}` not true after {secs} s");
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn station_in_headless_chromium() {
+    for tool in [CHROMIUM, CHROMEDRIVER] {
+        assert!(
+            Path::new(tool).exists(),
+            "{tool} is missing: apt-get install -y chromium chromium-driver (or cargo xtask install-deps)"
+        );
+    }
+    // The station, with a simulated robot on the built-in maze at four times real time.
+    let maze = labyrint_maze::parse(
+        "default.maze",
+        include_str!("../../labyrint/mazes/default.maze"),
+    )
+    .expect("built-in maze");
+    let link = link::simulated(maze, Config::default(), 4.0);
+    let record = target_dir().join("station-browser-test.jsonl");
+    let hub = Hub::new(Some(Recorder::create(&record, "browser test").unwrap()));
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let source = StationMsg::Source {
+        name: "browser test".into(),
+        replay: false,
+    };
+    tokio::spawn(server::serve(listener, link, hub, source));
+
+    // chromedriver on a free port.
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let _driver = tokio::process::Command::new(CHROMEDRIVER)
+        .arg(format!("--port={port}"))
+        .arg("--log-path=/tmp/cd-test.log")
+        .arg("--verbose")
+        .kill_on_drop(true)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("chromedriver starts");
+    let profile = target_dir().join(format!("chromium-profile-{}", std::process::id()));
+    let caps = json!({
+        "goog:chromeOptions": {
+            "binary": CHROMIUM,
+            "args": [
+                "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                "--disable-component-update", "--no-first-run", "--disable-sync",
+                "--window-size=1280,1100", format!("--user-data-dir={}", profile.display()),
+            ]
+        }
+    });
+    let caps = caps.as_object().unwrap().clone();
+    // Wait until chromedriver listens, then open one session.
+    let t = Instant::now();
+    while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
+        assert!(
+            t.elapsed() < Duration::from_secs(20),
+            "chromedriver does not listen"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+    let client: Result<Client, String> = ClientBuilder::native()
+        .capabilities(caps)
+        .connect(&format!("http://127.0.0.1:{port}"))
+        .await
+        .map_err(|e| e.to_string());
+    let c = client.unwrap_or_else(|e| panic!("no WebDriver session with chromedriver: {e}"));
+
+    // 1. The page loads and hears the robot.
+    c.goto(&format!("http://{addr}/")).await.unwrap();
+    assert_eq!(c.title().await.unwrap(), "Labyrint ground station");
+    wait_for(
+        &c,
+        "return window.labyrint.st.status !== null",
+        20,
+        "telemetry",
+    )
+    .await;
+    let known_before = js(&c, "return window.labyrint.knownCells()")
+        .await
+        .as_u64()
+        .unwrap();
+
+    // 2. A mission started from the page updates the map.
+    c.find(Locator::Id("start"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        &format!(
+            "return window.labyrint.knownCells() >= {}",
+            known_before + 20
+        ),
+        60,
+        "the map grows as the robot explores",
+    )
+    .await;
+    wait_for(
+        &c,
+        "return window.labyrint.st.route.length > 1",
+        30,
+        "a planned route",
+    )
+    .await;
+
+    // 3. A gain slider changes the gain the robot reports.
+    js(
+        &c,
+        "const s = document.getElementById('kp'); s.value = 512; \
+         s.dispatchEvent(new Event('input')); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        "return window.labyrint.st.gains && window.labyrint.st.gains.k_p === 512 \
+         && document.getElementById('kp-reported').textContent === '512'",
+        10,
+        "the robot reports the new K_P",
+    )
+    .await;
+
+    // A picture of the station during the mission.
+    tokio::time::sleep(Duration::from_secs(4)).await;
+    let png = c.screenshot().await.unwrap();
+    let shot = target_dir().join("station-screenshot.png");
+    std::fs::write(&shot, &png).unwrap();
+    assert!(png.len() > 10_000, "a real picture: {} bytes", png.len());
+
+    // 4. Manual mode; holding the left arrow key spins the robot, releasing it stops it.
+    c.find(Locator::Id("manual"))
+        .await
+        .unwrap()
+        .click()
+        .await
+        .unwrap();
+    wait_for(
+        &c,
+        "return window.labyrint.st.status.mode === 1",
+        10,
+        "manual mode",
+    )
+    .await;
+    let enc = |v: Value| v["enc_right"].as_i64().unwrap();
+    let before = enc(js(&c, "return window.labyrint.st.sensors").await);
+    let keys = KeyActions::new("keyboard".into())
+        .then(KeyAction::Down {
+            value: Key::Left.into(),
+        })
+        .then(KeyAction::Pause {
+            duration: Duration::from_millis(1500),
+        });
+    c.perform_actions(keys).await.unwrap();
+    let during = js(&c, "return window.labyrint.st.control").await;
+    assert!(
+        during["duty_right"].as_i64().unwrap() > 0 && during["duty_left"].as_i64().unwrap() < 0,
+        "spinning left while the key is held: {during}"
+    );
+    let up = KeyActions::new("keyboard".into()).then(KeyAction::Up {
+        value: Key::Left.into(),
+    });
+    c.perform_actions(up).await.unwrap();
+    let after = enc(js(&c, "return window.labyrint.st.sensors").await);
+    let moved = (after - before).rem_euclid(65536);
+    assert!(moved > 50, "the right wheel turned: {before} -> {after}");
+    wait_for(
+        &c,
+        "const k = window.labyrint.st.control; return k.duty_left === 0 && k.duty_right === 0",
+        5,
+        "motors stop when the key is released",
+    )
+    .await;
+    let errors = js(
+        &c,
+        "return window.labyrint.st.link ? window.labyrint.st.link.dropped : 0",
+    )
+    .await;
+    assert_eq!(errors, json!(0), "no frame dropped on the way");
+    c.close().await.unwrap();
+    let _ = std::fs::remove_dir_all(&profile);
+    // The session was recorded.
+    let rec = labyrint_station::record::Recording::read(&record).unwrap();
+    assert!(rec.entries.len() > 100);
+}

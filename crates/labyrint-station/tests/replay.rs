@@ -1,0 +1,105 @@
+//! Recording and replay: a session's recording, played back, rebuilds the map of the run; a
+//! recording cut by a crash reads up to the cut; a damaged one names its line and column.
+
+use labyrint_maze::parse_file;
+use labyrint_proto::{Decoder, ToPc, ToRobot};
+use labyrint_sim::physics::Config;
+use labyrint_station::hub::Hub;
+use labyrint_station::link::Encoder;
+use labyrint_station::record::{Recorder, Recording};
+use labyrint_station::robot::SimRobot;
+use std::path::PathBuf;
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("labyrint-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn replay_rebuilds_the_map_of_the_run() {
+    let maze = parse_file(std::path::Path::new(
+        "../../../shared/mazes/handmade/tiny.maze",
+    ))
+    .or_else(|_| {
+        parse_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../../shared/mazes/handmade/tiny.maze"),
+        )
+    })
+    .expect("handmade/tiny.maze");
+    let path = temp("tiny.jsonl");
+    let mut hub = Hub::new(Some(Recorder::create(&path, "test: tiny").unwrap()));
+    let mut sim = SimRobot::new(&maze, &Config::default());
+    let (mut enc, mut dec) = (Encoder::default(), Decoder::<ToPc>::new());
+    let mut rx = Vec::new();
+    enc.push(&ToRobot::StartMission, &mut rx);
+    hub.command(ToRobot::StartMission);
+    let mut done_for = 0;
+    for _ in 0..20_000 {
+        let mut tx = Vec::new();
+        sim.tick(&rx, &mut tx);
+        rx.clear();
+        for m in tx.iter().filter_map(|&b| dec.push(b)) {
+            hub.telemetry(m.msg);
+        }
+        if sim.robot().state() == labyrint_core::robot::State::Done {
+            done_for += 1;
+            if done_for > 20 {
+                break;
+            }
+        }
+    }
+    assert!(done_for > 20, "the mission on tiny.maze finished");
+    let robot_map = *sim.robot().mission().map().bytes();
+    assert_eq!(
+        hub.model.map.bytes(),
+        &robot_map,
+        "the station's live map is the robot's"
+    );
+    assert!(hub.record_error.is_none());
+    drop(hub);
+
+    let rec = Recording::read(&path).unwrap();
+    assert_eq!(rec.header.source, "test: tiny");
+    let mut replay = Hub::new(None);
+    for e in &rec.entries {
+        if let labyrint_station::record::Entry::Robot { msg, .. } = e {
+            replay.replayed(*msg);
+        }
+    }
+    assert_eq!(
+        replay.model.map.bytes(),
+        &robot_map,
+        "the replay rebuilds the map"
+    );
+    assert_eq!(replay.model.status, hub_status(&rec));
+
+    // A crash mid-line: everything before the cut is still read.
+    let text = std::fs::read_to_string(&path).unwrap();
+    let cut = temp("cut.jsonl");
+    std::fs::write(&cut, &text[..text.len() - 10]).unwrap();
+    let short = Recording::read(&cut).unwrap();
+    assert_eq!(short.entries.len(), rec.entries.len() - 1);
+
+    // A damaged line in the middle: its file, line and column.
+    let mut lines: Vec<&str> = text.lines().collect();
+    lines[5] = "{\"t_ms\": 1, \"from\": \"robot\", \"msg\": {\"Status\": 3}}";
+    let bad = temp("bad.jsonl");
+    std::fs::write(&bad, lines.join("\n")).unwrap();
+    let err = Recording::read(&bad).unwrap_err();
+    assert!(
+        err.starts_with(&format!("{}:6:", bad.display())),
+        "names the line: {err}"
+    );
+}
+
+fn hub_status(rec: &Recording) -> Option<ToPc> {
+    rec.entries.iter().rev().find_map(|e| match e {
+        labyrint_station::record::Entry::Robot {
+            msg: m @ ToPc::Status { .. },
+            ..
+        } => Some(*m),
+        _ => None,
+    })
+}

@@ -1,0 +1,117 @@
+//! `labyrint station` and `labyrint replay`: the ground station in the browser.
+
+use crate::maze_cmd;
+use clap::Args;
+use labyrint_sim::physics::Config;
+use labyrint_station::hub::StationMsg;
+use labyrint_station::record::Recording;
+use labyrint_station::{link, Options};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{SystemTime, UNIX_EPOCH};
+
+/// `labyrint station`.
+#[derive(Args)]
+pub struct StationArgs {
+    /// Port on 127.0.0.1 for the page (0: any free one).
+    #[arg(long, default_value_t = 8018)]
+    port: u16,
+    /// The simulated robot's maze (default: the built-in maze).
+    #[arg(long, conflicts_with = "serial")]
+    maze: Option<PathBuf>,
+    /// Talk to a real robot on this serial port (e.g. /dev/rfcomm0) instead of simulating one.
+    #[arg(long)]
+    serial: Option<String>,
+    /// Baud rate of --serial.
+    #[arg(long, default_value_t = 115_200)]
+    baud: u32,
+    /// Simulated time per real time (the simulated robot only).
+    #[arg(long, default_value_t = 1.0)]
+    speed: f64,
+    /// Random seed of the simulation.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Where to record the session (default: labyrint-session-<unix time>.jsonl here).
+    #[arg(long)]
+    record: Option<PathBuf>,
+}
+
+/// `labyrint replay`.
+#[derive(Args)]
+pub struct ReplayArgs {
+    /// A recording made by `labyrint station`.
+    file: PathBuf,
+    /// Port on 127.0.0.1 for the page.
+    #[arg(long, default_value_t = 8018)]
+    port: u16,
+    /// Playback speed (2: twice as fast).
+    #[arg(long, default_value_t = 1.0)]
+    speed: f64,
+}
+
+fn announce(addr: std::net::SocketAddr) {
+    println!("ground station: http://{addr}/  (Ctrl-C to stop)");
+}
+
+/// Runs `labyrint station`.
+pub fn station(args: StationArgs) -> Result<ExitCode, String> {
+    if !(args.speed > 0.0 && args.speed <= 100.0) {
+        return Err(format!("--speed {}: must be in (0, 100]", args.speed));
+    }
+    let (name, link) = match &args.serial {
+        Some(path) => (
+            format!("serial {path} at {} baud", args.baud),
+            link::serial(path, args.baud)?,
+        ),
+        None => {
+            let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
+            let cfg = Config {
+                seed: args.seed,
+                ..Config::default()
+            };
+            (
+                format!("simulated robot on {name}"),
+                link::simulated(maze, cfg, args.speed),
+            )
+        }
+    };
+    let record = args.record.unwrap_or_else(|| {
+        let t = SystemTime::now()
+            .duration_since(UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        PathBuf::from(format!("labyrint-session-{t}.jsonl"))
+    });
+    println!("recording to {}", record.display());
+    labyrint_station::run(
+        link,
+        StationMsg::Source {
+            name,
+            replay: false,
+        },
+        Options {
+            port: args.port,
+            record: Some(record),
+            on_listen: Box::new(announce),
+        },
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Runs `labyrint replay`.
+pub fn replay(args: ReplayArgs) -> Result<ExitCode, String> {
+    if !(args.speed > 0.0 && args.speed <= 100.0) {
+        return Err(format!("--speed {}: must be in (0, 100]", args.speed));
+    }
+    let rec = Recording::read(&args.file)?;
+    let name = format!("replay of {} ({})", args.file.display(), rec.header.source);
+    labyrint_station::run(
+        labyrint_station::replay(rec, args.speed),
+        StationMsg::Source { name, replay: true },
+        Options {
+            port: args.port,
+            record: None,
+            on_listen: Box::new(announce),
+        },
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
