@@ -31,7 +31,7 @@ pub struct StationArgs {
     /// Random seed of the simulation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Where to record the session (default: labyrint-session-<unix time>.jsonl here).
+    /// Where to record the session (default: `labyrint-session-UNIXTIME.jsonl` here).
     #[arg(long)]
     record: Option<PathBuf>,
 }
