@@ -1,11 +1,10 @@
 //! The hardware the control module needs, behind one small trait, implemented twice: by the
 //! firmware on the ATmega1284P's registers and by the physics simulator on its world.
 //!
-//! [`control_step`] is the whole of one tick on either: take the sensor module's frame and
-//! the buttons, run [`Robot::step`], set the motors, send the status frame.
+//! [`control_step`] is the whole of one tick on either: take the PC's commands, the sensor
+//! module's frame and the buttons, run [`Robot::step`], set the motors, send the telemetry.
 
-use crate::link::Status;
-use crate::mission::Phase;
+use crate::remote::{ChipStats, RemoteLink};
 use crate::robot::{Inputs, MotorCommand, Output, Robot};
 use crate::sensor::SensorFrame;
 
@@ -17,8 +16,12 @@ pub trait Hardware {
     fn buttons(&mut self) -> (bool, bool);
     /// Sets both motors' PWM duty and direction.
     fn set_motors(&mut self, left: MotorCommand, right: MotorCommand);
-    /// Sends the status frame on the PC link.
-    fn send_status(&mut self, status: &Status);
+    /// The next byte that came over the PC link, if any.
+    fn pc_byte(&mut self) -> Option<u8> {
+        None
+    }
+    /// Sends bytes over the PC link (one protocol frame at a time).
+    fn send_pc(&mut self, bytes: &[u8]);
     /// CPU cycles / 64 spent in this tick so far (0 where there is no CPU to count).
     fn step_ticks(&mut self) -> u16 {
         0
@@ -29,33 +32,31 @@ pub trait Hardware {
     }
 }
 
-/// One tick: frame and buttons in, motors and status out. `None` (motors untouched) if no
+/// One tick: the PC's commands and the sensor frame in, the buttons read (the PC's count as
+/// pressed too), one robot step, motors and telemetry out. `None` (motors untouched) if no
 /// sensor frame has come.
-pub fn control_step<H: Hardware>(robot: &mut Robot, hw: &mut H) -> Option<Output> {
+pub fn control_step<H: Hardware>(
+    robot: &mut Robot,
+    link: &mut RemoteLink,
+    hw: &mut H,
+) -> Option<Output> {
+    while let Some(b) = hw.pc_byte() {
+        link.receive(b, robot);
+    }
     let frame = hw.sensor_frame()?;
     let (start, loaded) = hw.buttons();
-    let out = robot.step(&Inputs {
+    let (pc_start, pc_loaded) = link.buttons();
+    let inputs = Inputs {
         frame,
-        start,
-        loaded,
-    });
+        start: start || pc_start,
+        loaded: loaded || pc_loaded,
+    };
+    let out = robot.step(&inputs);
     hw.set_motors(out.left, out.right);
-    let t = out.telemetry;
-    let phase = Phase::ALL
-        .iter()
-        .position(|&p| p == robot.mission().phase())
-        .unwrap_or(0) as u8;
-    let status = Status {
-        left: (out.left.duty, out.left.forward),
-        right: (out.right.duty, out.right.forward),
-        junction: t.junction,
-        state: t.state as u8,
-        task: t.task as u8,
-        phase,
-        cell: t.cell.index() as u16,
+    let chip = ChipStats {
         step_ticks: hw.step_ticks(),
         stack_free: hw.stack_free(),
     };
-    hw.send_status(&status);
+    link.telemetry(robot, &inputs, &out, chip, |bytes| hw.send_pc(bytes));
     Some(out)
 }

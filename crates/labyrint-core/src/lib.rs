@@ -55,6 +55,7 @@ pub mod mission;
 pub mod observe;
 pub mod pd;
 pub mod proof;
+pub mod remote;
 pub mod robot;
 pub mod route;
 pub mod sensor;

@@ -1,12 +1,10 @@
-//! The two serial links of the control module, byte for byte.
+//! The sensor module's serial link to the control module, byte for byte.
 //!
 //! - **Sensor link** (USART1, sensor module to control module, every `T_s`): a
 //!   [`SensorFrame`] as `0xA5 0x5A`, 17 payload bytes (little endian: `x_v1 x_v2 x_h1 x_h2
 //!   front` as `u16`, gyro `i16`, encoders `u16 u16`, flags `u8` with bit 0 = on goal) and a
 //!   CRC-8 (polynomial 0x07) of the payload: [`SENSOR_FRAME_LEN`] = 20 bytes.
-//! - **Status link** (USART0, control module to PC, every `T_s`): a [`Status`] as `0xC3
-//!   0x3C`, 12 payload bytes and a CRC-8: [`STATUS_LEN`] = 15 bytes. (The full ground-station
-//!   protocol replaces it later; this is the minimal framed status line.)
+//! - The PC link (USART0) speaks `labyrint-proto`; see [`crate::remote`].
 //!
 //! [`FrameReader`] takes bytes one by one, finds the sync bytes, checks the CRC and
 //! resynchronises after garbage; it never panics on any byte stream.
@@ -19,12 +17,6 @@ pub const SENSOR_SYNC: [u8; 2] = [0xA5, 0x5A];
 pub const SENSOR_PAYLOAD: usize = 17;
 /// Bytes of a whole sensor frame on the wire.
 pub const SENSOR_FRAME_LEN: usize = 2 + SENSOR_PAYLOAD + 1;
-/// Sync bytes of a status frame.
-pub const STATUS_SYNC: [u8; 2] = [0xC3, 0x3C];
-/// Payload bytes of a status frame.
-pub const STATUS_PAYLOAD: usize = 12;
-/// Bytes of a whole status frame on the wire.
-pub const STATUS_LEN: usize = 2 + STATUS_PAYLOAD + 1;
 
 /// CRC-8, polynomial 0x07, initial value 0.
 pub fn crc8(bytes: &[u8]) -> u8 {
@@ -70,72 +62,6 @@ impl SensorFrame {
             enc_left: u(12),
             enc_right: u(14),
             on_goal: p[16] & 1 != 0,
-        }
-    }
-}
-
-/// The minimal status the firmware reports every step.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Status {
-    /// Left duty and direction (forward when set).
-    pub left: (u8, bool),
-    /// Right duty and direction.
-    pub right: (u8, bool),
-    /// Junction edges detected this step (left, right).
-    pub junction: (bool, bool),
-    /// The state, as `robot::State as u8`.
-    pub state: u8,
-    /// The task, as `mission::Task as u8`.
-    pub task: u8,
-    /// The phase, as the index in `mission::Phase::ALL`.
-    pub phase: u8,
-    /// The robot's map cell index.
-    pub cell: u16,
-    /// CPU cycles of the last control step, in units of 64 cycles (Timer1 ticks).
-    pub step_ticks: u16,
-    /// Bytes of stack never touched so far.
-    pub stack_free: u16,
-}
-
-impl Status {
-    /// The status on the wire.
-    pub fn to_bytes(&self) -> [u8; STATUS_LEN] {
-        let mut out = [0u8; STATUS_LEN];
-        out[..2].copy_from_slice(&STATUS_SYNC);
-        let flags = self.left.1 as u8
-            | (self.right.1 as u8) << 1
-            | (self.junction.0 as u8) << 2
-            | (self.junction.1 as u8) << 3;
-        let p = [
-            self.left.0,
-            self.right.0,
-            flags,
-            self.state,
-            self.task,
-            self.phase,
-            self.cell as u8,
-            (self.cell >> 8) as u8,
-            self.step_ticks as u8,
-            (self.step_ticks >> 8) as u8,
-            self.stack_free as u8,
-            (self.stack_free >> 8) as u8,
-        ];
-        out[2..2 + STATUS_PAYLOAD].copy_from_slice(&p);
-        out[STATUS_LEN - 1] = crc8(&p);
-        out
-    }
-
-    fn from_payload(p: &[u8; STATUS_PAYLOAD]) -> Status {
-        Status {
-            left: (p[0], p[2] & 1 != 0),
-            right: (p[1], p[2] & 2 != 0),
-            junction: (p[2] & 4 != 0, p[2] & 8 != 0),
-            state: p[3],
-            task: p[4],
-            phase: p[5],
-            cell: u16::from_le_bytes([p[6], p[7]]),
-            step_ticks: u16::from_le_bytes([p[8], p[9]]),
-            stack_free: u16::from_le_bytes([p[10], p[11]]),
         }
     }
 }
@@ -209,24 +135,15 @@ impl<const N: usize> FrameReader<N> {
 
 /// A reader of sensor frames.
 pub type SensorReader = FrameReader<SENSOR_PAYLOAD>;
-/// A reader of status frames.
-pub type StatusReader = FrameReader<STATUS_PAYLOAD>;
 
 /// The sensor frame of a payload from a [`SensorReader`].
 pub fn sensor_frame(p: &[u8; SENSOR_PAYLOAD]) -> SensorFrame {
     SensorFrame::from_payload(p)
 }
 
-/// The status of a payload from a [`StatusReader`].
-pub fn status(p: &[u8; STATUS_PAYLOAD]) -> Status {
-    Status::from_payload(p)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    extern crate std;
-    use std::vec::Vec;
 
     #[test]
     fn frames_round_trip_and_resynchronise() {
@@ -256,25 +173,6 @@ mod tests {
         }
         assert_eq!(got, Some(f));
         assert_eq!((errors, r.dropped), (1, 1));
-        let s = Status {
-            left: (200, true),
-            right: (3, false),
-            junction: (true, false),
-            state: 4,
-            task: 1,
-            phase: 2,
-            cell: 1023,
-            step_ticks: 40000,
-            stack_free: 5000,
-        };
-        let mut r = StatusReader::new(STATUS_SYNC);
-        let out: Vec<Status> = s
-            .to_bytes()
-            .iter()
-            .filter_map(|&b| r.push(b))
-            .map(|p| status(&p.unwrap()))
-            .collect();
-        assert_eq!(out, [s]);
         assert_eq!(crc8(b"123456789"), 0xF4);
     }
 }

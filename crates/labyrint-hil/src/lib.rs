@@ -9,14 +9,16 @@
 //! - the motor duties are **measured from the PWM pins** PB3 (left) and PB4 (right) over one
 //!   PWM period at the end of each sample, the directions read from PB0 and PB1; they drive the
 //!   simulated motors;
-//! - the firmware's status frames on USART0 give its state, task, phase, the cycles its last
-//!   control step took (Timer1 ticks x 64) and the stack it never touched.
+//! - the firmware's telemetry on USART0 (the ground station's protocol, `labyrint-proto`)
+//!   gives its state and phase, and, in the `Chip` frame that ends every step, the cycles the
+//!   step took (Timer1 ticks x 64), the stack never touched and the junction edges; commands
+//!   can go the other way ([`Session::step`]), so the ground station can drive the firmware.
 
 use avr_tester::AvrTester;
-use labyrint_core::link::{status, Status, StatusReader, STATUS_SYNC};
 use labyrint_core::robot::{MotorCommand, State};
 use labyrint_core::Phase;
 use labyrint_maze::Maze;
+use labyrint_proto::{Decoder, ToPc};
 use labyrint_sim::physics::{Config, PhysicsRun, Report, World};
 use std::path::Path;
 
@@ -36,9 +38,9 @@ pub struct HilRun {
     pub cycles_per_step_mean: f64,
     /// The least stack the firmware ever had left, bytes.
     pub stack_free_min: u16,
-    /// Status frames received.
+    /// Control steps reported (their `Chip` frames).
     pub status_frames: u64,
-    /// Status frames dropped for a bad CRC.
+    /// Telemetry frames dropped as malformed.
     pub status_dropped: u16,
 }
 
@@ -50,69 +52,138 @@ impl HilRun {
     }
 }
 
+/// The firmware in simavr and the robot's body in the physics world, one sample at a time.
+pub struct Session<'a> {
+    avr: AvrTester,
+    world: World<'a>,
+    decoder: Decoder<ToPc>,
+    state: State,
+    phase: Phase,
+    junction: (bool, bool),
+    max: u64,
+    sum: u64,
+    n: u64,
+    stack_free_min: u16,
+}
+
+impl<'a> Session<'a> {
+    /// Loads `elf` and lets it start up.
+    ///
+    /// # Errors
+    ///
+    /// If the ELF does not exist.
+    pub fn new(maze: &'a Maze, cfg: &Config, elf: &Path) -> Result<Session<'a>, String> {
+        if !elf.is_file() {
+            return Err(format!(
+                "{}: no firmware ELF; build it with `cargo xtask firmware`",
+                elf.display()
+            ));
+        }
+        let mut avr = AvrTester::atmega1284p().with_clock_of_20_mhz().load(elf);
+        // Start-up: the stack is painted (about 3 ms) before the USARTs are on.
+        avr.run_for_ms(10);
+        Ok(Session {
+            avr,
+            world: World::new(maze, cfg),
+            decoder: Decoder::new(),
+            state: State::Idle,
+            phase: Phase::Explore,
+            junction: (false, false),
+            max: 0,
+            sum: 0,
+            n: 0,
+            stack_free_min: u16::MAX,
+        })
+    }
+
+    /// One sample `T_s`: `pc` into USART0 (commands from the ground station), the world's
+    /// sensor frame into USART1, the buttons on their pins (the world's hand presses them
+    /// when `world_buttons`, else they stay released and only the PC's commands start the
+    /// mission); 20 ms of chip time; the duties measured and the world advanced. The bytes
+    /// the firmware sent on USART0 are appended to `telemetry`. Returns whether the world's
+    /// run is over.
+    pub fn step(&mut self, pc: &[u8], world_buttons: bool, telemetry: &mut Vec<u8>) -> bool {
+        let inputs = self.world.inputs();
+        let avr = &mut self.avr;
+        avr.pins().pd4().set(!(world_buttons && inputs.start));
+        avr.pins().pd5().set(!(world_buttons && inputs.loaded));
+        if !pc.is_empty() {
+            avr.uart0().write(pc);
+        }
+        avr.uart1().write(inputs.frame.to_bytes());
+        // The sample period, less the PWM period measured at its end.
+        avr.run_for_us(20_000 - PWM_PERIOD_CYCLES / 20);
+        let cmds = measure_pwm(avr);
+        let out: Vec<u8> = avr.uart0().read::<Vec<u8>>();
+        for &b in &out {
+            if let Some(p) = self.decoder.push(b) {
+                match p.msg {
+                    ToPc::Status { state, phase, .. } => {
+                        self.state = State::from_code(state).unwrap_or(State::Idle);
+                        self.phase = Phase::ALL
+                            .get(phase as usize)
+                            .copied()
+                            .unwrap_or(Phase::Explore);
+                    }
+                    ToPc::Chip {
+                        step_ticks,
+                        stack_free,
+                        junction_left,
+                        junction_right,
+                    } => {
+                        let cycles = step_ticks as u64 * 64;
+                        self.max = self.max.max(cycles);
+                        self.sum += cycles;
+                        self.n += 1;
+                        self.stack_free_min = self.stack_free_min.min(stack_free);
+                        self.junction = (junction_left, junction_right);
+                    }
+                    _ => {}
+                }
+            }
+        }
+        telemetry.extend_from_slice(&out);
+        let over = self.world.report(Report {
+            state: self.state,
+            phase: self.phase,
+            junction: std::mem::take(&mut self.junction),
+        });
+        if !over {
+            self.world.advance(cmds);
+        }
+        over
+    }
+
+    /// The run so far, as a whole mission's result.
+    pub fn finish(self) -> HilRun {
+        HilRun {
+            physics: self.world.finish(None, |_| false),
+            cycles_per_step_max: self.max,
+            cycles_per_step_mean: if self.n > 0 {
+                self.sum as f64 / self.n as f64
+            } else {
+                0.0
+            },
+            stack_free_min: self.stack_free_min,
+            status_frames: self.n,
+            status_dropped: self.decoder.stats().dropped().min(u16::MAX as u32) as u16,
+        }
+    }
+}
+
 /// Runs a whole mission: the firmware `elf` in simavr, the robot's body in the physics
-/// simulator.
+/// simulator, the buttons pressed by the world's hand.
 ///
 /// # Errors
 ///
 /// If the ELF does not exist.
 pub fn run(maze: &Maze, cfg: &Config, elf: &Path) -> Result<HilRun, String> {
-    if !elf.is_file() {
-        return Err(format!(
-            "{}: no firmware ELF; build it with `cargo xtask firmware`",
-            elf.display()
-        ));
+    let mut s = Session::new(maze, cfg, elf)?;
+    let mut sink = Vec::new();
+    while !s.step(&[], true, &mut sink) {
+        sink.clear();
     }
-    let mut avr = AvrTester::atmega1284p().with_clock_of_20_mhz().load(elf);
-    let mut world = World::new(maze, cfg);
-    let mut reader = StatusReader::new(STATUS_SYNC);
-    let mut last: Option<Status> = None;
-    let (mut max, mut sum, mut n) = (0u64, 0u64, 0u64);
-    let mut stack_free_min = u16::MAX;
-    // Let the firmware start up.
-    avr.run_for_ms(1);
-    loop {
-        let inputs = world.inputs();
-        avr.pins().pd4().set(!inputs.start);
-        avr.pins().pd5().set(!inputs.loaded);
-        avr.uart1().write(inputs.frame.to_bytes());
-        // The sample period, less the PWM period measured at its end.
-        avr.run_for_us(20_000 - PWM_PERIOD_CYCLES / 20);
-        let cmds = measure_pwm(&mut avr);
-        for b in avr.uart0().read::<Vec<u8>>() {
-            if let Some(Ok(p)) = reader.push(b) {
-                let s = status(&p);
-                let cycles = s.step_ticks as u64 * 64;
-                max = max.max(cycles);
-                sum += cycles;
-                n += 1;
-                stack_free_min = stack_free_min.min(s.stack_free);
-                last = Some(s);
-            }
-        }
-        let s = last.unwrap_or_default();
-        let over = world.report(Report {
-            state: State::from_code(s.state).unwrap_or(State::Idle),
-            phase: Phase::ALL
-                .get(s.phase as usize)
-                .copied()
-                .unwrap_or(Phase::Explore),
-            junction: s.junction,
-        });
-        if over {
-            break;
-        }
-        world.advance(cmds);
-    }
-    let physics = world.finish(None, |_| false);
-    Ok(HilRun {
-        physics,
-        cycles_per_step_max: max,
-        cycles_per_step_mean: if n > 0 { sum as f64 / n as f64 } else { 0.0 },
-        stack_free_min,
-        status_frames: n,
-        status_dropped: reader.dropped,
-    })
+    Ok(s.finish())
 }
 
 /// Duties from the time PB3 and PB4 are high over one PWM period, directions from PB0, PB1.

@@ -95,6 +95,17 @@ pub enum ToPc {
         /// Malformed frames dropped.
         rx_dropped: u16,
     },
+    /// The last frame of every control step: what the chip measured of it.
+    Chip {
+        /// Timer ticks (x 64 CPU cycles) the step took; 0 off the chip.
+        step_ticks: u16,
+        /// Bytes of stack never touched; 0 off the chip.
+        stack_free: u16,
+        /// Junction edges detected this step: left.
+        junction_left: bool,
+        /// Junction edges detected this step: right.
+        junction_right: bool,
+    },
 }
 
 /// A manual drive direction.
@@ -176,6 +187,7 @@ impl Wire for ToPc {
             ToPc::MapRow { .. } => 0x05,
             ToPc::Gains { .. } => 0x06,
             ToPc::LinkStats { .. } => 0x07,
+            ToPc::Chip { .. } => 0x08,
         }
     }
 
@@ -254,6 +266,17 @@ impl Wire for ToPc {
                 w.u16(rx_ok);
                 w.u16(rx_dropped);
             }
+            ToPc::Chip {
+                step_ticks,
+                stack_free,
+                junction_left,
+                junction_right,
+            } => {
+                w.u16(step_ticks);
+                w.u16(stack_free);
+                w.bool(junction_left);
+                w.bool(junction_right);
+            }
         }
     }
 
@@ -306,6 +329,12 @@ impl Wire for ToPc {
             0x07 => ToPc::LinkStats {
                 rx_ok: r.u16()?,
                 rx_dropped: r.u16()?,
+            },
+            0x08 => ToPc::Chip {
+                step_ticks: r.u16()?,
+                stack_free: r.u16()?,
+                junction_left: r.bool()?,
+                junction_right: r.bool()?,
             },
             _ => return Err(FrameError::UnknownKind),
         })

@@ -69,6 +69,12 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
             }
         }),
         any::<(u16, u16)>().prop_map(|(rx_ok, rx_dropped)| ToPc::LinkStats { rx_ok, rx_dropped }),
+        any::<(u16, u16, bool, bool)>().prop_map(|(step_ticks, stack_free, l, r)| ToPc::Chip {
+            step_ticks,
+            stack_free,
+            junction_left: l,
+            junction_right: r,
+        }),
     ]
 }
 

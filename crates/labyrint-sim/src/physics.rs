@@ -21,6 +21,7 @@
 
 use crate::frame::Frame;
 use labyrint_core::hal::{control_step, Hardware};
+use labyrint_core::remote::RemoteLink;
 use labyrint_core::robot::{Inputs, MotorCommand, Params, Robot, State};
 use labyrint_core::sensor::{
     front_mm, side_mm, SensorFrame, FRONT_C, FRONT_K, SIDE_C, SIDE_K, T_S_MS, UM_PER_TICK,
@@ -485,7 +486,8 @@ impl Hardware for SimHardware<'_, '_> {
         self.cmds = (left, right);
     }
 
-    fn send_status(&mut self, _: &labyrint_core::link::Status) {}
+    /// The telemetry has no reader in a batch run.
+    fn send_pc(&mut self, _: &[u8]) {}
 }
 
 /// Simulates a whole mission in the physics simulator, the control module in process.
@@ -493,13 +495,14 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let frame = Frame::of(maze);
     let mut world = World::new(maze, cfg);
     let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
+    let mut link = RemoteLink::new(1);
     loop {
         let mut hw = SimHardware {
             world: &mut world,
             buttons: (false, false),
             cmds: Default::default(),
         };
-        let Some(o) = control_step(&mut robot, &mut hw) else {
+        let Some(o) = control_step(&mut robot, &mut link, &mut hw) else {
             break;
         };
         let cmds = hw.cmds;

@@ -86,7 +86,7 @@ impl Model {
             ToPc::Gains { .. } => self.gains = Some(*msg),
             ToPc::Sensors { .. } => self.sensors = Some(*msg),
             ToPc::Control { .. } => self.control = Some(*msg),
-            ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } => {}
+            ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } | ToPc::Chip { .. } => {}
         }
     }
 

@@ -190,3 +190,70 @@ pub fn serve_simulated(
         }
     }
 }
+
+/// The firmware `elf` in simavr as the robot (hardware in the loop), on `maze`: the station's
+/// commands go into its USART0, its USART0 telemetry comes back; run at real time at most.
+///
+/// # Errors
+///
+/// If the ELF does not exist.
+#[cfg(feature = "hil")]
+pub fn firmware(maze: Maze, cfg: Config, elf: std::path::PathBuf) -> Result<Link, String> {
+    if !elf.is_file() {
+        return Err(format!(
+            "{}: no firmware ELF; build it with `cargo xtask firmware`",
+            elf.display()
+        ));
+    }
+    let (cmd_tx, cmd_rx) = channel::<ToRobot>();
+    let (tele_tx, tele_rx) = channel();
+    let stats = Arc::new(Mutex::new(Stats::default()));
+    let shared = stats.clone();
+    thread::spawn(move || {
+        let cfg = Config {
+            time_limit_s: f64::INFINITY,
+            ..cfg
+        };
+        let Ok(mut session) = labyrint_hil::Session::new(&maze, &cfg, &elf) else {
+            return;
+        };
+        let mut decoder = Decoder::<ToPc>::new();
+        let mut enc = Encoder::default();
+        let period = Duration::from_millis(labyrint_core::sensor::T_S_MS as u64);
+        let mut next = Instant::now();
+        loop {
+            let mut rx = Vec::new();
+            loop {
+                match cmd_rx.try_recv() {
+                    Ok(c) => enc.push(&c, &mut rx),
+                    Err(TryRecvError::Empty) => break,
+                    Err(TryRecvError::Disconnected) => return,
+                }
+            }
+            let mut tx = Vec::new();
+            session.step(&rx, false, &mut tx);
+            for b in tx {
+                if let Some(p) = decoder.push(b) {
+                    if tele_tx.send(p.msg).is_err() {
+                        return;
+                    }
+                }
+            }
+            if let Ok(mut s) = shared.lock() {
+                *s = decoder.stats();
+            }
+            next += period;
+            let now = Instant::now();
+            if next > now {
+                thread::sleep(next - now);
+            } else {
+                next = now;
+            }
+        }
+    });
+    Ok(Link {
+        telemetry: tele_rx,
+        commands: cmd_tx,
+        stats,
+    })
+}

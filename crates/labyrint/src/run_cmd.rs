@@ -532,7 +532,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
             rep.data_bss_bytes + rep.stack_peak_bytes
         );
         println!(
-            "  simulated {:.1} s in {:.1} s; {} status frames, {} dropped",
+            "  simulated {:.1} s in {:.1} s; telemetry of {} steps, {} frames dropped",
             r.sim_time_s, r.sim_wall_s, rep.status_frames, rep.status_frames_dropped
         );
         if let Some(f) = &r.failure {

@@ -20,8 +20,17 @@ pub struct StationArgs {
     #[arg(long, conflicts_with = "serial")]
     maze: Option<PathBuf>,
     /// Talk to a real robot on this serial port (e.g. /dev/rfcomm0) instead of simulating one.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "hil")]
     serial: Option<String>,
+    /// The robot is the firmware in simavr (hardware in the loop; build with --features hil).
+    #[arg(long)]
+    hil: bool,
+    /// The firmware ELF for --hil.
+    #[arg(
+        long,
+        default_value = "firmware/target/avr-none/release/labyrint-firmware.elf"
+    )]
+    elf: PathBuf,
     /// Baud rate of --serial.
     #[arg(long, default_value_t = 115_200)]
     baud: u32,
@@ -63,6 +72,17 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             format!("serial {path} at {} baud", args.baud),
             link::serial(path, args.baud)?,
         ),
+        None if args.hil => {
+            let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
+            let cfg = Config {
+                seed: args.seed,
+                ..Config::default()
+            };
+            (
+                format!("firmware {} in simavr on {name}", args.elf.display()),
+                firmware_link(maze, cfg, args.elf.clone())?,
+            )
+        }
         None => {
             let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
             let cfg = Config {
@@ -95,6 +115,28 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
         },
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(feature = "hil")]
+fn firmware_link(
+    maze: labyrint_maze::Maze,
+    cfg: Config,
+    elf: PathBuf,
+) -> Result<labyrint_station::link::Link, String> {
+    link::firmware(maze, cfg, elf)
+}
+
+#[cfg(not(feature = "hil"))]
+fn firmware_link(
+    _: labyrint_maze::Maze,
+    _: Config,
+    _: PathBuf,
+) -> Result<labyrint_station::link::Link, String> {
+    Err(
+        "--hil needs the simulator of the chip: build with `cargo run --release --features hil \
+         -- station --hil` (needs libclang-dev, libelf-dev, libzstd-dev, zlib1g-dev, pkg-config)"
+            .into(),
+    )
 }
 
 /// Runs `labyrint replay`.

@@ -9,7 +9,7 @@
 //! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; the main loop polls `OCF1A` (busy-wait, no sleep) |
 //! | motors | Timer0 fast PWM: `OC0A` = PB3 left, `OC0B` = PB4 right (9.8 kHz); direction PB0 left, PB1 right (high = forward) |
 //! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link` sensor frames with CRC-8 |
-//! | PC link (Bluetooth serial) | USART0 (PD1 TXD0), 250 kbaud, a status frame every step |
+//! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step |
 //! | buttons | PD4 autonomous start, PD5 package loaded; active low with pull-ups |
 //! | status LED | PC0: on while a mission runs |
 //! | watchdog | 250 ms, fed only from the main loop |
@@ -19,10 +19,16 @@
 //! painted with `0xAA`; every step reports how much of it was never overwritten.
 #![no_std]
 #![no_main]
+// The USART0 receive interrupt (avr-device's `interrupt` attribute); the build already runs
+// with RUSTC_BOOTSTRAP for build-std.
+#![feature(abi_avr_interrupt)]
 
 use avr_device::atmega1284p::Peripherals;
+use avr_device::interrupt::{self, Mutex};
+use core::cell::RefCell;
 use labyrint_core::hal::{control_step, Hardware};
-use labyrint_core::link::{sensor_frame, SensorReader, Status, SENSOR_SYNC};
+use labyrint_core::link::{sensor_frame, SensorReader, SENSOR_SYNC};
+use labyrint_core::remote::RemoteLink;
 use labyrint_core::robot::{MotorCommand, Params, Robot};
 use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
 
@@ -37,6 +43,57 @@ extern "C" {
     static mut __bss_end: u8;
 }
 
+/// Bytes from the PC, filled by the USART0 receive interrupt, drained by the main loop.
+struct Ring {
+    buf: [u8; 64],
+    head: u8,
+    len: u8,
+}
+
+impl Ring {
+    const fn new() -> Ring {
+        Ring {
+            buf: [0; 64],
+            head: 0,
+            len: 0,
+        }
+    }
+
+    /// Keeps `b`; a byte that finds the ring full is dropped (the protocol's CRC and
+    /// sequence numbers notice).
+    fn push(&mut self, b: u8) {
+        if (self.len as usize) < self.buf.len() {
+            let i = (self.head as usize + self.len as usize) % self.buf.len();
+            self.buf[i] = b;
+            self.len += 1;
+        }
+    }
+
+    fn pop(&mut self) -> Option<u8> {
+        if self.len == 0 {
+            return None;
+        }
+        let b = self.buf[self.head as usize];
+        self.head = ((self.head as usize + 1) % self.buf.len()) as u8;
+        self.len -= 1;
+        Some(b)
+    }
+}
+
+static PC_RX: Mutex<RefCell<Ring>> = Mutex::new(RefCell::new(Ring::new()));
+
+#[avr_device::interrupt(atmega1284p)]
+fn USART0_RX() {
+    // SAFETY: reading UDR0 in its own interrupt; nothing else reads it.
+    let b = unsafe {
+        (*avr_device::atmega1284p::USART0::ptr())
+            .udr0()
+            .read()
+            .bits()
+    };
+    interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().push(b));
+}
+
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
     // Motors off first, whatever happened.
@@ -48,6 +105,11 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 }
 
 /// Paints the free RAM so that the stack's high-water mark can be measured.
+///
+/// Never inlined: its own frame then lies below `main`'s, so painting below its locals cannot
+/// reach `main`'s. (Inlined, it painted over `main`'s locals, which LLVM is free to set up
+/// before the call: the PC link's state came out garbled.)
+#[inline(never)]
 fn paint_stack() {
     // A local's address is just below the stack pointer here.
     let marker = 0u8;
@@ -102,11 +164,12 @@ fn main() -> ! {
         .ocr1a()
         .write(|w| unsafe { w.bits(TICKS_PER_STEP - 1) });
     dp.TC1.tccr1b().write(|w| unsafe { w.bits(0b0000_1011) });
-    // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 transmits, USART1 receives.
+    // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 both ways, USART1 receives.
     dp.USART0.ubrr0().write(|w| unsafe { w.bits(UBRR) });
     dp.USART0.ucsr0a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART0.ucsr0c().write(|w| unsafe { w.bits(0b0000_0110) });
-    dp.USART0.ucsr0b().write(|w| unsafe { w.bits(0b0000_1000) });
+    // RXCIE0, RXEN0, TXEN0.
+    dp.USART0.ucsr0b().write(|w| unsafe { w.bits(0b1001_1000) });
     dp.USART1.ubrr1().write(|w| unsafe { w.bits(UBRR) });
     dp.USART1.ucsr1a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART1.ucsr1c().write(|w| unsafe { w.bits(0b0000_0110) });
@@ -116,6 +179,10 @@ fn main() -> ! {
         Mission::new(Strategy::Best, StopRule::Proven),
         Params::default(),
     );
+    // One map row a step: the whole map every 0.64 s, and no copy of it in RAM.
+    let mut link = RemoteLink::new(1);
+    // SAFETY: everything the interrupt touches is set up.
+    unsafe { interrupt::enable() };
     let mut chip = Chip {
         dp,
         reader: SensorReader::new(SENSOR_SYNC),
@@ -125,6 +192,10 @@ fn main() -> ! {
     loop {
         avr_device::asm::wdr();
         chip.drain_sensor_link();
+        // Commands from the PC are carried out as they come.
+        while let Some(b) = interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().pop()) {
+            link.receive(b, &mut robot);
+        }
         // The tick. Between polls, wait 1500 cycles: a byte takes 800 cycles at 250 kbaud and
         // the USART holds two plus the one being shifted in (2400 cycles), so nothing is lost,
         // and the register polls (slow in simavr) stay few.
@@ -134,7 +205,7 @@ fn main() -> ! {
         }
         chip.dp.TC1.tifr1().write(|w| unsafe { w.bits(0b10) });
         chip.tick_start = chip.dp.TC1.tcnt1().read().bits();
-        if let Some(out) = control_step(&mut robot, &mut chip) {
+        if let Some(out) = control_step(&mut robot, &mut link, &mut chip) {
             let running = !matches!(
                 out.telemetry.state,
                 labyrint_core::State::Idle
@@ -192,10 +263,15 @@ impl Hardware for Chip {
             .write(|w| unsafe { w.bits(keep | dir) });
     }
 
-    fn send_status(&mut self, status: &Status) {
-        for b in status.to_bytes() {
-            while self.dp.USART0.ucsr0a().read().bits() & 0x20 == 0 {}
+    /// One frame to the PC. A byte takes 800 cycles at 250 kbaud: wait most of that before
+    /// polling the data register (polls are few, and slow in simavr).
+    fn send_pc(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            while self.dp.USART0.ucsr0a().read().bits() & 0x20 == 0 {
+                avr_device::asm::delay_cycles(200);
+            }
             self.dp.USART0.udr0().write(|w| unsafe { w.bits(b) });
+            avr_device::asm::delay_cycles(600);
         }
     }
 

@@ -1,0 +1,264 @@
+//! The robot's side of the PC link (the ground station), in the `labyrint-proto` protocol:
+//! commands in, acted on; telemetry out, every control step. The firmware and the simulated
+//! robot of the station both use this, so a command means the same on either.
+//!
+//! No memory for the map: its rows go out round-robin, a few a step (the whole map every
+//! `32 / rows_per_step` steps), so that a change reaches the station within that time.
+
+use crate::mission::Phase;
+use crate::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Robot};
+use crate::sensor::T_S_MS;
+use crate::{Failure, Task};
+use labyrint_proto::{encode, Decoder, Drive, ToPc, ToRobot, MAX_FRAME, NO_CELL};
+
+/// Steps a button command from the PC is held for.
+const PRESS_STEPS: u8 = 5;
+
+/// What the chip measured of a step, for [`ToPc::Chip`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ChipStats {
+    /// Timer ticks (x 64 cycles) the step took.
+    pub step_ticks: u16,
+    /// Bytes of stack never touched.
+    pub stack_free: u16,
+}
+
+/// The robot's end of the link.
+pub struct RemoteLink {
+    decoder: Decoder<ToRobot>,
+    seq: u8,
+    step: u32,
+    start_steps: u8,
+    loaded_steps: u8,
+    started_at: Option<u32>,
+    next_row: u8,
+    rows_per_step: u8,
+    last_gains: Option<(i16, i16, u16, u16)>,
+}
+
+impl RemoteLink {
+    /// A link that sends `rows_per_step` map rows each step (taken within 1 to 32).
+    pub fn new(rows_per_step: u8) -> RemoteLink {
+        let rows_per_step = rows_per_step.clamp(1, 32);
+        RemoteLink {
+            decoder: Decoder::new(),
+            seq: 0,
+            step: 0,
+            start_steps: 0,
+            loaded_steps: 0,
+            started_at: None,
+            next_row: 0,
+            rows_per_step,
+            last_gains: None,
+        }
+    }
+
+    /// One byte from the PC: a complete good command frame is carried out at once.
+    pub fn receive(&mut self, byte: u8, robot: &mut Robot) {
+        if let Some(p) = self.decoder.push(byte) {
+            self.apply(p.msg, robot);
+        }
+    }
+
+    /// The PC's buttons: (start, package loaded), held for a few steps per command.
+    pub fn buttons(&self) -> (bool, bool) {
+        (self.start_steps > 0, self.loaded_steps > 0)
+    }
+
+    fn apply(&mut self, cmd: ToRobot, robot: &mut Robot) {
+        robot.link_heard();
+        let mut p = *robot.params();
+        match cmd {
+            ToRobot::SetMode { manual } => robot.set_mode(if manual {
+                Mode::Manual
+            } else {
+                Mode::Autonomous
+            }),
+            ToRobot::Drive { motion, speed } => robot.manual(match motion {
+                Drive::Forward => ManualCommand::Forward(speed),
+                Drive::Back => ManualCommand::Back(speed),
+                Drive::Left => ManualCommand::Left(speed),
+                Drive::Right => ManualCommand::Right(speed),
+                Drive::Stop => ManualCommand::Stop,
+            }),
+            ToRobot::SetGains { k_p, k_d } => {
+                p.gains.k_p = k_p;
+                p.gains.k_d = k_d;
+                robot.set_params(p);
+            }
+            ToRobot::SetSpeed { mm_s } => {
+                p.speed_mm_s = mm_s as u32;
+                robot.set_params(p);
+            }
+            ToRobot::SetJunction { mm_s } => {
+                p.junction_mm_s = mm_s as u32;
+                robot.set_params(p);
+            }
+            ToRobot::StartMission => self.start_steps = PRESS_STEPS,
+            ToRobot::PackageLoaded => self.loaded_steps = PRESS_STEPS,
+            ToRobot::Heartbeat => {}
+        }
+    }
+
+    fn frame(&mut self, msg: &ToPc, send: &mut impl FnMut(&[u8])) {
+        let mut buf = [0u8; MAX_FRAME];
+        let n = encode(msg, self.seq, &mut buf);
+        self.seq = self.seq.wrapping_add(1);
+        send(&buf[..n]);
+    }
+
+    /// The telemetry of the step that took `inputs` and gave `out`, one frame at a time to
+    /// `send`, [`ToPc::Chip`] last; then the step is over for the link.
+    pub fn telemetry(
+        &mut self,
+        robot: &Robot,
+        inputs: &Inputs,
+        out: &Output,
+        chip: ChipStats,
+        mut send: impl FnMut(&[u8]),
+    ) {
+        let now = self.step;
+        let t = &out.telemetry;
+        if self.started_at.is_none() && inputs.start && t.state != crate::State::Idle {
+            self.started_at = Some(now);
+        }
+        let f = &inputs.frame;
+        self.frame(
+            &ToPc::Sensors {
+                side_mm: f.side_mm,
+                front_mm: f.front_mm,
+                gyro_mrad_s: f.gyro_mrad_s,
+                enc_left: f.enc_left,
+                enc_right: f.enc_right,
+                on_goal: f.on_goal,
+            },
+            &mut send,
+        );
+        self.frame(
+            &ToPc::Control {
+                e_x: clamp16(t.pd.e_x),
+                e_theta: clamp16(t.pd.e_theta),
+                u: clamp16(t.pd.u),
+                duty_left: signed(out.left),
+                duty_right: signed(out.right),
+            },
+            &mut send,
+        );
+        let mission = robot.mission();
+        let phase = Phase::ALL
+            .iter()
+            .position(|&p| p == mission.phase())
+            .unwrap_or(0) as u8;
+        self.frame(
+            &ToPc::Status {
+                mode: (t.mode == Mode::Manual) as u8,
+                task: task_code(t.task),
+                state: t.state as u8,
+                phase,
+                cell: t.cell.index() as u16,
+                heading: t.heading.code(),
+                goal: mission.goal().map_or(NO_CELL, |c| c.index() as u16),
+                target: mission.target().map_or(NO_CELL, |c| c.index() as u16),
+                link_lost: t.link_lost,
+                failure: t.failure.map_or(0, failure_code),
+                mission_ms: self.started_at.map_or(0, |s| (now - s) * T_S_MS),
+            },
+            &mut send,
+        );
+        let bytes = mission.map().bytes();
+        let mut sent = 0;
+        while sent < self.rows_per_step {
+            sent += 1;
+            let r = self.next_row as usize % 32;
+            let mut row = [0u8; 32];
+            row.copy_from_slice(&bytes[r * 32..r * 32 + 32]);
+            self.frame(
+                &ToPc::MapRow {
+                    row: r as u8,
+                    bytes: row,
+                },
+                &mut send,
+            );
+            self.next_row = ((r + 1) % 32) as u8;
+        }
+        let p = robot.params();
+        let gains = (
+            p.gains.k_p,
+            p.gains.k_d,
+            p.speed_mm_s.min(u16::MAX as u32) as u16,
+            p.junction_mm_s.min(u16::MAX as u32) as u16,
+        );
+        if self.last_gains != Some(gains) || now % 25 == 0 {
+            self.last_gains = Some(gains);
+            self.frame(
+                &ToPc::Gains {
+                    k_p: gains.0,
+                    k_d: gains.1,
+                    speed_mm_s: gains.2,
+                    junction_mm_s: gains.3,
+                },
+                &mut send,
+            );
+        }
+        if now % 10 == 0 {
+            self.frame(&ToPc::Heartbeat { t_ms: now * T_S_MS }, &mut send);
+        }
+        if now % 25 == 5 {
+            let s = self.decoder.stats();
+            self.frame(
+                &ToPc::LinkStats {
+                    rx_ok: s.ok.min(u16::MAX as u32) as u16,
+                    rx_dropped: s.dropped().min(u16::MAX as u32) as u16,
+                },
+                &mut send,
+            );
+        }
+        self.frame(
+            &ToPc::Chip {
+                step_ticks: chip.step_ticks,
+                stack_free: chip.stack_free,
+                junction_left: t.junction.0,
+                junction_right: t.junction.1,
+            },
+            &mut send,
+        );
+        self.step = now.wrapping_add(1);
+        self.start_steps = self.start_steps.saturating_sub(1);
+        self.loaded_steps = self.loaded_steps.saturating_sub(1);
+    }
+}
+
+fn clamp16(v: i32) -> i16 {
+    v.clamp(i16::MIN as i32, i16::MAX as i32) as i16
+}
+
+fn signed(m: MotorCommand) -> i16 {
+    if m.forward {
+        m.duty as i16
+    } else {
+        -(m.duty as i16)
+    }
+}
+
+/// The code of a task in [`ToPc::Status`].
+pub fn task_code(t: Task) -> u8 {
+    match t {
+        Task::Explore => 0,
+        Task::Return => 1,
+        Task::PickUp => 2,
+        Task::Deliver => 3,
+        Task::Done => 4,
+    }
+}
+
+/// The code of a failure in [`ToPc::Status`] (0 is none).
+pub fn failure_code(f: Failure) -> u8 {
+    match f {
+        Failure::Loop { .. } => 1,
+        Failure::GoalNotFound => 2,
+        Failure::Unprovable => 3,
+        Failure::NoRoute(_) => 4,
+        Failure::Flood(_) => 5,
+        Failure::Route(_) => 6,
+    }
+}
