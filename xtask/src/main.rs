@@ -3,8 +3,9 @@
 //! Automation for Labyrint, run as `cargo xtask <command>`:
 //!
 //! - `ci`: installs the system packages the checks need (apt-get, only what is missing),
-//!   then runs every check: format, clippy with warnings denied, all tests, docs with warnings
-//!   denied, and `avr-check`. `.ci/run` calls exactly this.
+//!   then runs every check: format, clippy with warnings denied, the firmware build, all tests,
+//!   docs with warnings denied, the main command (`cargo run --release -- run`), `avr-check`
+//!   and `avr-bench`. `.ci/run` calls exactly this.
 //! - `avr-check`: builds `labyrint-core` for the ATmega1284P (`avr-none`) with Debian's Rust
 //!   toolchain and prints its code size with `avr-size`.
 //! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF), prints `avr-size`
@@ -189,6 +190,8 @@ fn ci() -> Result<(), String> {
         &["doc", "--workspace", "--all-features", "--no-deps"],
         &[("RUSTDOCFLAGS", "-D warnings")],
     )?;
+    // The README's main command, as a user types it.
+    run(&root, "cargo", &["run", "--release", "--", "run"], &[])?;
     avr_check()?;
     avr_bench(false, false)?;
     eprintln!("xtask ci: all checks passed");

@@ -21,8 +21,8 @@ fn elf() -> PathBuf {
 }
 
 /// Static RAM of the firmware (`.data + .bss`), bytes: checked against `avr-size` by
-/// `cargo xtask firmware`; 15 at the time of writing.
-const STATIC_RAM_MAX: u32 = 64;
+/// `cargo xtask firmware`; 425 at the time of writing (the serial links' interrupt rings).
+const STATIC_RAM_MAX: u32 = 512;
 
 fn mission(maze: &str) {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))

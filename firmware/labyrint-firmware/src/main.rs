@@ -8,8 +8,8 @@
 //! | --- | --- |
 //! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; the main loop polls `OCF1A` (busy-wait, no sleep) |
 //! | motors | Timer0 fast PWM: `OC0A` = PB3 left, `OC0B` = PB4 right (9.8 kHz); direction PB0 left, PB1 right (high = forward) |
-//! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link` sensor frames with CRC-8 |
-//! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step |
+//! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link` sensor frames with CRC-8; the receive interrupt fills a 64-byte ring |
+//! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
 //! | buttons | PD4 autonomous start, PD5 package loaded; active low with pull-ups |
 //! | status LED | PC0: on while a mission runs |
 //! | watchdog | 250 ms, fed only from the main loop |
@@ -43,17 +43,17 @@ extern "C" {
     static mut __bss_end: u8;
 }
 
-/// Bytes from the PC, filled by the USART0 receive interrupt, drained by the main loop.
-struct Ring {
-    buf: [u8; 64],
-    head: u8,
-    len: u8,
+/// A byte ring between an interrupt and the main loop (`N` at most 256).
+struct Ring<const N: usize> {
+    buf: [u8; N],
+    head: usize,
+    len: usize,
 }
 
-impl Ring {
-    const fn new() -> Ring {
+impl<const N: usize> Ring<N> {
+    const fn new() -> Ring<N> {
         Ring {
-            buf: [0; 64],
+            buf: [0; N],
             head: 0,
             len: 0,
         }
@@ -62,9 +62,8 @@ impl Ring {
     /// Keeps `b`; a byte that finds the ring full is dropped (the protocol's CRC and
     /// sequence numbers notice).
     fn push(&mut self, b: u8) {
-        if (self.len as usize) < self.buf.len() {
-            let i = (self.head as usize + self.len as usize) % self.buf.len();
-            self.buf[i] = b;
+        if self.len < N {
+            self.buf[(self.head + self.len) % N] = b;
             self.len += 1;
         }
     }
@@ -73,14 +72,40 @@ impl Ring {
         if self.len == 0 {
             return None;
         }
-        let b = self.buf[self.head as usize];
-        self.head = ((self.head as usize + 1) % self.buf.len()) as u8;
+        let b = self.buf[self.head];
+        self.head = (self.head + 1) % N;
         self.len -= 1;
         Some(b)
     }
 }
 
-static PC_RX: Mutex<RefCell<Ring>> = Mutex::new(RefCell::new(Ring::new()));
+/// Bytes from the PC, filled by the USART0 receive interrupt, drained by the main loop.
+static PC_RX: Mutex<RefCell<Ring<64>>> = Mutex::new(RefCell::new(Ring::new()));
+/// Bytes to the PC, filled by the main loop a whole frame at a time, sent by the USART0
+/// data-register-empty interrupt: the telemetry (about 130 bytes a step, 5 ms at 250 kbaud)
+/// goes out while the next step computes.
+static PC_TX: Mutex<RefCell<Ring<256>>> = Mutex::new(RefCell::new(Ring::new()));
+
+/// UCSR0B: receive interrupt, data-register-empty interrupt, receiver, transmitter.
+const UCSR0B_IDLE: u8 = 0b1001_1000;
+const UCSR0B_SENDING: u8 = 0b1011_1000;
+
+#[avr_device::interrupt(atmega1284p)]
+fn USART0_UDRE() {
+    // SAFETY: the USART0 registers are written here and, with interrupts off, by `send_pc`.
+    let usart = unsafe { &*avr_device::atmega1284p::USART0::ptr() };
+    match interrupt::free(|cs| PC_TX.borrow(cs).borrow_mut().pop()) {
+        Some(b) => {
+            usart.udr0().write(|w| unsafe { w.bits(b) });
+        }
+        None => {
+            usart.ucsr0b().write(|w| unsafe { w.bits(UCSR0B_IDLE) });
+        }
+    }
+}
+/// Bytes from the sensor module, filled by the USART1 receive interrupt: a frame (20 bytes)
+/// that comes while a step runs is kept whole.
+static SENSOR_RX: Mutex<RefCell<Ring<64>>> = Mutex::new(RefCell::new(Ring::new()));
 
 #[avr_device::interrupt(atmega1284p)]
 fn USART0_RX() {
@@ -92,6 +117,13 @@ fn USART0_RX() {
             .bits()
     };
     interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().push(b));
+}
+
+#[avr_device::interrupt(atmega1284p)]
+fn USART1_RX() {
+    // SAFETY: reading UDR1 in its own interrupt; nothing else reads it.
+    let b = unsafe { (*avr_device::atmega1284p::USART1::ptr()).udr1().read().bits() };
+    interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().push(b));
 }
 
 #[panic_handler]
@@ -168,12 +200,12 @@ fn main() -> ! {
     dp.USART0.ubrr0().write(|w| unsafe { w.bits(UBRR) });
     dp.USART0.ucsr0a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART0.ucsr0c().write(|w| unsafe { w.bits(0b0000_0110) });
-    // RXCIE0, RXEN0, TXEN0.
-    dp.USART0.ucsr0b().write(|w| unsafe { w.bits(0b1001_1000) });
+    dp.USART0.ucsr0b().write(|w| unsafe { w.bits(UCSR0B_IDLE) });
     dp.USART1.ubrr1().write(|w| unsafe { w.bits(UBRR) });
     dp.USART1.ucsr1a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART1.ucsr1c().write(|w| unsafe { w.bits(0b0000_0110) });
-    dp.USART1.ucsr1b().write(|w| unsafe { w.bits(0b0001_0000) });
+    // RXCIE1, RXEN1.
+    dp.USART1.ucsr1b().write(|w| unsafe { w.bits(0b1001_0000) });
 
     let mut robot = Robot::new(
         Mission::new(Strategy::Best, StopRule::Proven),
@@ -229,10 +261,9 @@ struct Chip {
 }
 
 impl Chip {
-    /// Takes every byte the USART1 holds into the frame reader.
+    /// Takes every byte the USART1 interrupt kept into the frame reader.
     fn drain_sensor_link(&mut self) {
-        while self.dp.USART1.ucsr1a().read().bits() & 0x80 != 0 {
-            let b = self.dp.USART1.udr1().read().bits();
+        while let Some(b) = interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().pop()) {
             if let Some(Ok(p)) = self.reader.push(b) {
                 self.frame = Some(sensor_frame(&p));
             }
@@ -263,16 +294,21 @@ impl Hardware for Chip {
             .write(|w| unsafe { w.bits(keep | dir) });
     }
 
-    /// One frame to the PC. A byte takes 800 cycles at 250 kbaud: wait most of that before
-    /// polling the data register (polls are few, and slow in simavr).
+    /// One frame to the PC, into the transmit ring whole, or not at all when the ring has
+    /// no room for it (the PC sees the gap in the sequence numbers); the interrupt sends it.
     fn send_pc(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            while self.dp.USART0.ucsr0a().read().bits() & 0x20 == 0 {
-                avr_device::asm::delay_cycles(200);
+        interrupt::free(|cs| {
+            let mut tx = PC_TX.borrow(cs).borrow_mut();
+            if tx.len + bytes.len() <= tx.buf.len() {
+                for &b in bytes {
+                    tx.push(b);
+                }
+                self.dp
+                    .USART0
+                    .ucsr0b()
+                    .write(|w| unsafe { w.bits(UCSR0B_SENDING) });
             }
-            self.dp.USART0.udr0().write(|w| unsafe { w.bits(b) });
-            avr_device::asm::delay_cycles(600);
-        }
+        });
     }
 
     fn step_ticks(&mut self) -> u16 {
