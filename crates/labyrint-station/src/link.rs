@@ -38,20 +38,49 @@ impl Encoder {
     }
 }
 
-/// A simulated robot on `maze`, run in a thread at `speed` times real time (in real time
-/// while in Manual mode).
-pub fn simulated(maze: Maze, cfg: Config, speed: f64) -> Link {
+/// Keeps a loop to a period: waits until the next period starts (or, when late, starts it
+/// now, so that a slow step does not make the following ones race).
+struct Pacer {
+    next: Instant,
+}
+
+impl Pacer {
+    fn new() -> Pacer {
+        Pacer {
+            next: Instant::now(),
+        }
+    }
+
+    fn wait(&mut self, period: Duration) {
+        self.next += period;
+        let now = Instant::now();
+        if self.next > now {
+            thread::sleep(self.next - now);
+        } else {
+            self.next = now;
+        }
+    }
+}
+
+/// A link whose robot is the step `make` builds in a thread of its own (a simulated chip
+/// cannot move between threads): each call gets the bytes of the commands queued since the
+/// last one, appends the robot's telemetry bytes, and says how long to wait until the next.
+/// Ends when the station hangs up, or at once if `make` gives nothing.
+fn threaded<S>(make: impl FnOnce() -> Option<S> + Send + 'static) -> Link
+where
+    S: FnMut(&[u8], &mut Vec<u8>) -> Duration,
+{
     let (cmd_tx, cmd_rx) = channel::<ToRobot>();
     let (tele_tx, tele_rx) = channel();
     let stats = Arc::new(Mutex::new(Stats::default()));
     let shared = stats.clone();
     thread::spawn(move || {
-        let mut sim = SimRobot::new(&maze, &cfg);
+        let Some(mut step) = make() else {
+            return;
+        };
         let mut decoder = Decoder::<ToPc>::new();
         let mut enc = Encoder::default();
-        let period = Duration::from_secs_f64(0.020 / speed.max(0.01));
-        let real_time = Duration::from_millis(labyrint_core::sensor::T_S_MS as u64);
-        let mut next = Instant::now();
+        let mut pacer = Pacer::new();
         loop {
             let mut rx = Vec::new();
             loop {
@@ -62,7 +91,7 @@ pub fn simulated(maze: Maze, cfg: Config, speed: f64) -> Link {
                 }
             }
             let mut tx = Vec::new();
-            sim.tick(&rx, &mut tx);
+            let period = step(&rx, &mut tx);
             for b in tx {
                 if let Some(p) = decoder.push(b) {
                     if tele_tx.send(p.msg).is_err() {
@@ -73,19 +102,7 @@ pub fn simulated(maze: Maze, cfg: Config, speed: f64) -> Link {
             if let Ok(mut s) = shared.lock() {
                 *s = decoder.stats();
             }
-            // A person drives in Manual mode, and the link watchdog counts real time there:
-            // always real time then.
-            next += if sim.robot().mode() == Mode::Manual {
-                real_time
-            } else {
-                period
-            };
-            let now = Instant::now();
-            if next > now {
-                thread::sleep(next - now);
-            } else {
-                next = now;
-            }
+            pacer.wait(period);
         }
     });
     Link {
@@ -93,6 +110,30 @@ pub fn simulated(maze: Maze, cfg: Config, speed: f64) -> Link {
         commands: cmd_tx,
         stats,
     }
+}
+
+/// One control period of real time.
+fn real_time() -> Duration {
+    Duration::from_millis(labyrint_core::sensor::T_S_MS as u64)
+}
+
+/// A simulated robot on `maze`, run in a thread at `speed` times real time (in real time
+/// while in Manual mode: a person drives, and the link watchdog counts real time).
+pub fn simulated(maze: Maze, cfg: Config, speed: f64) -> Link {
+    let fast = Duration::from_secs_f64(0.020 / speed.max(0.01));
+    threaded(move || {
+        // The robot borrows the maze for as long as the thread runs.
+        let maze: &'static Maze = Box::leak(Box::new(maze));
+        let mut sim = SimRobot::new(maze, &cfg);
+        Some(move |rx: &[u8], tx: &mut Vec<u8>| {
+            sim.tick(rx, tx);
+            if sim.robot().mode() == Mode::Manual {
+                real_time()
+            } else {
+                fast
+            }
+        })
+    })
 }
 
 /// A robot at the other end of the serial port `path` (a Bluetooth serial module, say
@@ -163,7 +204,7 @@ pub fn serve_simulated(
 ) {
     let mut sim = SimRobot::new(maze, cfg);
     let period = Duration::from_secs_f64(0.020 / speed.max(0.01));
-    let mut next = Instant::now();
+    let mut pacer = Pacer::new();
     let mut buf = [0u8; 512];
     loop {
         let waiting = port.bytes_to_read().unwrap_or(0) as usize;
@@ -181,13 +222,7 @@ pub fn serve_simulated(
         if port.write_all(&tx).is_err() {
             return;
         }
-        next += period;
-        let now = Instant::now();
-        if next > now {
-            thread::sleep(next - now);
-        } else {
-            next = now;
-        }
+        pacer.wait(period);
     }
 }
 
@@ -199,61 +234,22 @@ pub fn serve_simulated(
 /// If the ELF does not exist.
 #[cfg(feature = "hil")]
 pub fn firmware(maze: Maze, cfg: Config, elf: std::path::PathBuf) -> Result<Link, String> {
+    let cfg = Config {
+        time_limit_s: f64::INFINITY,
+        ..cfg
+    };
     if !elf.is_file() {
         return Err(format!(
             "{}: no firmware ELF; build it with `cargo xtask firmware`",
             elf.display()
         ));
     }
-    let (cmd_tx, cmd_rx) = channel::<ToRobot>();
-    let (tele_tx, tele_rx) = channel();
-    let stats = Arc::new(Mutex::new(Stats::default()));
-    let shared = stats.clone();
-    thread::spawn(move || {
-        let cfg = Config {
-            time_limit_s: f64::INFINITY,
-            ..cfg
-        };
-        let Ok(mut session) = labyrint_hil::Session::new(&maze, &cfg, &elf) else {
-            return;
-        };
-        let mut decoder = Decoder::<ToPc>::new();
-        let mut enc = Encoder::default();
-        let period = Duration::from_millis(labyrint_core::sensor::T_S_MS as u64);
-        let mut next = Instant::now();
-        loop {
-            let mut rx = Vec::new();
-            loop {
-                match cmd_rx.try_recv() {
-                    Ok(c) => enc.push(&c, &mut rx),
-                    Err(TryRecvError::Empty) => break,
-                    Err(TryRecvError::Disconnected) => return,
-                }
-            }
-            let mut tx = Vec::new();
-            session.step(&rx, false, &mut tx);
-            for b in tx {
-                if let Some(p) = decoder.push(b) {
-                    if tele_tx.send(p.msg).is_err() {
-                        return;
-                    }
-                }
-            }
-            if let Ok(mut s) = shared.lock() {
-                *s = decoder.stats();
-            }
-            next += period;
-            let now = Instant::now();
-            if next > now {
-                thread::sleep(next - now);
-            } else {
-                next = now;
-            }
-        }
-    });
-    Ok(Link {
-        telemetry: tele_rx,
-        commands: cmd_tx,
-        stats,
-    })
+    Ok(threaded(move || {
+        let maze: &'static Maze = Box::leak(Box::new(maze));
+        let mut session = labyrint_hil::Session::new(maze, &cfg, &elf).ok()?;
+        Some(move |rx: &[u8], tx: &mut Vec<u8>| {
+            session.step(rx, false, tx);
+            real_time()
+        })
+    }))
 }

@@ -1,6 +1,7 @@
 //! The station in a real browser: headless Chromium driven over WebDriver (chromedriver).
 //! The page loads; a mission started from the page updates the map; a gain slider changes
-//! the gain the robot reports; a manual drive by key presses moves the robot. A screenshot
+//! the gain the robot reports; "Stop" ends the mission; a manual drive by key presses moves
+//! the robot. A screenshot
 //! of the station during the mission is saved to `target/station-screenshot.png`.
 //!
 //! Needs Debian's `chromium` and `chromium-driver` (`cargo xtask install-deps`); fails, and
@@ -175,8 +176,8 @@ async fn station_in_headless_chromium() {
     std::fs::write(&shot, &png).unwrap();
     assert!(png.len() > 10_000, "a real picture: {} bytes", png.len());
 
-    // 4. Manual mode; holding the left arrow key spins the robot, releasing it stops it.
-    c.find(Locator::Id("manual"))
+    // 4. "Stop" ends the autonomous mission: Manual mode, motors off.
+    c.find(Locator::Id("halt"))
         .await
         .unwrap()
         .click()
@@ -184,11 +185,13 @@ async fn station_in_headless_chromium() {
         .unwrap();
     wait_for(
         &c,
-        "return window.labyrint.st.status.mode === 1",
+        "const s = window.labyrint.st; return s.status.mode === 1 \
+         && s.control.duty_left === 0 && s.control.duty_right === 0",
         10,
-        "manual mode",
+        "the mission stopped",
     )
     .await;
+    // 5. Holding the left arrow key spins the robot, releasing it stops it.
     let enc = |v: Value| v["enc_right"].as_i64().unwrap();
     let before = enc(js(&c, "return window.labyrint.st.sensors").await);
     let keys = KeyActions::new("keyboard".into())
