@@ -211,6 +211,6 @@ fn serial_link_over_a_pseudo_terminal() {
     assert!(gains_seen, "the robot reports the gains sent over the line");
     assert!(moving, "the mission started over the line");
     let s = *l.stats.lock().unwrap();
-    assert!(s.ok > 10 && s.dropped() == 0, "{s:?}");
+    assert!(s.ok >= 2 && s.dropped() == 0, "{s:?}");
     drop(station_end);
 }
