@@ -34,6 +34,8 @@ pub struct RemoteLink {
     next_row: u8,
     rows_per_step: u8,
     last_gains: Option<(i16, i16, u16, u16)>,
+    phase_ms: [u32; 5],
+    last_phase: u8,
 }
 
 impl RemoteLink {
@@ -50,6 +52,8 @@ impl RemoteLink {
             next_row: 0,
             rows_per_step,
             last_gains: None,
+            phase_ms: [0; 5],
+            last_phase: 0,
         }
     }
 
@@ -165,6 +169,27 @@ impl RemoteLink {
             },
             &mut send,
         );
+        // The phase clock: from the start button until the mission is over.
+        let running = self.started_at.is_some()
+            && !matches!(t.state, crate::State::Done | crate::State::Failed);
+        if running {
+            let p = &mut self.phase_ms[phase as usize % 5];
+            *p = p.saturating_add(T_S_MS);
+        }
+        if phase != self.last_phase || now % 25 == 15 {
+            self.last_phase = phase;
+            let [explore_ms, return_ms, pickup_ms, deliver_ms, home_ms] = self.phase_ms;
+            self.frame(
+                &ToPc::PhaseTimes {
+                    explore_ms,
+                    return_ms,
+                    pickup_ms,
+                    deliver_ms,
+                    home_ms,
+                },
+                &mut send,
+            );
+        }
         let bytes = mission.map().bytes();
         let mut sent = 0;
         while sent < self.rows_per_step {

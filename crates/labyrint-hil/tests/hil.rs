@@ -21,7 +21,7 @@ fn elf() -> PathBuf {
 }
 
 /// Static RAM of the firmware (`.data + .bss`), bytes: checked against `avr-size` by
-/// `cargo xtask firmware`; 425 at the time of writing (the serial links' interrupt rings).
+/// `cargo xtask firmware`; 433 at the time of writing (the serial links' interrupt rings).
 const STATIC_RAM_MAX: u32 = 512;
 
 fn mission(maze: &str) {

@@ -95,6 +95,19 @@ pub enum ToPc {
         /// Malformed frames dropped.
         rx_dropped: u16,
     },
+    /// Time spent in each phase of the mission so far, ms.
+    PhaseTimes {
+        /// Exploring.
+        explore_ms: u32,
+        /// Back to the start after exploring.
+        return_ms: u32,
+        /// Loading at the start.
+        pickup_ms: u32,
+        /// To the goal with the package.
+        deliver_ms: u32,
+        /// Back to the start after the drop.
+        home_ms: u32,
+    },
     /// The last frame of every control step: what the chip measured of it.
     Chip {
         /// Timer ticks (x 64 CPU cycles) the step took; 0 off the chip.
@@ -188,6 +201,7 @@ impl Wire for ToPc {
             ToPc::Gains { .. } => 0x06,
             ToPc::LinkStats { .. } => 0x07,
             ToPc::Chip { .. } => 0x08,
+            ToPc::PhaseTimes { .. } => 0x09,
         }
     }
 
@@ -277,6 +291,17 @@ impl Wire for ToPc {
                 w.bool(junction_left);
                 w.bool(junction_right);
             }
+            ToPc::PhaseTimes {
+                explore_ms,
+                return_ms,
+                pickup_ms,
+                deliver_ms,
+                home_ms,
+            } => {
+                for v in [explore_ms, return_ms, pickup_ms, deliver_ms, home_ms] {
+                    w.u32(v);
+                }
+            }
         }
     }
 
@@ -335,6 +360,13 @@ impl Wire for ToPc {
                 stack_free: r.u16()?,
                 junction_left: r.bool()?,
                 junction_right: r.bool()?,
+            },
+            0x09 => ToPc::PhaseTimes {
+                explore_ms: r.u32()?,
+                return_ms: r.u32()?,
+                pickup_ms: r.u32()?,
+                deliver_ms: r.u32()?,
+                home_ms: r.u32()?,
             },
             _ => return Err(FrameError::UnknownKind),
         })

@@ -69,6 +69,13 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
             }
         }),
         any::<(u16, u16)>().prop_map(|(rx_ok, rx_dropped)| ToPc::LinkStats { rx_ok, rx_dropped }),
+        any::<[u32; 5]>().prop_map(|t| ToPc::PhaseTimes {
+            explore_ms: t[0],
+            return_ms: t[1],
+            pickup_ms: t[2],
+            deliver_ms: t[3],
+            home_ms: t[4],
+        }),
         any::<(u16, u16, bool, bool)>().prop_map(|(step_ticks, stack_free, l, r)| ToPc::Chip {
             step_ticks,
             stack_free,

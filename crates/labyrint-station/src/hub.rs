@@ -55,6 +55,8 @@ pub struct Model {
     pub sensors: Option<ToPc>,
     /// The last controller terms.
     pub control: Option<ToPc>,
+    /// The last phase times.
+    pub phases: Option<ToPc>,
     /// The last route.
     pub route: Vec<u16>,
 }
@@ -67,6 +69,7 @@ impl Default for Model {
             gains: None,
             sensors: None,
             control: None,
+            phases: None,
             route: Vec::new(),
         }
     }
@@ -86,6 +89,7 @@ impl Model {
             ToPc::Gains { .. } => self.gains = Some(*msg),
             ToPc::Sensors { .. } => self.sensors = Some(*msg),
             ToPc::Control { .. } => self.control = Some(*msg),
+            ToPc::PhaseTimes { .. } => self.phases = Some(*msg),
             ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } | ToPc::Chip { .. } => {}
         }
     }
@@ -146,9 +150,15 @@ impl Model {
                 bytes: r,
             }));
         }
-        for m in [self.status, self.gains, self.sensors, self.control]
-            .into_iter()
-            .flatten()
+        for m in [
+            self.status,
+            self.gains,
+            self.sensors,
+            self.control,
+            self.phases,
+        ]
+        .into_iter()
+        .flatten()
         {
             out.push(PageMsg::Robot(m));
         }

@@ -152,6 +152,14 @@ async fn station_in_headless_chromium() {
         "a planned route",
     )
     .await;
+    wait_for(
+        &c,
+        "const p = window.labyrint.st.phases; return !!p && p.explore_ms > 0 \
+         && document.getElementById('phases').textContent.startsWith('explore')",
+        10,
+        "the phase times",
+    )
+    .await;
 
     // 3. A gain slider changes the gain the robot reports.
     js(

@@ -122,7 +122,12 @@ fn USART0_RX() {
 #[avr_device::interrupt(atmega1284p)]
 fn USART1_RX() {
     // SAFETY: reading UDR1 in its own interrupt; nothing else reads it.
-    let b = unsafe { (*avr_device::atmega1284p::USART1::ptr()).udr1().read().bits() };
+    let b = unsafe {
+        (*avr_device::atmega1284p::USART1::ptr())
+            .udr1()
+            .read()
+            .bits()
+    };
     interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().push(b));
 }
 
