@@ -30,6 +30,20 @@ fn target_dir() -> PathBuf {
     std::fs::canonicalize(&dir).expect("target directory")
 }
 
+/// Ends every Chromium process of the test's profile, however the test ends: chromedriver is
+/// killed on drop, but the browser it started would live on after a failed test.
+struct Browsers(PathBuf);
+
+impl Drop for Browsers {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("pkill")
+            .arg("-f")
+            .arg(format!("--user-data-dir={}", self.0.display()))
+            .status();
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 async fn js(c: &Client, script: &str) -> Value {
     c.execute(script, vec![]).await.expect(script)
 }
@@ -86,6 +100,7 @@ async fn station_in_headless_chromium() {
         .spawn()
         .expect("chromedriver starts");
     let profile = target_dir().join(format!("chromium-profile-{}", std::process::id()));
+    let _browsers = Browsers(profile.clone());
     let caps = json!({
         "goog:chromeOptions": {
             "binary": CHROMIUM,
@@ -236,7 +251,6 @@ async fn station_in_headless_chromium() {
     .await;
     assert_eq!(errors, json!(0), "no frame dropped on the way");
     c.close().await.unwrap();
-    let _ = std::fs::remove_dir_all(&profile);
     // The session was recorded.
     let rec = labyrint_station::record::Recording::read(&record).unwrap();
     assert!(rec.entries.len() > 100);
