@@ -76,14 +76,19 @@ impl Default for Model {
 }
 
 impl Model {
-    /// Takes in one telemetry message.
-    pub fn apply(&mut self, msg: &ToPc) {
+    /// Takes in one telemetry message. Returns whether the map changed (the robot sends its
+    /// rows round-robin, most of them as they were).
+    pub fn apply(&mut self, msg: &ToPc) -> bool {
         match *msg {
             ToPc::MapRow { row, bytes } => {
-                let mut all = *self.map.bytes();
                 let r = (row as usize % 32) * 32;
+                if self.map.bytes()[r..r + 32] == bytes {
+                    return false;
+                }
+                let mut all = *self.map.bytes();
                 all[r..r + 32].copy_from_slice(&bytes);
                 self.map = Map::from_bytes(all);
+                return true;
             }
             ToPc::Status { .. } => self.status = Some(*msg),
             ToPc::Gains { .. } => self.gains = Some(*msg),
@@ -92,6 +97,7 @@ impl Model {
             ToPc::PhaseTimes { .. } => self.phases = Some(*msg),
             ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } | ToPc::Chip { .. } => {}
         }
+        false
     }
 
     /// Where the robot is heading: the planner's target, else the start or the goal by task.
@@ -215,24 +221,22 @@ impl Hub {
 
     /// Like [`Hub::telemetry`] but not recorded (a replay).
     pub fn replayed(&mut self, msg: ToPc) -> Vec<PageMsg> {
-        self.model.apply(&msg);
+        // A new route only when the pose, the target, the task or the map changed.
+        self.map_changed |= self.model.apply(&msg);
         let mut out = vec![PageMsg::Robot(msg)];
-        match msg {
-            ToPc::MapRow { .. } => self.map_changed = true,
-            ToPc::Status {
-                cell, target, task, ..
-            } => {
-                let key = (cell, target, task as u16);
-                if self.last_plan_key != Some(key) || self.map_changed {
-                    self.last_plan_key = Some(key);
-                    self.map_changed = false;
-                    self.model.route = self.model.plan();
-                    out.push(PageMsg::Station(StationMsg::Route {
-                        cells: self.model.route.clone(),
-                    }));
-                }
+        if let ToPc::Status {
+            cell, target, task, ..
+        } = msg
+        {
+            let key = (cell, target, task as u16);
+            if self.last_plan_key != Some(key) || self.map_changed {
+                self.last_plan_key = Some(key);
+                self.map_changed = false;
+                self.model.route = self.model.plan();
+                out.push(PageMsg::Station(StationMsg::Route {
+                    cells: self.model.route.clone(),
+                }));
             }
-            _ => {}
         }
         out
     }

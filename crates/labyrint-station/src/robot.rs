@@ -37,11 +37,6 @@ impl<'a> SimRobot<'a> {
         &self.robot
     }
 
-    /// The world (for tests).
-    pub fn world(&self) -> &World<'a> {
-        &self.world
-    }
-
     /// One control period: the bytes that came over the link in, the telemetry frames out.
     /// The start and package-loaded buttons are the station's commands (the world's hand
     /// still loads the package after its loading time).
