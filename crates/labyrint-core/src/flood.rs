@@ -15,6 +15,9 @@ use crate::cell::CELLS;
 use crate::cellset::CellSet;
 use crate::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
+#[cfg(target_arch = "avr")]
+mod avr;
+
 /// Capacity of the flood queue, in cells: 683 (1368 bytes: the ring has one spare slot).
 ///
 /// # Why 683 always suffices
@@ -183,7 +186,8 @@ impl Marks for SetMarks<'_> {
 
 /// The flood-fill engine: just its queue, reused by every fill.
 pub struct Flood {
-    queue: [u16; QUEUE_SLOTS],
+    /// The ring (`QUEUE_SLOTS` words) and two words the chip's loop counts in.
+    queue: [u16; QUEUE_SLOTS + 2],
     fills: u16,
 }
 
@@ -210,7 +214,7 @@ impl Flood {
     /// A flood engine with an empty queue.
     pub const fn new() -> Flood {
         Flood {
-            queue: [0; QUEUE_SLOTS],
+            queue: [0; QUEUE_SLOTS + 2],
             fills: 0,
         }
     }
@@ -228,6 +232,47 @@ impl Flood {
     /// [`FloodError::SourceBlocked`] if `source` is known blocked; [`FloodError::QueueFull`]
     /// never in practice (see [`QUEUE_CAPACITY`]).
     pub fn fill(
+        &mut self,
+        map: &mut Map,
+        source: Cell,
+        mode: FillMode,
+        stop: Stop,
+    ) -> Result<Fill, FloodError> {
+        #[cfg(target_arch = "avr")]
+        {
+            let target = match stop {
+                Stop::Target(t) if t == source => {
+                    return self.fill_portable(map, source, mode, stop)
+                }
+                Stop::Target(t) => Some(t),
+                _ => None,
+            };
+            if map.raw(source) == BLOCKED {
+                return Err(FloodError::SourceBlocked(source));
+            }
+            self.fills = self.fills.wrapping_add(1);
+            avr::fill(
+                &mut self.queue,
+                map,
+                source,
+                mode == FillMode::Known,
+                stop == Stop::FirstUnexplored,
+                target,
+            )
+        }
+        #[cfg(not(target_arch = "avr"))]
+        self.fill_portable(map, source, mode, stop)
+    }
+
+    /// [`Flood::fill`] by the portable loop, on every target. On the PC `fill` is this; on
+    /// the chip `fill` runs an assembly loop with the same results, and the chip's benchmark
+    /// checks the two against each other.
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`].
+    #[doc(hidden)]
+    pub fn fill_portable(
         &mut self,
         map: &mut Map,
         source: Cell,

@@ -88,6 +88,12 @@ impl Map {
         Map { bytes }
     }
 
+    /// The 1024 bytes, row-major, to write (the chip's flood loop).
+    #[cfg_attr(not(target_arch = "avr"), allow(dead_code))]
+    pub(crate) fn bytes_mut(&mut self) -> &mut [u8; CELLS] {
+        &mut self.bytes
+    }
+
     /// The 1024 bytes, row-major.
     pub fn bytes(&self) -> &[u8; CELLS] {
         &self.bytes

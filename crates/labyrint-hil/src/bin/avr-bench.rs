@@ -34,6 +34,14 @@ fn main() -> ExitCode {
         let v = r.of(id);
         v.iter().sum::<u64>() as f64 / v.len().max(1) as f64
     };
+    // The chip's assembly fill against the portable one (see the benchmark ELF).
+    let (checked, differ) = (r.of(7).len(), r.of(8).len());
+    if checked == 0 || differ > 0 {
+        eprintln!(
+            "avr-bench: the chip's flood fill differs from the portable one on {differ} of {checked} random maps"
+        );
+        return ExitCode::FAILURE;
+    }
     let rows = [
         (
             "flood_full_cycles",
@@ -72,7 +80,7 @@ fn main() -> ExitCode {
             s.push_str(&format!("{}\"{key}\":{v}", if i > 0 { "," } else { "" }));
         }
         s.push_str(&format!(
-            ",\"decision_mean_cycles\":{:.0},\"decisions\":{},\"control_corridor_max_cycles\":{},\"control_junction_max_cycles\":{}}}",
+            ",\"decision_mean_cycles\":{:.0},\"decisions\":{},\"control_corridor_max_cycles\":{},\"control_junction_max_cycles\":{},\"fill_checks\":{checked}}}",
             mean(4),
             r.of(4).len(),
             max(5),
@@ -95,6 +103,9 @@ fn main() -> ExitCode {
             "(decision: mean {:.0} cycles over {} cells of a whole tsea56-000 mission)",
             mean(4),
             r.of(4).len()
+        );
+        println!(
+            "(the chip's assembly fill equals the portable one on {checked} random fills)"
         );
     }
     ExitCode::SUCCESS

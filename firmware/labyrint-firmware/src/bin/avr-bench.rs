@@ -13,6 +13,8 @@
 //! | 4 | the planner's decision at each cell of a whole cell-level mission on `tsea56-000` |
 //! | 5 | the control step in a corridor |
 //! | 6 | the control step at a junction (an opening on both sides) |
+//! | 7 | one pulse per random map on which the chip's fill was checked against the portable one |
+//! | 8 | one pulse per check that found a difference (map byte, [`Fill`] field or error) |
 #![no_std]
 #![no_main]
 
@@ -41,6 +43,15 @@ impl Bench {
     fn id(&mut self, id: u8) {
         self.id = id << 1;
         self.dp.PORTA.porta().write(|w| unsafe { w.bits(self.id) });
+    }
+
+    /// One short pulse with id `id`, then back to the current id.
+    fn pulse(&mut self, id: u8) {
+        let keep = self.id;
+        self.id(id);
+        self.measure(|| ());
+        self.id = keep;
+        self.dp.PORTA.porta().write(|w| unsafe { w.bits(keep) });
     }
 
     fn measure<T>(&self, f: impl FnOnce() -> T) -> T {
@@ -202,6 +213,73 @@ fn main() -> ! {
         b.measure(|| robot.step(&inputs));
     }
 
+    b.id(7);
+    check_fills(&mut b, &mut flood);
+
     b.id(15);
     loop {}
+}
+
+/// The random maps of the check: 16-bit xorshift.
+struct Rng(u16);
+
+impl Rng {
+    fn next(&mut self) -> u16 {
+        self.0 ^= self.0 << 7;
+        self.0 ^= self.0 >> 9;
+        self.0 ^= self.0 << 8;
+        self.0
+    }
+}
+
+/// `Flood::fill` (assembly on this chip) against `Flood::fill_portable` on random maps of
+/// every density, in both modes and all three stops: the same map bytes and the same result.
+fn check_fills(b: &mut Bench, flood: &mut Flood) {
+    let mut rng = Rng(0xACE1);
+    let mut reference = Flood::new();
+    for round in 0..56u16 {
+        // Blocked and unexplored shares from 0 to 7/16 each; some maps all open. The last
+        // rounds are serpentines (paths of some 500 cells: distances wrap modulo 126).
+        let blocked = (round % 8) as u16;
+        let unexplored = (round / 8 % 4) as u16 * 2;
+        let serpentine = round >= 48;
+        let mut map = Map::new();
+        for i in 0..1024 {
+            let (row, col) = (i / 32, i % 32);
+            let r = rng.next() & 15;
+            let k = if serpentine {
+                let gap = if row % 4 == 1 { 0 } else { 30 };
+                if (row % 2 == 1 && col != gap) || col == 31 {
+                    Knowledge::Blocked
+                } else if r < blocked / 4 {
+                    Knowledge::Unexplored
+                } else {
+                    Knowledge::Open
+                }
+            } else if r < blocked {
+                Knowledge::Blocked
+            } else if r < blocked + unexplored {
+                Knowledge::Unexplored
+            } else {
+                Knowledge::Open
+            };
+            map.set(Cell::from_index(i), k);
+        }
+        let source = Cell::from_index(rng.next() & 1023);
+        let target = Cell::from_index(rng.next() & 1023);
+        for mode in [FillMode::Known, FillMode::Optimistic] {
+            for stop in [Stop::Full, Stop::FirstUnexplored, Stop::Target(target)] {
+                let mut a = map.clone();
+                let mut r = map.clone();
+                b.pulse(7);
+                let got = flood.fill(&mut a, source, mode, stop);
+                let want = reference.fill_portable(&mut r, source, mode, stop);
+                if got != want || a != r {
+                    b.pulse(8);
+                }
+                // Leave numbers in: the next fill must clear them.
+                map = a;
+            }
+        }
+    }
 }
