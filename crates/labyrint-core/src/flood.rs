@@ -9,6 +9,10 @@
 //!
 //! Cells the fill did not reach are reset to "not reached" before it starts, so no stale
 //! number ever survives a fill.
+//!
+//! On the ATmega1284P, [`Flood::fill`] runs the same fill with its inner loop in AVR assembly
+//! (module `avr`, built for the chip only; see its docs); [`Flood::fill_portable`] is the Rust
+//! loop that the PC always runs, and the chip's benchmark checks the two against each other.
 
 use crate::cell::Cell;
 use crate::cell::CELLS;

@@ -155,8 +155,9 @@ impl From<RouteError> for Failure {
 
 /// The robot's mind at cell level: map, flood engine, pose, task and strategy.
 ///
-/// Memory: map 1024 B, flood queue 1370 B, visited set 128 B, and some 40 B of pose, task
-/// and strategy state: about 2.5 KB on the chip.
+/// Memory: map 1024 B, flood engine 1374 B, three cell sets of 128 B (visited, and two for the
+/// proof-relevance search), and some 40 B of pose, task and strategy state: about 2.9 KB on
+/// the chip (the `size` test pins it).
 pub struct Mission {
     pub(crate) map: Map,
     pub(crate) flood: Flood,
@@ -591,13 +592,14 @@ mod tests {
 
 #[cfg(test)]
 mod size {
-    /// The planner's whole state is static and small: map 1024 B, queue 1370 B (683 cells, a spare slot and a fill counter), three cell
-    /// sets 384 B, and a few words.
+    /// The planner's whole state is static and small: map 1024 B, flood engine 1374 B (683
+    /// cells and a spare slot, two counter words of the chip's loop, a fill counter), three
+    /// cell sets 384 B, and a few words.
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
-        assert!(size <= 2890, "Mission is {size} bytes");
+        assert!(size <= 2894, "Mission is {size} bytes");
         assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
-        assert_eq!(core::mem::size_of::<crate::Flood>(), 1370);
+        assert_eq!(core::mem::size_of::<crate::Flood>(), 1374);
     }
 }

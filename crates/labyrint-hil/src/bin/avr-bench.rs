@@ -104,9 +104,7 @@ fn main() -> ExitCode {
             mean(4),
             r.of(4).len()
         );
-        println!(
-            "(the chip's assembly fill equals the portable one on {checked} random fills)"
-        );
+        println!("(the chip's assembly fill equals the portable one on {checked} random fills)");
     }
     ExitCode::SUCCESS
 }
