@@ -73,11 +73,20 @@ impl Cell {
     /// path between them, whatever the map holds.
     #[inline]
     pub fn torus_distance(self, other: Cell) -> u16 {
-        let wrap = |a: u16, b: u16| {
-            let d = a.abs_diff(b);
-            d.min(SIDE - d)
+        // In 8-bit arithmetic (the chip's pruned fills call this once a cell): the difference
+        // modulo 32, folded to the shorter way round.
+        let wrap = |a: u8, b: u8| {
+            let d = a.wrapping_sub(b) & (SIDE as u8 - 1);
+            if d > SIDE as u8 / 2 {
+                SIDE as u8 - d
+            } else {
+                d
+            }
         };
-        wrap(self.row(), other.row()) + wrap(self.col(), other.col())
+        let (a, b) = (self.0.to_le_bytes(), other.0.to_le_bytes());
+        // Index = row * 32 + col: the column is the low 5 bits, the row the next 5.
+        let row = |x: [u8; 2]| (x[0] >> 5) | (x[1] << 3);
+        (wrap(row(a), row(b)) + wrap(a[0], b[0])) as u16
     }
 
     /// The heading that leads from `self` to the neighbour `other`, if they are neighbours.
@@ -185,6 +194,18 @@ impl Turn {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn torus_distance_is_the_shorter_way_round_for_every_pair() {
+        let wrap = |a: u16, b: u16| a.abs_diff(b).min(SIDE - a.abs_diff(b));
+        for i in 0..1024 {
+            for j in 0..1024 {
+                let (a, b) = (Cell::from_index(i), Cell::from_index(j));
+                let want = wrap(a.row(), b.row()) + wrap(a.col(), b.col());
+                assert_eq!(a.torus_distance(b), want, "{a:?} {b:?}");
+            }
+        }
+    }
 
     #[test]
     fn steps_wrap_around_the_torus() {

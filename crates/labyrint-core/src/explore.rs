@@ -18,8 +18,10 @@
 //!   candidate cells by travel *time* (turns cost) with a bonus for depth (distance from the
 //!   start). Once the goal is seen, only unexplored cells that could still make the
 //!   start-goal path shorter matter (`d_start + d_goal < known`, optimistic distances): it
-//!   drives to the cheapest of the nearest such cells, and never into a known dead end. It
-//!   keeps a chosen target until it is resolved, so its choice does not swing back and forth.
+//!   drives to the cheapest of the nearest such cells counting the way home (a cell near the
+//!   start costs less: the robot must go back there anyway), and never into a known dead
+//!   end. It keeps a chosen target until it is resolved, so its choice does not swing back
+//!   and forth.
 //!
 //! The stop rules: [`StopRule::Proven`] (the default) stops when the optimistic and the
 //! pessimistic start-goal lengths agree (see [`crate::proof`]): the delivered path is then a
@@ -130,7 +132,7 @@ struct Candidate {
 /// Tuning of [`Strategy::Best`] (the defaults are what the corpus benchmark chose).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BestParams {
-    /// How much farther than the nearest a candidate may be, in cells.
+    /// Before the goal is seen: how much farther than the nearest a candidate may be, in cells.
     pub slack_cells: u16,
     /// Candidates weighed, at most 8.
     pub candidates: u8,
@@ -138,15 +140,22 @@ pub struct BestParams {
     pub far_permille: u32,
     /// Cost of a quarter turn, per mille of a cell.
     pub turn_permille: u32,
+    /// While proving: cost per cell of a candidate's (optimistic) distance from the start, per
+    /// mille of a cell, so that the cells proved first are those on the way home.
+    pub home_permille: u32,
+    /// While proving: how much farther than the nearest a candidate may be, in cells.
+    pub prove_slack_cells: u16,
 }
 
 impl Default for BestParams {
     fn default() -> Self {
         BestParams {
-            slack_cells: 4,
+            slack_cells: 16,
             candidates: 8,
-            far_permille: 500,
+            far_permille: 900,
             turn_permille: 700,
+            home_permille: 500,
+            prove_slack_cells: 4,
         }
     }
 }
@@ -274,7 +283,8 @@ impl Mission {
     }
 
     /// Up to [`BestParams::candidates`] cells, nearest first, at most
-    /// [`BestParams::slack_cells`] farther than the nearest, reached through known cells:
+    /// [`BestParams::slack_cells`] (with `relevant`, [`BestParams::prove_slack_cells`])
+    /// farther than the nearest, reached through known cells:
     /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. Each with
     /// its distance, the quarter turns of a shortest route to it and that route's first
     /// heading, all read from the one fill (depth 0, for the caller's use).
@@ -312,7 +322,8 @@ impl Mission {
                     return false;
                 }
                 let dmin = *nearest.get_or_insert(d);
-                if d > dmin + p.slack_cells || count == max {
+                let slack = if relevant { p.prove_slack_cells } else { p.slack_cells };
+                if d > dmin + slack || count == max {
                     return true;
                 }
                 cands[count] = Candidate {
@@ -390,6 +401,12 @@ impl Mission {
     /// true start distance of a cell `c` at goal distance `k` lies in
     /// `[optimistic - k, known - k)` if `c` is relevant at all (triangle inequality), a window
     /// narrower than 126 whenever the proof's gap is, so the residue modulo 126 decides.
+    ///
+    /// The way home: the proof is done only to go home and deliver, so of the nearest
+    /// candidates the one is taken that is cheapest counting [`BestParams::home_permille`] per
+    /// cell of its distance from the start (an optimistic fill from the start that stops once
+    /// every candidate has its distance). Without it `best` gained 3.2 % on `tsea56/`; with
+    /// it, and a wider choice before the goal is seen, 7.1 % (see docs/bench.md).
     fn prove_step(&mut self) -> Result<Option<(Cell, Heading)>, Failure> {
         let Some(goal) = self.goal else {
             return Ok(None);
@@ -413,6 +430,9 @@ impl Mission {
         let modulus = DIST_MOD as u16;
         // Goal distances, through relevant cells only: every cell on a shortest path from the
         // goal to a relevant cell is itself within the bound, so pruning the rest loses none.
+        // `lo % 126` changes once a level: kept, so that a cell costs no division (software
+        // on the AVR, some 200 cycles each).
+        let mut level = (u16::MAX, 0u16);
         self.flood.search(
             map,
             &mut self.reached,
@@ -423,8 +443,15 @@ impl Mission {
                     Some(v) if k < known => {
                         let lo = lo_len.saturating_sub(k);
                         let hi = known - k;
+                        if level.0 != k {
+                            level = (k, lo % modulus);
+                        }
                         // The smallest x >= lo with x = v (mod 126).
-                        let x = lo + (v as u16 + modulus - lo % modulus) % modulus;
+                        let mut step = v as u16 + modulus - level.1;
+                        if step >= modulus {
+                            step -= modulus;
+                        }
+                        let x = lo + step;
                         x < hi || hi - lo >= modulus
                     }
                     _ => false,
@@ -438,8 +465,30 @@ impl Mission {
                 Visit::Pass
             },
         )?;
-        let (cands, count) = self.candidates(true)?;
-        Ok(self.cheapest(&cands[..count], 0))
+        let (mut cands, count) = self.candidates(true)?;
+        let cands = &mut cands[..count];
+        if self.params.home_permille > 0 && cands.len() > 1 {
+            let mut left = cands.len();
+            let relevant = &self.relevant;
+            self.flood
+                .fill_with(&mut self.map, self.start, FillMode::Optimistic, |c, _, d| {
+                    if relevant.contains(c) {
+                        if let Some(x) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
+                            x.depth = d;
+                            left -= 1;
+                            if left == 0 {
+                                return Visit::Stop;
+                            }
+                        }
+                    }
+                    if d >= known {
+                        Visit::Prune
+                    } else {
+                        Visit::Pass
+                    }
+                })?;
+        }
+        Ok(self.cheapest(cands, -(self.params.home_permille as i64)))
     }
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to
