@@ -322,7 +322,11 @@ impl Mission {
                     return false;
                 }
                 let dmin = *nearest.get_or_insert(d);
-                let slack = if relevant { p.prove_slack_cells } else { p.slack_cells };
+                let slack = if relevant {
+                    p.prove_slack_cells
+                } else {
+                    p.slack_cells
+                };
                 if d > dmin + slack || count == max {
                     return true;
                 }
@@ -470,8 +474,11 @@ impl Mission {
         if self.params.home_permille > 0 && cands.len() > 1 {
             let mut left = cands.len();
             let relevant = &self.relevant;
-            self.flood
-                .fill_with(&mut self.map, self.start, FillMode::Optimistic, |c, _, d| {
+            self.flood.fill_with(
+                &mut self.map,
+                self.start,
+                FillMode::Optimistic,
+                |c, _, d| {
                     if relevant.contains(c) {
                         if let Some(x) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
                             x.depth = d;
@@ -486,7 +493,8 @@ impl Mission {
                     } else {
                         Visit::Pass
                     }
-                })?;
+                },
+            )?;
         }
         Ok(self.cheapest(cands, -(self.params.home_permille as i64)))
     }

@@ -22,9 +22,9 @@ use crate::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 #[cfg(target_arch = "avr")]
 mod avr;
 
-/// Capacity of the flood queue, in cells: 683 (1368 bytes: the ring has one spare slot).
+/// Capacity of the flood queue, in cells: 511 (a ring of 512 slots, one spare, 1024 bytes).
 ///
-/// # Why 683 always suffices
+/// # What a full queue means
 ///
 /// The queue is a ring buffer; a cell is pushed only when it gets its number, which happens
 /// once per fill, and a cell is popped before its neighbours are looked at. Count the pushes
@@ -34,13 +34,19 @@ mod avr;
 /// queue holds at most `3k + 2 - k = 2k + 2`. Also, at most all `N = 1024` cells are ever
 /// pushed, so the queue holds at most `1024 - k`. Both bounds hold at once, so the queue never
 /// holds more than `max over k of min(2k + 2, 1024 - k)`, reached where `2k + 2 = 1024 - k`:
-/// at `k = 341`, `min(684, 683) = 683`; at `k = 340`, `min(682, 684) = 682`. Before the first
-/// pop it holds 1. Hence 683 entries are enough for every map, whatever its walls.
+/// [`PROVEN_CAPACITY`] = 683 entries are enough for every map, whatever its walls.
 ///
-/// A push into a full queue would still be caught and returned as
-/// [`FloodError::QueueFull`]; the property tests check that it never happens and that the
-/// measured peak ([`Fill::peak_queue`]) stays within the bound.
-pub const QUEUE_CAPACITY: usize = 683;
+/// That bound counts tree-shaped frontiers that a grid cannot hold for long: an open 32 x 32
+/// torus needs 64 entries at most, the widest corpus maze far fewer. So the ring is smaller,
+/// to keep the planner within its 1.5 KB, and a fill whose queue does run full does not fail:
+/// it goes on level by level with the level's cells in two [`CellSet`]s on the stack (256
+/// bytes, only then), with the same distances, marks and callbacks (a cell offered in bit
+/// order rather than queue order within its level). The property tests drive that path with
+/// queues of a few cells ([`Flood::with_queue_limit`]) against a reference fill.
+pub const QUEUE_CAPACITY: usize = 511;
+
+/// A queue that never runs full, whatever the map (see [`QUEUE_CAPACITY`]).
+pub const PROVEN_CAPACITY: usize = 683;
 
 /// Which cells a fill may pass through.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -87,8 +93,8 @@ pub struct Fill {
     /// true distance from the source.
     pub found: Option<(Cell, u16)>,
     /// The widest level of the fill: the most cells the queue held between two levels (it
-    /// may hold more while one level is popped and the next pushed; the capacity is checked
-    /// on every push).
+    /// may hold more while one level is popped and the next pushed; when it runs full the
+    /// fill goes on level by level, see [`QUEUE_CAPACITY`]).
     pub peak_queue: u16,
 }
 
@@ -98,8 +104,9 @@ pub struct Fill {
 pub enum FloodError {
     /// The source cell is known to be blocked.
     SourceBlocked(Cell),
-    /// The queue was full when a cell had to be pushed (proven impossible; see
-    /// [`QUEUE_CAPACITY`]).
+    /// The queue was full when a cell had to be pushed. No fill returns it any more (a full
+    /// queue goes on level by level, see [`QUEUE_CAPACITY`]); kept so that callers' matches
+    /// need not change.
     QueueFull,
 }
 
@@ -192,20 +199,172 @@ impl Marks for SetMarks<'_> {
 pub struct Flood {
     /// The ring (`QUEUE_SLOTS` words) and two words the chip's loop counts in.
     queue: [u16; QUEUE_SLOTS + 2],
+    /// Slots of the ring in use: `QUEUE_SLOTS`, less only in tests.
+    slots: u16,
     fills: u16,
 }
 
 /// Slots of the ring: one more than it may hold, so that full and empty differ.
 const QUEUE_SLOTS: usize = QUEUE_CAPACITY + 1;
 
-/// Cells held by the ring from `from` up to (not including) `to`.
+/// Cells held by a ring of `slots` from `from` up to (not including) `to`.
 #[inline]
-fn ring_len(from: usize, to: usize) -> u16 {
+fn ring_len(from: usize, to: usize, slots: usize) -> u16 {
     (if to >= from {
         to - from
     } else {
-        to + QUEUE_SLOTS - from
+        to + slots - from
     }) as u16
+}
+
+/// What [`offer`] did with a neighbour.
+enum Offer {
+    /// Numbered or blocked already, pruned, or (known cells only) unexplored.
+    Nothing,
+    /// Numbered now: to be pushed.
+    Push,
+    /// Numbered now, and the fill stops there.
+    Found,
+}
+
+/// Offers cell index `n`, reached at `dist` (`next_mod` modulo 126), to a fill: the one
+/// neighbour step of both the queue loop and the level loop.
+#[inline(always)]
+fn offer<M: Marks, const KNOWN_ONLY: bool>(
+    marks: &mut M,
+    n: u16,
+    dist: u16,
+    next_mod: u8,
+    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+) -> Offer {
+    let b = marks.byte(n);
+    if b & !UNEXPLORED_BIT != OPEN_UNREACHED {
+        return Offer::Nothing;
+    }
+    let unexplored = b >= UNEXPLORED_BIT;
+    let v = visit(Cell::from_index(n), unexplored, dist);
+    let endpoint = v == Visit::Stop;
+    if endpoint || (v == Visit::Pass && !(unexplored && KNOWN_ONLY)) {
+        marks.mark(n, b, next_mod);
+        if endpoint {
+            Offer::Found
+        } else {
+            Offer::Push
+        }
+    } else {
+        Offer::Nothing
+    }
+}
+
+/// The residue modulo 126 after `r`.
+#[inline(always)]
+fn next_residue(r: u8) -> u8 {
+    if r + 1 == DIST_MOD {
+        0
+    } else {
+        r + 1
+    }
+}
+
+/// Where a fill stands when its queue runs full: the distance of the next level's cells,
+/// its residue, and how many of them are known.
+struct Levels {
+    dist: u16,
+    next_mod: u8,
+    pushed: u16,
+}
+
+/// A full ring: its slots, the head (also the tail), and where the level being popped ends.
+struct Ring<'a> {
+    q: &'a [u16],
+    head: usize,
+    level_end: usize,
+}
+
+/// A fill's queue ran full while cell index `i` was looked at: its cells go into two sets and
+/// the fill goes on level by level ([`by_levels`]). `i` goes back into its level (its
+/// neighbours looked at already are numbered, or pruned and offered again, as the API allows).
+#[inline(never)]
+fn overflow<M: Marks, const KNOWN_ONLY: bool>(
+    marks: &mut M,
+    ring: Ring<'_>,
+    i: u16,
+    mut st: Levels,
+    out: Fill,
+    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+) -> Result<Fill, FloodError> {
+    let step = |k: usize| if k + 1 >= ring.q.len() { 0 } else { k + 1 };
+    let (mut level, mut next) = (CellSet::new(), CellSet::new());
+    level.insert(Cell::from_index(i));
+    // The unpopped cells of this level, then (from `level_end` round to the tail, which is
+    // the head) the next level's.
+    let mut k = ring.head;
+    while k != ring.level_end {
+        level.insert(Cell::from_index(ring.q[k]));
+        k = step(k);
+    }
+    loop {
+        next.insert(Cell::from_index(ring.q[k]));
+        st.pushed += 1;
+        k = step(k);
+        if k == ring.head {
+            break;
+        }
+    }
+    by_levels::<M, KNOWN_ONLY>(marks, level, next, st, out, visit)
+}
+
+/// The rest of a fill whose queue ran full, one level at a time: `level` holds the cells
+/// still to be looked at from (at distance `st.dist - 1`), `next` those found at `st.dist`.
+/// Cells are looked at in index order within a level, so distances, marks and the callback's
+/// distances are those of the queue; only the order among equals differs.
+fn by_levels<M: Marks, const KNOWN_ONLY: bool>(
+    marks: &mut M,
+    mut level: CellSet,
+    mut next: CellSet,
+    mut st: Levels,
+    mut out: Fill,
+    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+) -> Result<Fill, FloodError> {
+    loop {
+        for i in 0..CELLS as u16 {
+            if !level.contains(Cell::from_index(i)) {
+                continue;
+            }
+            let row = i & 0x3E0;
+            for n in [
+                i.wrapping_sub(32) & 0x3FF,
+                row | ((i + 1) & 0x1F),
+                (i + 32) & 0x3FF,
+                row | (i.wrapping_sub(1) & 0x1F),
+            ] {
+                match offer::<M, KNOWN_ONLY>(marks, n, st.dist, st.next_mod, visit) {
+                    Offer::Nothing => {}
+                    Offer::Found => {
+                        out.reached += st.pushed + 1;
+                        out.max_dist = st.dist;
+                        out.found = Some((Cell::from_index(n), st.dist));
+                        return Ok(out);
+                    }
+                    Offer::Push => {
+                        next.insert(Cell::from_index(n));
+                        st.pushed += 1;
+                    }
+                }
+            }
+        }
+        if st.pushed == 0 {
+            return Ok(out);
+        }
+        out.reached += st.pushed;
+        out.max_dist = st.dist;
+        out.peak_queue = out.peak_queue.max(st.pushed);
+        st.dist += 1;
+        st.next_mod = next_residue(st.next_mod);
+        level = next;
+        next = CellSet::new();
+        st.pushed = 0;
+    }
 }
 
 impl Default for Flood {
@@ -219,6 +378,25 @@ impl Flood {
     pub const fn new() -> Flood {
         Flood {
             queue: [0; QUEUE_SLOTS + 2],
+            slots: QUEUE_SLOTS as u16,
+            fills: 0,
+        }
+    }
+
+    /// A flood engine whose queue holds at most `cells` cells (at least 1, at most
+    /// [`QUEUE_CAPACITY`]): for tests of what a fill does when its queue runs full.
+    #[doc(hidden)]
+    pub const fn with_queue_limit(cells: u16) -> Flood {
+        let cells = if cells < 1 {
+            1
+        } else if cells as usize > QUEUE_CAPACITY {
+            QUEUE_CAPACITY as u16
+        } else {
+            cells
+        };
+        Flood {
+            queue: [0; QUEUE_SLOTS + 2],
+            slots: cells + 1,
             fills: 0,
         }
     }
@@ -255,14 +433,21 @@ impl Flood {
                 return Err(FloodError::SourceBlocked(source));
             }
             self.fills = self.fills.wrapping_add(1);
-            avr::fill(
+            let fill = avr::fill(
                 &mut self.queue,
+                self.slots,
                 map,
                 source,
                 mode == FillMode::Known,
                 stop == Stop::FirstUnexplored,
                 target,
-            )
+            );
+            match fill {
+                // The queue ran full (no corpus map does that): the portable fill goes on
+                // level by level.
+                Err(FloodError::QueueFull) => self.fill_portable(map, source, mode, stop),
+                other => other,
+            }
         }
         #[cfg(not(target_arch = "avr"))]
         self.fill_portable(map, source, mode, stop)
@@ -397,10 +582,11 @@ impl Flood {
     ) -> Result<Fill, FloodError> {
         self.fills = self.fills.wrapping_add(1);
         let mut out = Self::start(marks, source)?;
+        let slots = self.slots as usize;
         let q = &mut self.queue;
         q[0] = source.index() as u16;
-        // A ring of QUEUE_SLOTS = QUEUE_CAPACITY + 1 slots: `head == tail` only when empty.
-        // The cells of the level being popped end at `level_end`; the next level's follow.
+        // A ring of `slots` slots, one spare: `head == tail` only when empty. The cells of
+        // the level being popped end at `level_end`; the next level's follow.
         let mut head = 0usize;
         let mut tail = 1usize;
         let mut level_end = 1usize;
@@ -410,7 +596,7 @@ impl Flood {
         loop {
             if head == level_end {
                 // A level is popped: the queue holds exactly the cells at `dist`.
-                let size = ring_len(head, tail);
+                let size = ring_len(head, tail, slots);
                 if size == 0 {
                     return Ok(out);
                 }
@@ -419,47 +605,50 @@ impl Flood {
                 out.peak_queue = out.peak_queue.max(size);
                 dist += 1;
                 level_end = tail;
-                next_mod = if next_mod + 1 == DIST_MOD {
-                    0
-                } else {
-                    next_mod + 1
-                };
+                next_mod = next_residue(next_mod);
             }
             let i = q[head];
-            head = if head == QUEUE_SLOTS - 1 { 0 } else { head + 1 };
-            // One neighbour: a load and a compare when it is numbered or blocked already.
-            macro_rules! visit {
+            head = if head + 1 >= slots { 0 } else { head + 1 };
+            // The four neighbours on the torus by bit arithmetic, unrolled; each a load and a
+            // compare when it is numbered or blocked already.
+            let row = i & 0x3E0;
+            macro_rules! neighbour {
                 ($n:expr) => {{
                     let n: u16 = $n;
-                    let b = marks.byte(n);
-                    if b & !UNEXPLORED_BIT == OPEN_UNREACHED {
-                        let unexplored = b >= UNEXPLORED_BIT;
-                        let cell = Cell::from_index(n);
-                        let v = visit(cell, unexplored, dist);
-                        let endpoint = v == Visit::Stop;
-                        if endpoint || (v == Visit::Pass && !(unexplored && KNOWN_ONLY)) {
-                            marks.mark(n, b, next_mod);
-                            if endpoint {
-                                out.reached += ring_len(level_end, tail) + 1;
-                                out.max_dist = dist;
-                                out.found = Some((cell, dist));
-                                return Ok(out);
-                            }
+                    match offer::<M, KNOWN_ONLY>(marks, n, dist, next_mod, &mut visit) {
+                        Offer::Nothing => {}
+                        Offer::Found => {
+                            out.reached += ring_len(level_end, tail, slots) + 1;
+                            out.max_dist = dist;
+                            out.found = Some((Cell::from_index(n), dist));
+                            return Ok(out);
+                        }
+                        Offer::Push => {
                             q[tail] = n;
-                            tail = if tail == QUEUE_SLOTS - 1 { 0 } else { tail + 1 };
+                            tail = if tail + 1 >= slots { 0 } else { tail + 1 };
                             if tail == head {
-                                return Err(FloodError::QueueFull);
+                                let at = Ring {
+                                    q: &q[..slots],
+                                    head,
+                                    level_end,
+                                };
+                                let state = Levels {
+                                    dist,
+                                    next_mod,
+                                    pushed: 0,
+                                };
+                                return overflow::<M, KNOWN_ONLY>(
+                                    marks, at, i, state, out, &mut visit,
+                                );
                             }
                         }
                     }
                 }};
             }
-            // The four neighbours on the torus by bit arithmetic, unrolled.
-            let row = i & 0x3E0;
-            visit!(i.wrapping_sub(32) & 0x3FF);
-            visit!(row | ((i + 1) & 0x1F));
-            visit!((i + 32) & 0x3FF);
-            visit!(row | (i.wrapping_sub(1) & 0x1F));
+            neighbour!(i.wrapping_sub(32) & 0x3FF);
+            neighbour!(row | ((i + 1) & 0x1F));
+            neighbour!((i + 32) & 0x3FF);
+            neighbour!(row | (i.wrapping_sub(1) & 0x1F));
         }
     }
 

@@ -155,9 +155,9 @@ impl From<RouteError> for Failure {
 
 /// The robot's mind at cell level: map, flood engine, pose, task and strategy.
 ///
-/// Memory: map 1024 B, flood engine 1374 B, three cell sets of 128 B (visited, and two for the
-/// proof-relevance search), and some 40 B of pose, task and strategy state: about 2.9 KB on
-/// the chip (the `size` test pins it).
+/// Memory: map 1024 B, flood engine 1032 B, three cell sets of 128 B (visited, and two for the
+/// proof-relevance search), and some 100 B of pose, task, proof and strategy state: at most
+/// 2.5 KB on the chip, the map's 1 KB and 1.5 KB for the rest (the `size` test pins it).
 pub struct Mission {
     pub(crate) map: Map,
     pub(crate) flood: Flood,
@@ -592,14 +592,15 @@ mod tests {
 
 #[cfg(test)]
 mod size {
-    /// The planner's whole state is static and small: map 1024 B, flood engine 1374 B (683
-    /// cells and a spare slot, two counter words of the chip's loop, a fill counter), three
-    /// cell sets 384 B, and a few words.
+    /// The planner's whole state is static and small: map 1024 B, flood engine 1032 B (511
+    /// cells and a spare slot, two counter words of the chip's loop, the ring's size and a
+    /// fill counter), three cell sets 384 B, and a few words: within the budget of the map's
+    /// 1 KB plus 1.5 KB.
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
-        assert!(size <= 2894, "Mission is {size} bytes");
+        assert!(size <= 1024 + 1536, "Mission is {size} bytes");
         assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
-        assert_eq!(core::mem::size_of::<crate::Flood>(), 1374);
+        assert_eq!(core::mem::size_of::<crate::Flood>(), 1032);
     }
 }

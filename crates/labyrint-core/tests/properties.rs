@@ -1,7 +1,9 @@
 //! Property tests of the flood fill, routes and proof against a plain reference BFS.
 
-use labyrint_core::flood::QUEUE_CAPACITY;
-use labyrint_core::{Cell, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop};
+use labyrint_core::flood::{PROVEN_CAPACITY, QUEUE_CAPACITY};
+use labyrint_core::{
+    Cell, CellSet, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop, Visit,
+};
 use proptest::prelude::*;
 use std::collections::VecDeque;
 
@@ -69,7 +71,7 @@ proptest! {
         };
         let reference = reference_bfs(&passable, source);
         let fill = Flood::new().fill(&mut map, source, mode, Stop::Full).unwrap();
-        prop_assert!(fill.peak_queue as usize <= QUEUE_CAPACITY);
+        prop_assert!(fill.peak_queue as usize <= PROVEN_CAPACITY);
         let mut reached = 0;
         for i in 0..1024u16 {
             let c = Cell::from_index(i);
@@ -236,6 +238,93 @@ fn comb_frontier_stays_within_the_proven_bound() {
         fill.peak_queue
     );
     assert!(fill.peak_queue as usize <= QUEUE_CAPACITY);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// A queue of a few cells runs full on almost every map: the fill then goes on level by
+    /// level, and must still number every cell by its true distance.
+    #[test]
+    fn a_full_queue_goes_on_level_by_level(
+        (map, source) in map_strategy(),
+        optimistic in any::<bool>(),
+        limit in 1u16..40,
+    ) {
+        let mut map = map;
+        let mode = if optimistic { FillMode::Optimistic } else { FillMode::Known };
+        let snapshot = map.clone();
+        let passable = |c: Cell| match snapshot.knowledge(c) {
+            Knowledge::Open => true,
+            Knowledge::Unexplored => optimistic,
+            Knowledge::Blocked => false,
+        };
+        let reference = reference_bfs(&passable, source);
+        let fill = Flood::with_queue_limit(limit).fill(&mut map, source, mode, Stop::Full).unwrap();
+        let wide = Flood::new().fill(&mut snapshot.clone(), source, mode, Stop::Full).unwrap();
+        let mut reached = 0;
+        for i in 0..1024u16 {
+            let c = Cell::from_index(i);
+            prop_assert_eq!(map.number(c), reference[c.index()].map(|d| (d % 126) as u8));
+            reached += reference[c.index()].is_some() as u16;
+        }
+        prop_assert_eq!(fill.reached, reached);
+        prop_assert_eq!(fill.max_dist, wide.max_dist);
+        prop_assert_eq!(fill.peak_queue, wide.peak_queue);
+    }
+
+    /// Early stops and targets with a tiny queue: the same distance found, a cell at it.
+    #[test]
+    fn a_full_queue_finds_the_same_distance(
+        (map, source) in map_strategy(),
+        optimistic in any::<bool>(),
+        limit in 1u16..40,
+        target in 0u16..1024,
+    ) {
+        let mode = if optimistic { FillMode::Optimistic } else { FillMode::Known };
+        for stop in [Stop::FirstUnexplored, Stop::Target(Cell::from_index(target))] {
+            let (mut a, mut b) = (map.clone(), map.clone());
+            let small = Flood::with_queue_limit(limit).fill(&mut a, source, mode, stop).unwrap();
+            let wide = Flood::new().fill(&mut b, source, mode, stop).unwrap();
+            prop_assert_eq!(small.found.map(|f| f.1), wide.found.map(|f| f.1));
+            if let (Some((c, d)), Stop::FirstUnexplored) = (small.found, stop) {
+                prop_assert!(map.is_unexplored(c));
+                prop_assert_eq!(a.number(c), Some((d % 126) as u8));
+            }
+            if let Stop::Target(t) = stop {
+                prop_assert_eq!(small.found.map(|f| f.0), wide.found.map(|f| f.0));
+                prop_assert!(small.found.is_none_or(|f| f.0 == t));
+            }
+        }
+    }
+
+    /// A pruned search (marks in a set, the map read only) with a tiny queue: the same cells.
+    #[test]
+    fn a_full_queue_prunes_the_same_cells(
+        (map, source) in map_strategy(),
+        limit in 1u16..40,
+        radius in 1u16..40,
+    ) {
+        let prune = |c: Cell, _: bool, d: u16| {
+            if d + c.torus_distance(source) > radius + (c.index() as u16 % 3) {
+                Visit::Prune
+            } else {
+                Visit::Pass
+            }
+        };
+        let (mut small, mut wide) = (CellSet::new(), CellSet::new());
+        let a = Flood::with_queue_limit(limit)
+            .search(&map, &mut small, source, FillMode::Optimistic, prune)
+            .unwrap();
+        let b = Flood::new()
+            .search(&map, &mut wide, source, FillMode::Optimistic, prune)
+            .unwrap();
+        prop_assert_eq!(a.reached, b.reached);
+        for i in 0..1024u16 {
+            let c = Cell::from_index(i);
+            prop_assert_eq!(small.contains(c), wide.contains(c));
+        }
+    }
 }
 
 /// Every open cell unexplored except the source: the optimistic wave covers the whole torus.

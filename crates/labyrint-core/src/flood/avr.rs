@@ -147,13 +147,14 @@ macro_rules! kernel {
         fn $name(
             queue: &mut [u16; QUEUE_SLOTS + 2],
             map: &mut Map,
+            slots: u16,
             source_addr: u16,
             target_addr: u16,
             flags: u8,
         ) -> (u8, u16, u16) {
             let base = map.bytes_mut().as_mut_ptr() as usize as u16;
             let ring = queue.as_mut_ptr() as usize as u16;
-            let ring_end = ring + 2 * QUEUE_SLOTS as u16;
+            let ring_end = ring + 2 * slots;
             let code: u8;
             let found: u16;
             let dist: u16;
@@ -353,9 +354,12 @@ kernel!(kernel_plain, plain);
 kernel!(kernel_target, target);
 
 /// The fill of [`super::Flood::fill`] on the chip: clears the numbers, numbers `source` 0
-/// and floods from it. `source` must not be blocked (the caller checks it).
+/// and floods from it, with a ring of `slots` slots. `source` must not be blocked (the
+/// caller checks it). [`FloodError::QueueFull`] when the ring ran full: the caller then runs
+/// the portable fill, which goes on level by level.
 pub(super) fn fill(
     queue: &mut [u16; QUEUE_SLOTS + 2],
+    slots: u16,
     map: &mut Map,
     source: Cell,
     known_only: bool,
@@ -366,11 +370,19 @@ pub(super) fn fill(
     let flags = known_only as u8 | (stop_unexplored as u8) << 1;
     let source_addr = base + source.index() as u16;
     let (code, found, dist) = match target {
-        None => kernel_plain(queue, map, source_addr, 0, flags),
-        Some(t) => kernel_target(queue, map, source_addr, base + t.index() as u16, flags),
+        None => kernel_plain(queue, map, slots, source_addr, 0, flags),
+        Some(t) => kernel_target(
+            queue,
+            map,
+            slots,
+            source_addr,
+            base + t.index() as u16,
+            flags,
+        ),
     };
-    let reached = queue[QUEUE_SLOTS];
-    let peak_queue = queue[QUEUE_SLOTS + 1];
+    // The two counters follow the ring's `slots` slots (`slots <= QUEUE_SLOTS`).
+    let reached = queue[slots as usize];
+    let peak_queue = queue[slots as usize + 1];
     match code {
         0 => Ok(Fill {
             reached,

@@ -13,7 +13,7 @@
 //! | 4 | the planner's decision at each cell of a whole cell-level mission on `tsea56-000` |
 //! | 5 | the control step in a corridor |
 //! | 6 | the control step at a junction (an opening on both sides) |
-//! | 7 | one pulse per random map on which the chip's fill was checked against the portable one |
+//! | 7 | one pulse per random fill on which the chip's fill was checked against the portable one |
 //! | 8 | one pulse per check that found a difference (map byte, [`Fill`] field or error) |
 #![no_std]
 #![no_main]
@@ -116,8 +116,20 @@ fn main() -> ! {
     let dp = Peripherals::take().unwrap();
     dp.PORTA.ddra().write(|w| unsafe { w.bits(0b1_1111) });
     let mut b = Bench { dp, id: 0 };
-    let mut flood = Flood::new();
+    // One function each, never inlined, so that their maps and missions share the stack.
+    bench_fills(&mut b);
+    bench_decisions(&mut b);
+    bench_control(&mut b);
+    b.id(7);
+    check_fills(&mut b);
+    b.id(15);
+    loop {}
+}
 
+/// Benchmarks 1 to 3: the fills and the proof.
+#[inline(never)]
+fn bench_fills(b: &mut Bench) {
+    let mut flood = Flood::new();
     b.id(1);
     let mut map = Map::new();
     for i in 0..1024 {
@@ -150,7 +162,11 @@ fn main() -> ! {
         .find(|&c| half.is_open(c))
         .unwrap_or(Cell::ORIGIN);
     b.measure(|| Proof::check(&mut flood, &mut half, Cell::ORIGIN, goal).ok());
+}
 
+/// Benchmark 4: every decision of a whole cell-level mission.
+#[inline(never)]
+fn bench_decisions(b: &mut Bench) {
     b.id(4);
     let mut grid = Grid { rows: 0, cols: 0 };
     let (mut r, mut c, mut h) = (0i16, 0i16, Heading::North);
@@ -178,7 +194,11 @@ fn main() -> ! {
             Ok(_) => {}
         }
     }
+}
 
+/// Benchmarks 5 and 6: the control step.
+#[inline(never)]
+fn bench_control(b: &mut Bench) {
     b.id(5);
     let mut robot = Robot::new(
         Mission::new(Strategy::Best, StopRule::Proven),
@@ -212,12 +232,6 @@ fn main() -> ! {
         inputs.frame = frame;
         b.measure(|| robot.step(&inputs));
     }
-
-    b.id(7);
-    check_fills(&mut b, &mut flood);
-
-    b.id(15);
-    loop {}
 }
 
 /// The random maps of the check: 16-bit xorshift.
@@ -233,10 +247,14 @@ impl Rng {
 }
 
 /// `Flood::fill` (assembly on this chip) against `Flood::fill_portable` on random maps of
-/// every density, in both modes and all three stops: the same map bytes and the same result.
-fn check_fills(b: &mut Bench, flood: &mut Flood) {
+/// every density, in both modes and all three stops: the same map bytes and the same result;
+/// and full fills with a queue of 8 cells, which runs full, against the same.
+#[inline(never)]
+fn check_fills(b: &mut Bench) {
+    let mut flood = Flood::new();
     let mut rng = Rng(0xACE1);
     let mut reference = Flood::new();
+    let mut tiny = Flood::with_queue_limit(8);
     for round in 0..56u16 {
         // Blocked and unexplored shares from 0 to 7/16 each; some maps all open. The last
         // rounds are serpentines (paths of some 500 cells: distances wrap modulo 126).
@@ -276,6 +294,20 @@ fn check_fills(b: &mut Bench, flood: &mut Flood) {
                 let want = reference.fill_portable(&mut r, source, mode, stop);
                 if got != want || a != r {
                     b.pulse(8);
+                }
+                if stop == Stop::Full {
+                    // A queue of 8 cells runs full: the assembly loop hands over to the
+                    // portable one, which goes on level by level. The same numbers.
+                    let mut s = map.clone();
+                    b.pulse(7);
+                    let small = tiny.fill(&mut s, source, mode, stop);
+                    let same = match (small, want) {
+                        (Ok(x), Ok(y)) => x.reached == y.reached && x.max_dist == y.max_dist,
+                        (x, y) => x == y,
+                    };
+                    if !same || s != r {
+                        b.pulse(8);
+                    }
                 }
                 // Leave numbers in: the next fill must clear them.
                 map = a;
