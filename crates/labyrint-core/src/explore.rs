@@ -488,6 +488,8 @@ impl Mission {
                             }
                         }
                     }
+                    // Relevant cells lie under `known` from the start (`d_start + d_goal <
+                    // known`): nothing farther needs a number.
                     if d >= known {
                         Visit::Prune
                     } else {
@@ -495,6 +497,11 @@ impl Mission {
                     }
                 },
             )?;
+            // A candidate the fill did not number (only where the residue window was
+            // ambiguous) is at least `known` away.
+            for x in cands.iter_mut().filter(|x| x.depth == 0) {
+                x.depth = known;
+            }
         }
         Ok(self.cheapest(cands, -(self.params.home_permille as i64)))
     }
