@@ -230,12 +230,13 @@ enum Offer {
 /// Offers cell index `n`, reached at `dist` (`next_mod` modulo 126), to a fill: the one
 /// neighbour step of both the queue loop and the level loop.
 #[inline(always)]
-fn offer<M: Marks, const KNOWN_ONLY: bool>(
+fn offer<M: Marks + ?Sized, V: FnMut(Cell, bool, u16) -> Visit + ?Sized>(
     marks: &mut M,
     n: u16,
     dist: u16,
     next_mod: u8,
-    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+    known_only: bool,
+    visit: &mut V,
 ) -> Offer {
     let b = marks.byte(n);
     if b & !UNEXPLORED_BIT != OPEN_UNREACHED {
@@ -244,7 +245,7 @@ fn offer<M: Marks, const KNOWN_ONLY: bool>(
     let unexplored = b >= UNEXPLORED_BIT;
     let v = visit(Cell::from_index(n), unexplored, dist);
     let endpoint = v == Visit::Stop;
-    if endpoint || (v == Visit::Pass && !(unexplored && KNOWN_ONLY)) {
+    if endpoint || (v == Visit::Pass && !(unexplored && known_only)) {
         marks.mark(n, b, next_mod);
         if endpoint {
             Offer::Found
@@ -284,14 +285,16 @@ struct Ring<'a> {
 /// A fill's queue ran full while cell index `i` was looked at: its cells go into two sets and
 /// the fill goes on level by level ([`by_levels`]). `i` goes back into its level (its
 /// neighbours looked at already are numbered, or pruned and offered again, as the API allows).
+/// Marks and callback are trait objects: one copy of this rare path, not one per caller.
 #[inline(never)]
-fn overflow<M: Marks, const KNOWN_ONLY: bool>(
-    marks: &mut M,
+fn overflow(
+    marks: &mut dyn Marks,
     ring: Ring<'_>,
     i: u16,
     mut st: Levels,
     out: Fill,
-    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+    known_only: bool,
+    visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
 ) -> Result<Fill, FloodError> {
     let step = |k: usize| if k + 1 >= ring.q.len() { 0 } else { k + 1 };
     let (mut level, mut next) = (CellSet::new(), CellSet::new());
@@ -311,20 +314,21 @@ fn overflow<M: Marks, const KNOWN_ONLY: bool>(
             break;
         }
     }
-    by_levels::<M, KNOWN_ONLY>(marks, level, next, st, out, visit)
+    by_levels(marks, level, next, st, out, known_only, visit)
 }
 
 /// The rest of a fill whose queue ran full, one level at a time: `level` holds the cells
 /// still to be looked at from (at distance `st.dist - 1`), `next` those found at `st.dist`.
 /// Cells are looked at in index order within a level, so distances, marks and the callback's
 /// distances are those of the queue; only the order among equals differs.
-fn by_levels<M: Marks, const KNOWN_ONLY: bool>(
-    marks: &mut M,
+fn by_levels(
+    marks: &mut dyn Marks,
     mut level: CellSet,
     mut next: CellSet,
     mut st: Levels,
     mut out: Fill,
-    visit: &mut impl FnMut(Cell, bool, u16) -> Visit,
+    known_only: bool,
+    visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
 ) -> Result<Fill, FloodError> {
     loop {
         for i in 0..CELLS as u16 {
@@ -338,7 +342,7 @@ fn by_levels<M: Marks, const KNOWN_ONLY: bool>(
                 (i + 32) & 0x3FF,
                 row | (i.wrapping_sub(1) & 0x1F),
             ] {
-                match offer::<M, KNOWN_ONLY>(marks, n, st.dist, st.next_mod, visit) {
+                match offer(marks, n, st.dist, st.next_mod, known_only, visit) {
                     Offer::Nothing => {}
                     Offer::Found => {
                         out.reached += st.pushed + 1;
@@ -593,7 +597,9 @@ impl Flood {
         // The distance of the cells pushed now, and its residue modulo 126.
         let mut dist: u16 = 1;
         let mut next_mod: u8 = 1;
-        loop {
+        // The loop ends by returning, or by breaking with the cell being looked at when the
+        // ring ran full (one call of the rare path, not one per neighbour).
+        let interrupted: u16 = 'fill: loop {
             if head == level_end {
                 // A level is popped: the queue holds exactly the cells at `dist`.
                 let size = ring_len(head, tail, slots);
@@ -613,9 +619,9 @@ impl Flood {
             // compare when it is numbered or blocked already.
             let row = i & 0x3E0;
             macro_rules! neighbour {
-                ($n:expr) => {{
+                ($fill:lifetime, $n:expr) => {{
                     let n: u16 = $n;
-                    match offer::<M, KNOWN_ONLY>(marks, n, dist, next_mod, &mut visit) {
+                    match offer(marks, n, dist, next_mod, KNOWN_ONLY, &mut visit) {
                         Offer::Nothing => {}
                         Offer::Found => {
                             out.reached += ring_len(level_end, tail, slots) + 1;
@@ -627,29 +633,28 @@ impl Flood {
                             q[tail] = n;
                             tail = if tail + 1 >= slots { 0 } else { tail + 1 };
                             if tail == head {
-                                let at = Ring {
-                                    q: &q[..slots],
-                                    head,
-                                    level_end,
-                                };
-                                let state = Levels {
-                                    dist,
-                                    next_mod,
-                                    pushed: 0,
-                                };
-                                return overflow::<M, KNOWN_ONLY>(
-                                    marks, at, i, state, out, &mut visit,
-                                );
+                                break $fill i;
                             }
                         }
                     }
                 }};
             }
-            neighbour!(i.wrapping_sub(32) & 0x3FF);
-            neighbour!(row | ((i + 1) & 0x1F));
-            neighbour!((i + 32) & 0x3FF);
-            neighbour!(row | (i.wrapping_sub(1) & 0x1F));
-        }
+            neighbour!('fill, i.wrapping_sub(32) & 0x3FF);
+            neighbour!('fill, row | ((i + 1) & 0x1F));
+            neighbour!('fill, (i + 32) & 0x3FF);
+            neighbour!('fill, row | (i.wrapping_sub(1) & 0x1F));
+        };
+        let at = Ring {
+            q: &q[..slots],
+            head,
+            level_end,
+        };
+        let state = Levels {
+            dist,
+            next_mod,
+            pushed: 0,
+        };
+        overflow(marks, at, interrupted, state, out, KNOWN_ONLY, &mut visit)
     }
 
     /// The length of the shortest path from `from` to `to` in `mode`, or `None` if there is
