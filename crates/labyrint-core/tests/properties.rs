@@ -25,6 +25,17 @@ fn reference_bfs(passable: &dyn Fn(Cell) -> bool, source: Cell) -> Vec<Option<u3
     dist
 }
 
+/// Reference distances of a fill of `map` from `source`, unexplored cells passable when
+/// `optimistic`.
+fn reference_fill(map: &Map, optimistic: bool, source: Cell) -> Vec<Option<u32>> {
+    let passable = |c: Cell| match map.knowledge(c) {
+        Knowledge::Open => true,
+        Knowledge::Unexplored => optimistic,
+        Knowledge::Blocked => false,
+    };
+    reference_bfs(&passable, source)
+}
+
 fn knowledge_of(code: u8, wall_pct: u8, unknown_pct: u8) -> Knowledge {
     if code < wall_pct {
         Knowledge::Blocked
@@ -64,12 +75,7 @@ proptest! {
         let mut map = map;
         let mode = if optimistic { FillMode::Optimistic } else { FillMode::Known };
         let snapshot = map.clone();
-        let passable = |c: Cell| match snapshot.knowledge(c) {
-            Knowledge::Open => true,
-            Knowledge::Unexplored => optimistic,
-            Knowledge::Blocked => false,
-        };
-        let reference = reference_bfs(&passable, source);
+        let reference = reference_fill(&snapshot, optimistic, source);
         let fill = Flood::new().fill(&mut map, source, mode, Stop::Full).unwrap();
         prop_assert!(fill.peak_queue as usize <= PROVEN_CAPACITY);
         let mut reached = 0;
@@ -254,12 +260,7 @@ proptest! {
         let mut map = map;
         let mode = if optimistic { FillMode::Optimistic } else { FillMode::Known };
         let snapshot = map.clone();
-        let passable = |c: Cell| match snapshot.knowledge(c) {
-            Knowledge::Open => true,
-            Knowledge::Unexplored => optimistic,
-            Knowledge::Blocked => false,
-        };
-        let reference = reference_bfs(&passable, source);
+        let reference = reference_fill(&snapshot, optimistic, source);
         let fill = Flood::with_queue_limit(limit).fill(&mut map, source, mode, Stop::Full).unwrap();
         let wide = Flood::new().fill(&mut snapshot.clone(), source, mode, Stop::Full).unwrap();
         let mut reached = 0;
