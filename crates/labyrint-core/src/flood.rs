@@ -257,6 +257,19 @@ fn offer<M: Marks + ?Sized, V: FnMut(Cell, bool, u16) -> Visit + ?Sized>(
     }
 }
 
+/// The four neighbours of cell index `i` on the torus (north, east, south, west), by bit
+/// arithmetic: the row is bits 5 to 9, the column bits 0 to 4.
+#[inline(always)]
+fn neighbours(i: u16) -> [u16; 4] {
+    let row = i & 0x3E0;
+    [
+        i.wrapping_sub(32) & 0x3FF,
+        row | ((i + 1) & 0x1F),
+        (i + 32) & 0x3FF,
+        row | (i.wrapping_sub(1) & 0x1F),
+    ]
+}
+
 /// The residue modulo 126 after `r`.
 #[inline(always)]
 fn next_residue(r: u8) -> u8 {
@@ -335,13 +348,7 @@ fn by_levels(
             if !level.contains(Cell::from_index(i)) {
                 continue;
             }
-            let row = i & 0x3E0;
-            for n in [
-                i.wrapping_sub(32) & 0x3FF,
-                row | ((i + 1) & 0x1F),
-                (i + 32) & 0x3FF,
-                row | (i.wrapping_sub(1) & 0x1F),
-            ] {
+            for n in neighbours(i) {
                 match offer(marks, n, st.dist, st.next_mod, known_only, visit) {
                     Offer::Nothing => {}
                     Offer::Found => {
@@ -615,9 +622,8 @@ impl Flood {
             }
             let i = q[head];
             head = if head + 1 >= slots { 0 } else { head + 1 };
-            // The four neighbours on the torus by bit arithmetic, unrolled; each a load and a
-            // compare when it is numbered or blocked already.
-            let row = i & 0x3E0;
+            // The four neighbours, unrolled; each a load and a compare when it is numbered or
+            // blocked already.
             macro_rules! neighbour {
                 ($fill:lifetime, $n:expr) => {{
                     let n: u16 = $n;
@@ -639,10 +645,11 @@ impl Flood {
                     }
                 }};
             }
-            neighbour!('fill, i.wrapping_sub(32) & 0x3FF);
-            neighbour!('fill, row | ((i + 1) & 0x1F));
-            neighbour!('fill, (i + 32) & 0x3FF);
-            neighbour!('fill, row | (i.wrapping_sub(1) & 0x1F));
+            let [north, east, south, west] = neighbours(i);
+            neighbour!('fill, north);
+            neighbour!('fill, east);
+            neighbour!('fill, south);
+            neighbour!('fill, west);
         };
         let at = Ring {
             q: &q[..slots],
