@@ -48,6 +48,16 @@ async fn js(c: &Client, script: &str) -> Value {
     c.execute(script, vec![]).await.expect(script)
 }
 
+/// Clicks the page's element with id `id`.
+async fn click(c: &Client, id: &str) {
+    c.find(Locator::Id(id))
+        .await
+        .expect(id)
+        .click()
+        .await
+        .expect(id);
+}
+
 /// Waits until `script` returns true, or fails after `secs` with `what`.
 async fn wait_for(c: &Client, script: &str, secs: u64, what: &str) {
     let t = Instant::now();
@@ -144,12 +154,7 @@ async fn station_in_headless_chromium() {
         .unwrap();
 
     // 2. A mission started from the page updates the map.
-    c.find(Locator::Id("start"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(&c, "start").await;
     wait_for(
         &c,
         &format!(
@@ -200,12 +205,7 @@ async fn station_in_headless_chromium() {
     assert!(png.len() > 10_000, "a real picture: {} bytes", png.len());
 
     // 4. "Stop" ends the autonomous mission: Manual mode, motors off.
-    c.find(Locator::Id("halt"))
-        .await
-        .unwrap()
-        .click()
-        .await
-        .unwrap();
+    click(&c, "halt").await;
     wait_for(
         &c,
         "const s = window.labyrint.st; return s.status.mode === 1 \
