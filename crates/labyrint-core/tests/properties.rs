@@ -1,6 +1,6 @@
 //! Property tests of the flood fill, routes and proof against a plain reference BFS.
 
-use labyrint_core::flood::{PROVEN_CAPACITY, QUEUE_CAPACITY};
+use labyrint_core::mapping::flood::{PROVEN_CAPACITY, QUEUE_CAPACITY};
 use labyrint_core::{
     Cell, CellSet, FillMode, Flood, Heading, Knowledge, Map, Proof, Route, Stop, Visit,
 };

@@ -15,7 +15,7 @@
 //!   can go the other way ([`Session::step`]), so the ground station can drive the firmware.
 
 use avr_tester::AvrTester;
-use labyrint_core::robot::{MotorCommand, State};
+use labyrint_core::control::robot::{MotorCommand, State};
 use labyrint_core::Phase;
 use labyrint_maze::Maze;
 use labyrint_proto::{Decoder, ToPc};

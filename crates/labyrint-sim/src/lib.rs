@@ -3,7 +3,7 @@
 //! Simulators that drive the core's [`labyrint_core::Mission`] through a maze file:
 //!
 //! - [`cell`]: a point robot moving cell by cell, seeing exactly what the observation model
-//!   of [`labyrint_core::observe`] says, timed by [`labyrint_core::TimeModel`]. Fast enough to
+//!   of [`labyrint_core::mapping::observe`] says, timed by [`labyrint_core::TimeModel`]. Fast enough to
 //!   compare exploration strategies over the whole corpus in seconds.
 //! - [`physics`]: the robot as a body in the maze: motors, IR sensors by ray casting, gyro,
 //!   encoders, floor sensor, collisions, driven by the core's control module

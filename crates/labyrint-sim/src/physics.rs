@@ -20,12 +20,12 @@
 //! Deterministic: the same maze, settings and seed give the same run, bit for bit.
 
 use crate::frame::Frame;
-use labyrint_core::hal::{control_step, Hardware};
-use labyrint_core::remote::RemoteLink;
-use labyrint_core::robot::{Inputs, MotorCommand, Params, Robot, State};
-use labyrint_core::sensor::{
+use labyrint_core::control::hal::{control_step, Hardware};
+use labyrint_core::control::robot::{Inputs, MotorCommand, Params, Robot, State};
+use labyrint_core::control::sensor::{
     front_mm, side_mm, SensorFrame, FRONT_C, FRONT_K, SIDE_C, SIDE_K, T_S_MS, UM_PER_TICK,
 };
+use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::{Mission, Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::{Maze, Pos, Rng};
 use std::time::Instant;

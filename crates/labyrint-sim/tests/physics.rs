@@ -1,6 +1,6 @@
 //! Whole missions in the physics simulator: the judged behaviour of the control module.
 
-use labyrint_core::robot::State;
+use labyrint_core::control::robot::State;
 use labyrint_core::{StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::physics::{run, Config, PhysicsRun};

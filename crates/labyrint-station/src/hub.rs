@@ -136,11 +136,16 @@ impl Model {
             return Vec::new();
         };
         let mut cells = vec![here.index() as u16];
-        let _ =
-            labyrint_core::route::walk(&map, here, labyrint_core::Heading::North, dist, |c, _| {
+        let _ = labyrint_core::mapping::route::walk(
+            &map,
+            here,
+            labyrint_core::Heading::North,
+            dist,
+            |c, _| {
                 cells.push(c.index() as u16);
                 false
-            });
+            },
+        );
         cells
     }
 

@@ -2,7 +2,7 @@
 //! Either way it is bytes of the link protocol both ways, decoded here.
 
 use crate::robot::SimRobot;
-use labyrint_core::robot::Mode;
+use labyrint_core::control::robot::Mode;
 use labyrint_maze::Maze;
 use labyrint_proto::{encode, Decoder, Stats, ToPc, ToRobot, MAX_FRAME};
 use labyrint_sim::physics::Config;
@@ -114,7 +114,7 @@ where
 
 /// One control period of real time.
 fn real_time() -> Duration {
-    Duration::from_millis(labyrint_core::sensor::T_S_MS as u64)
+    Duration::from_millis(labyrint_core::control::sensor::T_S_MS as u64)
 }
 
 /// A simulated robot on `maze`, run in a thread at `speed` times real time (in real time

@@ -2,8 +2,9 @@
 //! simulator's world, with the firmware's side of the link (decode commands, act on them, send
 //! telemetry). The station talks to it exactly as to a real robot: bytes both ways.
 
-use labyrint_core::remote::{ChipStats, RemoteLink};
-use labyrint_core::robot::Robot;
+use labyrint_core::control::hal::{ChipStats, PcLink};
+use labyrint_core::control::robot::Robot;
+use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::Mission;
 use labyrint_maze::Maze;
 use labyrint_sim::physics::{Config, Report, World};

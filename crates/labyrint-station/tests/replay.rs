@@ -43,7 +43,7 @@ fn replay_rebuilds_the_map_of_the_run() {
         for m in tx.iter().filter_map(|&b| dec.push(b)) {
             hub.telemetry(m.msg);
         }
-        if sim.robot().state() == labyrint_core::robot::State::Done {
+        if sim.robot().state() == labyrint_core::control::robot::State::Done {
             done_for += 1;
             if done_for > 20 {
                 break;

@@ -1,15 +1,15 @@
 //! # labyrint-firmware
 //!
 //! The Labyrint control module on the ATmega1284P (20 MHz, 16 KB SRAM). Everything it decides
-//! is `labyrint_core::Robot::step`, called through `labyrint_core::hal::control_step`; this file
+//! is `labyrint_core::Robot::step`, called through `labyrint_core::control::hal::control_step`; this file
 //! implements the core's `Hardware` trait on the chip's registers and only moves bytes and bits:
 //!
 //! | what | where |
 //! | --- | --- |
 //! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; the main loop polls `OCF1A` (busy-wait, no sleep) |
 //! | motors | Timer0 fast PWM: `OC0A` = PB3 left, `OC0B` = PB4 right (9.8 kHz); direction PB0 left, PB1 right (high = forward) |
-//! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link` sensor frames with CRC-8; the receive interrupt fills a 64-byte ring |
-//! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
+//! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link::sensor` sensor frames with CRC-8; the receive interrupt fills a 64-byte ring |
+//! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::link::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
 //! | buttons | PD4 autonomous start, PD5 package loaded; active low with pull-ups |
 //! | status LED | PC0: on while a mission runs |
 //! | watchdog | 250 ms, fed only from the main loop |
@@ -26,10 +26,10 @@
 use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
 use core::cell::RefCell;
-use labyrint_core::hal::{control_step, Hardware};
-use labyrint_core::link::{sensor_frame, SensorReader, SENSOR_SYNC};
-use labyrint_core::remote::RemoteLink;
-use labyrint_core::robot::{MotorCommand, Params, Robot};
+use labyrint_core::control::hal::{control_step, Hardware};
+use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
+use labyrint_core::link::remote::RemoteLink;
+use labyrint_core::control::robot::{MotorCommand, Params, Robot};
 use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
 
 /// Timer1 ticks of one `T_s` (20 MHz / 64 = 312.5 kHz, 20 ms = 6250).

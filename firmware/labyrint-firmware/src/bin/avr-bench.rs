@@ -20,7 +20,7 @@
 
 use avr_device::atmega1284p::Peripherals;
 use core::hint::black_box;
-use labyrint_core::robot::{Inputs, Params, Robot};
+use labyrint_core::control::robot::{Inputs, Params, Robot};
 use labyrint_core::{
     Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Motion, Observation, Proof,
     SensorFrame, Stop, StopRule, Strategy, Turn,

@@ -5,23 +5,15 @@
 //! No memory for the map: its rows go out round-robin, a few a step (the whole map every
 //! `32 / rows_per_step` steps), so that a change reaches the station within that time.
 
-use crate::mission::Phase;
-use crate::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Robot};
-use crate::sensor::T_S_MS;
+use crate::control::hal::{ChipStats, PcLink};
+use crate::control::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Robot};
+use crate::control::sensor::T_S_MS;
+use crate::mapping::mission::Phase;
 use crate::{Failure, Task};
 use labyrint_proto::{encode, Decoder, Drive, ToPc, ToRobot, MAX_FRAME, NO_CELL};
 
 /// Steps a button command from the PC is held for.
 const PRESS_STEPS: u8 = 5;
-
-/// What the chip measured of a step, for [`ToPc::Chip`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ChipStats {
-    /// Timer ticks (x 64 cycles) the step took.
-    pub step_ticks: u16,
-    /// Bytes of stack never touched.
-    pub stack_free: u16,
-}
 
 /// The robot's end of the link.
 pub struct RemoteLink {
@@ -55,18 +47,6 @@ impl RemoteLink {
             phase_ms: [0; 5],
             last_phase: 0,
         }
-    }
-
-    /// One byte from the PC: a complete good command frame is carried out at once.
-    pub fn receive(&mut self, byte: u8, robot: &mut Robot) {
-        if let Some(p) = self.decoder.push(byte) {
-            self.apply(p.msg, robot);
-        }
-    }
-
-    /// The PC's buttons: (start, package loaded), held for a few steps per command.
-    pub fn buttons(&self) -> (bool, bool) {
-        (self.start_steps > 0, self.loaded_steps > 0)
     }
 
     fn apply(&mut self, cmd: ToRobot, robot: &mut Robot) {
@@ -110,10 +90,22 @@ impl RemoteLink {
         self.seq = self.seq.wrapping_add(1);
         send(&buf[..n]);
     }
+}
 
-    /// The telemetry of the step that took `inputs` and gave `out`, one frame at a time to
-    /// `send`, [`ToPc::Chip`] last; then the step is over for the link.
-    pub fn telemetry(
+impl PcLink for RemoteLink {
+    fn receive(&mut self, byte: u8, robot: &mut Robot) {
+        if let Some(p) = self.decoder.push(byte) {
+            self.apply(p.msg, robot);
+        }
+    }
+
+    /// Held for a few steps per command.
+    fn buttons(&self) -> (bool, bool) {
+        (self.start_steps > 0, self.loaded_steps > 0)
+    }
+
+    /// [`ToPc::Chip`] last.
+    fn telemetry(
         &mut self,
         robot: &Robot,
         inputs: &Inputs,

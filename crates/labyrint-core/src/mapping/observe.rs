@@ -12,8 +12,8 @@
 //! Nothing else: not the start position in maze coordinates, not the goal's position, not the
 //! size of the maze, beyond the rule that a maze's open cells span at most 31 x 31 cells.
 
-use crate::cell::{Cell, Heading, Turn};
-use crate::map::{Knowledge, Map};
+use crate::mapping::cell::{Cell, Heading, Turn};
+use crate::mapping::map::{Knowledge, Map};
 
 /// How many cells ahead the front sensor sees.
 pub const FRONT_RANGE_CELLS: u8 = 2;

@@ -8,7 +8,7 @@
 //! ```
 //!
 //! `u` is added to the right motor's duty and taken from the left one's (a positive `e_x`
-//! means the left wall is farther: steer left). See [`crate::sensor`] for the numbering that
+//! means the left wall is farther: steer left). See [`crate::control::sensor`] for the numbering that
 //! makes `e_theta` measure the robot's angle. `K_P` and `K_D` are Q8 fixed point (256 = 1.0
 //! duty step per mm).
 //!
@@ -16,7 +16,7 @@
 //! side's sum is replaced by twice the centred distance [`CENTRED_MM`] and its difference by
 //! the other side's, so one wall still centres the robot; with no wall at all `u = 0`.
 
-use crate::sensor::SIDE_OFFSET_MM;
+use crate::control::sensor::SIDE_OFFSET_MM;
 
 /// A side reading below this is a wall, mm.
 pub const WALL_MM: u16 = 200;

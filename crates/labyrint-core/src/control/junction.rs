@@ -13,7 +13,7 @@
 //! The detector also says which sensor jumped, so the robot knows where the edge is: wall
 //! edges stand on cell boundaries, which corrects its position along the corridor.
 
-use crate::sensor::T_S_MS;
+use crate::control::sensor::T_S_MS;
 
 /// Default threshold on `Dx_v`, `Dx_h`, mm/s (a jump of 50 mm in one sample).
 pub const DEFAULT_THRESHOLD_MM_S: u32 = 2500;

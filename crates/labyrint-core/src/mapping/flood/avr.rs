@@ -38,8 +38,8 @@
 #![allow(unsafe_code)]
 
 use super::{Fill, FloodError, QUEUE_SLOTS};
-use crate::cell::Cell;
-use crate::map::Map;
+use crate::mapping::cell::Cell;
+use crate::mapping::map::Map;
 
 /// A neighbour in `Z`: numbered or blocked, nothing; open and not reached, number it and push
 /// it, or stop there when it is the target or (flag) the first unexplored cell. `$target` is

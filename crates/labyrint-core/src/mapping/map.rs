@@ -22,7 +22,7 @@
 //! from an earlier fill can never be mistaken for a fresh one (the seed's warning about stale
 //! values).
 
-use crate::cell::{Cell, CELLS};
+use crate::mapping::cell::{Cell, CELLS};
 
 /// Byte of a cell where a wall was seen.
 pub const BLOCKED: u8 = 255;

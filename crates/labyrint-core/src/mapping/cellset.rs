@@ -1,6 +1,6 @@
 //! A set of map cells as a 128-byte bitset (one bit per cell of the 32 x 32 torus).
 
-use crate::cell::{Cell, CELLS};
+use crate::mapping::cell::{Cell, CELLS};
 
 /// A set of cells: 1024 bits.
 #[derive(Clone, PartialEq, Eq)]

@@ -1,4 +1,5 @@
-//! Exploration strategies and stop rules (SPEC 4.5), as decisions of the [`Mission`].
+//! Exploration strategies and stop rules (SPEC 4.5): the [`Explorer`], which the mission
+//! owns and hands what the robot knows ([`Known`]) at each decision.
 //!
 //! Each decision returns the heading the robot should go next, or `None` when exploration is
 //! over. The strategies:
@@ -24,15 +25,17 @@
 //!   and forth.
 //!
 //! The stop rules: [`StopRule::Proven`] (the default) stops when the optimistic and the
-//! pessimistic start-goal lengths agree (see [`crate::proof`]): the delivered path is then a
+//! pessimistic start-goal lengths agree (see [`crate::mapping::proof`]): the delivered path is then a
 //! true shortest path. [`StopRule::Explored`] is the 2015 contest rule: stop when the goal is
 //! found; the path delivered is the shortest within the explored area.
 
-use crate::cell::{Cell, Heading, Turn};
-use crate::cellset::CellSet;
-use crate::flood::{FillMode, Visit};
-use crate::map::DIST_MOD;
-use crate::mission::{Failure, Mission};
+use crate::mapping::cell::{Cell, Heading, Turn};
+use crate::mapping::cellset::CellSet;
+use crate::mapping::failure::Failure;
+use crate::mapping::flood::{FillMode, Visit};
+use crate::mapping::known::Known;
+use crate::mapping::map::{Knowledge, DIST_MOD};
+use crate::mapping::route::quarter_turns;
 
 /// An exploration strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -160,89 +163,121 @@ impl Default for BestParams {
     }
 }
 
-impl Mission {
+/// A strategy with its state: the wall follower's cycle detector, [`Strategy::Best`]'s
+/// tuning, the target it keeps, and two cell sets for its proof-relevance search.
+pub struct Explorer {
+    strategy: Strategy,
+    stop: StopRule,
+    follower: Follower,
+    pub(crate) params: BestParams,
+    /// The cell [`Strategy::Best`] is heading for, kept until it is resolved so that the
+    /// choice does not swing back and forth as the robot moves.
+    target: Option<Cell>,
+    relevant: CellSet,
+    reached: CellSet,
+}
+
+impl Explorer {
+    /// A strategy about to explore under a stop rule, with [`Strategy::Best`]'s defaults.
+    pub fn new(strategy: Strategy, stop: StopRule) -> Explorer {
+        Explorer {
+            strategy,
+            stop,
+            follower: Follower::default(),
+            params: BestParams::default(),
+            target: None,
+            relevant: CellSet::new(),
+            reached: CellSet::new(),
+        }
+    }
+
+    /// The strategy.
+    pub fn strategy(&self) -> Strategy {
+        self.strategy
+    }
+
+    /// The cell [`Strategy::Best`] is heading for, if it has chosen one.
+    pub fn target(&self) -> Option<Cell> {
+        self.target
+    }
+
     /// The exploration decision: the heading to go, or `None` when exploration is over.
-    pub(crate) fn explore(&mut self) -> Result<Option<Heading>, Failure> {
-        if self.goal.is_some() && self.strategy != Strategy::Full {
+    pub(crate) fn explore(&mut self, k: &mut Known) -> Result<Option<Heading>, Failure> {
+        if k.goal.is_some() && self.strategy != Strategy::Full {
             match self.stop {
                 StopRule::Explored => return Ok(None),
                 StopRule::Proven => {
-                    if self.proof()?.is_some_and(|p| p.proven()) {
+                    if k.proof()?.is_some_and(|p| p.proven()) {
                         return Ok(None);
                     }
                 }
             }
         }
         let next = match self.strategy {
-            Strategy::WallLeft => return self.follow_wall(Turn::Left).map(Some),
-            Strategy::WallRight => return self.follow_wall(Turn::Right).map(Some),
-            Strategy::Nearest | Strategy::Full => self.nearest()?,
-            Strategy::Best => self.best()?,
+            Strategy::WallLeft => return self.follow_wall(k, Turn::Left).map(Some),
+            Strategy::WallRight => return self.follow_wall(k, Turn::Right).map(Some),
+            Strategy::Nearest | Strategy::Full => Explorer::nearest(k)?,
+            Strategy::Best => self.best(k)?,
         };
         match next {
             Some(h) => Ok(Some(h)),
-            None => self.exhausted().map(|()| None),
+            None => self.exhausted(k).map(|()| None),
         }
     }
 
     /// Nothing left to explore: over, or failed.
-    fn exhausted(&mut self) -> Result<(), Failure> {
-        if self.goal.is_none() {
+    fn exhausted(&self, k: &mut Known) -> Result<(), Failure> {
+        if k.goal.is_none() {
             return Err(Failure::GoalNotFound);
         }
-        if self.stop == StopRule::Explored || self.proof()?.is_some_and(|p| p.proven()) {
+        if self.stop == StopRule::Explored || k.proof()?.is_some_and(|p| p.proven()) {
             Ok(())
         } else {
             Err(Failure::Unprovable)
         }
     }
 
-    /// Whether `cell` may still hold something to learn: not visited, not known blocked.
-    fn unvisited(&self, cell: Cell) -> bool {
-        !self.visited.contains(cell) && self.map.knowledge(cell) != crate::Knowledge::Blocked
-    }
-
     /// The seed's method: an adjacent unvisited cell (straight on first), else the route to
     /// the nearest one.
-    fn nearest(&mut self) -> Result<Option<Heading>, Failure> {
-        let h = self.heading;
+    fn nearest(k: &mut Known) -> Result<Option<Heading>, Failure> {
+        let h = k.heading;
         for d in [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()] {
-            if self.unvisited(self.cell.step(d)) {
+            if k.unvisited(k.cell.step(d)) {
                 return Ok(Some(d));
             }
         }
-        let visited = &self.visited;
-        let fill =
-            self.flood
-                .fill_until(&mut self.map, self.cell, FillMode::Known, |c, _, _| {
-                    !visited.contains(c)
-                })?;
+        let visited = &k.visited;
+        let fill = k
+            .flood
+            .fill_until(&mut k.map, k.cell, FillMode::Known, |c, _, _| {
+                !visited.contains(c)
+            })?;
         match fill.found {
-            Some((target, _)) => Ok(Some(self.toward(target)?)),
+            Some((target, _)) => Ok(Some(k.toward(target)?)),
             None => Ok(None),
         }
     }
 
     /// [`Strategy::Best`]: keep going for the chosen target while it still matters, else
     /// choose a new one.
-    fn best(&mut self) -> Result<Option<Heading>, Failure> {
+    fn best(&mut self, k: &mut Known) -> Result<Option<Heading>, Failure> {
         if let Some(t) = self.target {
-            let matters = if self.goal.is_none() {
-                self.unvisited(t)
+            let matters = if k.goal.is_none() {
+                k.unvisited(t)
             } else {
-                self.map.is_unexplored(t)
+                k.map.is_unexplored(t)
             };
-            if matters && t != self.cell {
-                if let Some((h, _, _)) = self.route_to(t)? {
+            if matters && t != k.cell {
+                if let Some((h, _, _)) = k.route_to(t)? {
                     return Ok(Some(h));
                 }
             }
             self.target = None;
         }
-        let choice = if self.goal.is_none() {
-            self.search_step()?
+        let choice = if k.goal.is_none() {
+            self.search_step(k)?
         } else {
-            self.prove_step()?
+            self.prove_step(k)?
         };
         Ok(choice.map(|(t, h)| {
             self.target = Some(t);
@@ -258,21 +293,21 @@ impl Mission {
     /// 70 % of all cells' on average), so shallow pockets are left for last and often never
     /// needed. Side first gained 8.6 % over straight first on 500 generated course mazes,
     /// with either hand (right 243.6 s, left 243.2 s, straight 254.4 s mean).
-    fn search_step(&mut self) -> Result<Option<(Cell, Heading)>, Failure> {
-        let h = self.heading;
+    fn search_step(&mut self, k: &mut Known) -> Result<Option<(Cell, Heading)>, Failure> {
+        let h = k.heading;
         for d in [h.turned(Turn::Right), h, h.turned(Turn::Left), h.reversed()] {
-            let n = self.cell.step(d);
-            if self.unvisited(n) {
+            let n = k.cell.step(d);
+            if k.unvisited(n) {
                 return Ok(Some((n, d)));
             }
         }
-        let (mut cands, count) = self.candidates(false)?;
+        let (mut cands, count) = self.candidates(k, false)?;
         let cands = &mut cands[..count];
         // Depth of each candidate: its known distance from the start (the fill stops once
         // every candidate has one).
         let mut left = cands.len();
-        self.flood
-            .fill_until(&mut self.map, self.start, FillMode::Known, |c, _, d| {
+        k.flood
+            .fill_until(&mut k.map, k.start, FillMode::Known, |c, _, d| {
                 if let Some(slot) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
                     slot.depth = d;
                     left -= 1;
@@ -288,8 +323,12 @@ impl Mission {
     /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. Each with
     /// its distance, the quarter turns of a shortest route to it and that route's first
     /// heading, all read from the one fill (depth 0, for the caller's use).
-    fn candidates(&mut self, relevant: bool) -> Result<([Candidate; CANDIDATES], usize), Failure> {
-        let (visited, set) = (&self.visited, &self.relevant);
+    fn candidates(
+        &self,
+        k: &mut Known,
+        relevant: bool,
+    ) -> Result<([Candidate; CANDIDATES], usize), Failure> {
+        let (visited, set) = (&k.visited, &self.relevant);
         let wanted = |c: Cell, unexplored: bool| {
             if relevant {
                 unexplored && set.contains(c)
@@ -299,21 +338,18 @@ impl Mission {
         };
         let p = self.params;
         let none = Candidate {
-            cell: self.cell,
+            cell: k.cell,
             dist: 0,
             turns: 0,
-            first: self.heading,
+            first: k.heading,
             depth: 0,
         };
         let mut cands = [none; CANDIDATES];
         let mut count = 0;
         let mut nearest = None;
         let max = (p.candidates as usize).clamp(1, CANDIDATES);
-        self.flood.fill_until(
-            &mut self.map,
-            self.cell,
-            FillMode::Known,
-            |c, unexplored, d| {
+        k.flood
+            .fill_until(&mut k.map, k.cell, FillMode::Known, |c, unexplored, d| {
                 if !wanted(c, unexplored) {
                     return false;
                 }
@@ -337,12 +373,11 @@ impl Mission {
                 };
                 count += 1;
                 false
-            },
-        )?;
+            })?;
         // The numbers are distances from the robot: walk each candidate's route backwards.
         let mut kept = 0;
         for i in 0..count {
-            if let Some((first, turns)) = self.back_route(cands[i].cell, cands[i].dist) {
+            if let Some((first, turns)) = Explorer::back_route(k, cands[i].cell, cands[i].dist) {
                 cands[kept] = Candidate {
                     first,
                     turns,
@@ -357,7 +392,7 @@ impl Mission {
     /// A shortest known route from the robot to `target`, `dist` away, read backwards from
     /// `target` down the numbers of a fill from the robot's cell (keeping the heading where it
     /// can): its first heading and its quarter turns, counting the turn onto it.
-    fn back_route(&self, target: Cell, dist: u16) -> Option<(Heading, u16)> {
+    fn back_route(k: &Known, target: Cell, dist: u16) -> Option<(Heading, u16)> {
         let (mut cell, mut d) = (target, dist);
         let mut last: Option<Heading> = None;
         let mut turns = 0;
@@ -370,18 +405,15 @@ impl Mission {
             };
             let h = order
                 .into_iter()
-                .find(|&h| self.map.number(cell.step(h)) == Some(want))?;
+                .find(|&h| k.map.number(cell.step(h)) == Some(want))?;
             if let Some(l) = last {
-                turns += crate::route::quarter_turns(l, h);
+                turns += quarter_turns(l, h);
             }
             last = Some(h);
             cell = cell.step(h);
         }
         let first = last?.reversed();
-        Some((
-            first,
-            turns + crate::route::quarter_turns(self.heading, first),
-        ))
+        Some((first, turns + quarter_turns(k.heading, first)))
     }
 
     /// The candidate cheapest to reach in time (cells and turns), less `far_permille` of a
@@ -411,15 +443,15 @@ impl Mission {
     /// cell of its distance from the start (an optimistic fill from the start that stops once
     /// every candidate has its distance). Without it `best` gained 3.2 % on `tsea56/`; with
     /// it, and a wider choice before the goal is seen, 7.1 % (see docs/bench.md).
-    fn prove_step(&mut self) -> Result<Option<(Cell, Heading)>, Failure> {
-        let Some(goal) = self.goal else {
+    fn prove_step(&mut self, k: &mut Known) -> Result<Option<(Cell, Heading)>, Failure> {
+        let Some(goal) = k.goal else {
             return Ok(None);
         };
-        if self.proof.is_some() && self.proof_fill != self.flood.fills() {
+        if k.proof.is_some() && k.proof_fill != k.flood.fills() {
             // The proof's start distances were overwritten since: compute it again.
-            self.proof = None;
+            k.proof = None;
         }
-        let Some(proof) = self.proof()? else {
+        let Some(proof) = k.proof()? else {
             return Ok(None);
         };
         let (Some(lo_len), Some(known)) = (proof.optimistic, proof.pessimistic) else {
@@ -430,14 +462,14 @@ impl Mission {
         // is any cell behind it only.
         let relevant = &mut self.relevant;
         *relevant = CellSet::new();
-        let map = &self.map;
+        let map = &k.map;
         let modulus = DIST_MOD as u16;
         // Goal distances, through relevant cells only: every cell on a shortest path from the
         // goal to a relevant cell is itself within the bound, so pruning the rest loses none.
         // `lo % 126` changes once a level: kept, so that a cell costs no division (software
         // on the AVR, some 200 cycles each).
         let mut level = (u16::MAX, 0u16);
-        self.flood.search(
+        k.flood.search(
             map,
             &mut self.reached,
             goal,
@@ -469,16 +501,13 @@ impl Mission {
                 Visit::Pass
             },
         )?;
-        let (mut cands, count) = self.candidates(true)?;
+        let (mut cands, count) = self.candidates(k, true)?;
         let cands = &mut cands[..count];
         if self.params.home_permille > 0 && cands.len() > 1 {
             let mut left = cands.len();
             let relevant = &self.relevant;
-            self.flood.fill_with(
-                &mut self.map,
-                self.start,
-                FillMode::Optimistic,
-                |c, _, d| {
+            k.flood
+                .fill_with(&mut k.map, k.start, FillMode::Optimistic, |c, _, d| {
                     if relevant.contains(c) {
                         if let Some(x) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
                             x.depth = d;
@@ -495,8 +524,7 @@ impl Mission {
                     } else {
                         Visit::Pass
                     }
-                },
-            )?;
+                })?;
             // A candidate the fill did not number (only where the residue window was
             // ambiguous) is at least `known` away.
             for x in cands.iter_mut().filter(|x| x.depth == 0) {
@@ -508,12 +536,12 @@ impl Mission {
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to
     /// the heading it entered the cell with.
-    fn follow_wall(&mut self, hand: Turn) -> Result<Heading, Failure> {
-        let arrived = self.follower.at.is_none_or(|(c, _)| c != self.cell);
+    fn follow_wall(&mut self, k: &Known, hand: Turn) -> Result<Heading, Failure> {
+        let arrived = self.follower.at.is_none_or(|(c, _)| c != k.cell);
         if arrived {
-            self.follower.at = Some((self.cell, self.heading));
-            self.check_cycle()?;
-            let h = self.heading;
+            self.follower.at = Some((k.cell, k.heading));
+            self.check_cycle(k)?;
+            let h = k.heading;
             let other = if hand == Turn::Left {
                 Turn::Right
             } else {
@@ -522,16 +550,16 @@ impl Mission {
             let order = [h.turned(hand), h, h.turned(other), h.reversed()];
             let want = order
                 .into_iter()
-                .find(|&d| self.map.knowledge(self.cell.step(d)) != crate::Knowledge::Blocked)
+                .find(|&d| k.map.knowledge(k.cell.step(d)) != Knowledge::Blocked)
                 .unwrap_or(h.reversed());
             self.follower.want = Some(want);
         }
-        Ok(self.follower.want.unwrap_or(self.heading))
+        Ok(self.follower.want.unwrap_or(k.heading))
     }
 
     /// Brent's cycle detection on the follower's (cell, entry heading) sequence.
-    fn check_cycle(&mut self) -> Result<(), Failure> {
-        let key = self.cell.index() as u16 * 4 + self.heading.code() as u16;
+    fn check_cycle(&mut self, k: &Known) -> Result<(), Failure> {
+        let key = k.cell.index() as u16 * 4 + k.heading.code() as u16;
         let f = &mut self.follower;
         if f.power == 0 {
             (f.saved, f.power, f.lam) = (key, 1, 0);
@@ -540,9 +568,9 @@ impl Mission {
         f.lam += 1;
         if key == f.saved {
             return Err(Failure::Loop {
-                cell: self.cell,
-                moves: self.moves,
-                goal_found: self.goal.is_some(),
+                cell: k.cell,
+                moves: k.moves,
+                goal_found: k.goal.is_some(),
             });
         }
         if f.lam == f.power {

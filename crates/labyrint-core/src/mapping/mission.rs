@@ -6,18 +6,18 @@
 //! stopping) carry out. The same code is driven by the cell-level simulator, the physics
 //! simulator and the firmware.
 //!
-//! The mission keeps the robot's pose in map terms: it starts at [`Cell::ORIGIN`] facing map
-//! north (see the crate docs: the map is a torus, so this is no loss), and assumes each motion
-//! it asks for is carried out.
+//! The mission owns what the robot knows ([`Known`]: map, pose, goal, proof) and the
+//! exploration strategy ([`Explorer`]), and hands the one to the other at each decision. It
+//! keeps the robot's pose in map terms and assumes each motion it asks for is carried out.
 
-use crate::cell::{Cell, Heading, Turn};
-use crate::cellset::CellSet;
-use crate::explore::{BestParams, Follower, StopRule, Strategy};
-use crate::flood::{FillMode, Flood, FloodError, Stop};
-use crate::map::{Knowledge, Map};
-use crate::observe::{close_extent, Extent, Observation};
-use crate::proof::Proof;
-use crate::route::{walk, RouteError};
+use crate::mapping::cell::{Cell, Heading, Turn};
+use crate::mapping::cellset::CellSet;
+use crate::mapping::explore::{BestParams, Explorer, StopRule, Strategy};
+use crate::mapping::failure::Failure;
+use crate::mapping::known::Known;
+use crate::mapping::map::Map;
+use crate::mapping::observe::Observation;
+use crate::mapping::proof::Proof;
 
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -86,104 +86,17 @@ pub enum Motion {
     Done,
 }
 
-/// Why a mission failed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum Failure {
-    /// A wall follower came back to the same cell with the same heading: it is going round
-    /// in circles and will never find (or prove) more.
-    Loop {
-        /// Where the loop closed.
-        cell: Cell,
-        /// Moves driven until it was detected.
-        moves: u32,
-        /// Whether the goal had been found.
-        goal_found: bool,
-    },
-    /// Everything reachable was explored and no goal was seen.
-    GoalNotFound,
-    /// Everything reachable was explored and the path still cannot be proven shortest.
-    Unprovable,
-    /// A target cell could not be reached through known cells.
-    NoRoute(Cell),
-    /// A flood fill failed.
-    Flood(FloodError),
-    /// A route could not be read back.
-    Route(RouteError),
-}
-
-impl core::fmt::Display for Failure {
-    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        match self {
-            Failure::Loop {
-                cell,
-                moves,
-                goal_found,
-            } => write!(
-                f,
-                "wall follower went round in a loop (back at map cell ({}, {}) with the same heading after {moves} moves) {}",
-                cell.row(),
-                cell.col(),
-                if *goal_found {
-                    "without proving the shortest path"
-                } else {
-                    "without finding the goal"
-                }
-            ),
-            Failure::GoalNotFound => write!(f, "explored everything reachable: no goal found"),
-            Failure::Unprovable => write!(f, "explored everything reachable: shortest path not proven"),
-            Failure::NoRoute(c) => write!(f, "no known route to map cell ({}, {})", c.row(), c.col()),
-            Failure::Flood(e) => write!(f, "{e}"),
-            Failure::Route(e) => write!(f, "{e}"),
-        }
-    }
-}
-
-impl core::error::Error for Failure {}
-
-impl From<FloodError> for Failure {
-    fn from(e: FloodError) -> Self {
-        Failure::Flood(e)
-    }
-}
-
-impl From<RouteError> for Failure {
-    fn from(e: RouteError) -> Self {
-        Failure::Route(e)
-    }
-}
-
-/// The robot's mind at cell level: map, flood engine, pose, task and strategy.
+/// The robot's mind at cell level: what it knows, how it explores, and the task.
 ///
 /// Memory: map 1024 B, flood engine 1032 B, three cell sets of 128 B (visited, and two for the
 /// proof-relevance search), and some 100 B of pose, task, proof and strategy state: at most
 /// 2.5 KB on the chip, the map's 1 KB and 1.5 KB for the rest (the `size` test pins it).
 pub struct Mission {
-    pub(crate) map: Map,
-    pub(crate) flood: Flood,
-    pub(crate) visited: CellSet,
-    pub(crate) extent: Extent,
-    pub(crate) cell: Cell,
-    pub(crate) heading: Heading,
-    pub(crate) start: Cell,
-    pub(crate) goal: Option<Cell>,
+    known: Known,
+    explorer: Explorer,
     task: Task,
     delivered: bool,
     loaded: bool,
-    pub(crate) strategy: Strategy,
-    pub(crate) stop: StopRule,
-    pub(crate) follower: Follower,
-    pub(crate) params: BestParams,
-    /// The cell [`Strategy::Best`] is heading for, kept until it is resolved so that the
-    /// choice does not swing back and forth as the robot moves.
-    pub(crate) target: Option<Cell>,
-    pub(crate) relevant: CellSet,
-    pub(crate) reached: CellSet,
-    pub(crate) proof: Option<Proof>,
-    /// [`Flood::fills`] when the proof was computed: while it is unchanged, the map holds the
-    /// proof's start distances.
-    pub(crate) proof_fill: u16,
-    pub(crate) moves: u32,
     failure: Option<Failure>,
 }
 
@@ -191,34 +104,18 @@ impl Mission {
     /// A mission about to start: the robot at [`Cell::ORIGIN`], facing map north.
     pub fn new(strategy: Strategy, stop: StopRule) -> Mission {
         Mission {
-            map: Map::new(),
-            flood: Flood::new(),
-            visited: CellSet::new(),
-            extent: Extent::default(),
-            cell: Cell::ORIGIN,
-            heading: Heading::North,
-            start: Cell::ORIGIN,
-            goal: None,
+            known: Known::new(),
+            explorer: Explorer::new(strategy, stop),
             task: Task::Explore,
             delivered: false,
             loaded: false,
-            strategy,
-            stop,
-            follower: Follower::default(),
-            params: BestParams::default(),
-            target: None,
-            relevant: CellSet::new(),
-            reached: CellSet::new(),
-            proof: None,
-            proof_fill: 0,
-            moves: 0,
             failure: None,
         }
     }
 
     /// The same mission with other tuning of [`Strategy::Best`].
     pub fn with_params(mut self, params: BestParams) -> Mission {
-        self.params = params;
+        self.explorer.params = params;
         self
     }
 
@@ -238,39 +135,44 @@ impl Mission {
         }
     }
 
+    /// What the robot knows: map, pose, visited cells, goal.
+    pub fn known(&self) -> &Known {
+        &self.known
+    }
+
     /// The robot's cell and heading in map terms.
     pub fn pose(&self) -> (Cell, Heading) {
-        (self.cell, self.heading)
+        self.known.pose()
     }
 
     /// The start cell (map terms).
     pub fn start(&self) -> Cell {
-        self.start
+        self.known.start()
     }
 
     /// The cell [`Strategy::Best`] is heading for, if it has chosen one.
     pub fn target(&self) -> Option<Cell> {
-        self.target
+        self.explorer.target()
     }
 
     /// The goal, once seen.
     pub fn goal(&self) -> Option<Cell> {
-        self.goal
+        self.known.goal()
     }
 
     /// The map as the robot knows it.
     pub fn map(&self) -> &Map {
-        &self.map
+        self.known.map()
     }
 
     /// Cells the robot has stood in.
     pub fn visited(&self) -> &CellSet {
-        &self.visited
+        self.known.visited()
     }
 
     /// The strategy.
     pub fn strategy(&self) -> Strategy {
-        self.strategy
+        self.explorer.strategy()
     }
 
     /// The failure, if the mission failed.
@@ -280,7 +182,7 @@ impl Mission {
 
     /// Moves (cells driven) so far.
     pub fn moves(&self) -> u32 {
-        self.moves
+        self.known.moves()
     }
 
     /// The start-goal proof for the current map (cached until the map changes).
@@ -289,19 +191,7 @@ impl Mission {
     ///
     /// If a fill fails.
     pub fn proof(&mut self) -> Result<Option<Proof>, Failure> {
-        let Some(goal) = self.goal else {
-            return Ok(None);
-        };
-        if self.proof.is_none() {
-            self.proof = Some(Proof::check(
-                &mut self.flood,
-                &mut self.map,
-                self.start,
-                goal,
-            )?);
-            self.proof_fill = self.flood.fills();
-        }
-        Ok(self.proof)
+        self.known.proof()
     }
 
     /// Takes in what the robot sees where it stands and answers with the next motion. The
@@ -314,7 +204,7 @@ impl Mission {
         if let Some(f) = self.failure {
             return Err(f);
         }
-        self.observe(obs);
+        self.known.observe(obs);
         let motion = self.decide();
         if let Err(f) = motion {
             self.failure = Some(f);
@@ -322,35 +212,15 @@ impl Mission {
         motion
     }
 
-    fn observe(&mut self, obs: &Observation) {
-        let (mut changed, mut closed) = (false, (None, None));
-        let extent = &mut self.extent;
-        obs.apply(&mut self.map, self.cell, self.heading, |c, k| {
-            changed = true;
-            if k == Knowledge::Open {
-                let (r, col) = extent.note_open(c);
-                closed = (closed.0.or(r), closed.1.or(col));
-            }
-        });
-        changed |= close_extent(&mut self.map, closed);
-        if changed {
-            self.proof = None;
-        }
-        self.visited.insert(self.cell);
-        if obs.on_goal && self.goal.is_none() {
-            self.goal = Some(self.cell);
-            self.proof = None;
-        }
-    }
-
     fn decide(&mut self) -> Result<Motion, Failure> {
+        let k = &mut self.known;
         loop {
             match self.task {
-                Task::Explore => match self.explore()? {
-                    Some(h) => return Ok(self.go(h)),
+                Task::Explore => match self.explorer.explore(k)? {
+                    Some(h) => return Ok(go(k, h)),
                     None => self.task = Task::Return,
                 },
-                Task::Return if self.cell == self.start => {
+                Task::Return if k.cell == k.start => {
                     if self.delivered {
                         self.task = Task::Done;
                     } else {
@@ -358,8 +228,8 @@ impl Mission {
                     }
                 }
                 Task::Return => {
-                    let h = self.toward(self.start)?;
-                    return Ok(self.go(h));
+                    let h = k.toward(k.start)?;
+                    return Ok(go(k, h));
                 }
                 Task::PickUp if !self.loaded => {
                     self.loaded = true;
@@ -367,70 +237,39 @@ impl Mission {
                 }
                 Task::PickUp => self.task = Task::Deliver,
                 Task::Deliver => {
-                    let goal = self.goal.ok_or(Failure::GoalNotFound)?;
-                    if self.cell == goal {
+                    let goal = k.goal.ok_or(Failure::GoalNotFound)?;
+                    if k.cell == goal {
                         self.delivered = true;
                         self.task = Task::Return;
                         return Ok(Motion::Drop);
                     }
-                    let h = self.toward(goal)?;
-                    return Ok(self.go(h));
+                    let h = k.toward(goal)?;
+                    return Ok(go(k, h));
                 }
                 Task::Done => return Ok(Motion::Done),
             }
         }
     }
+}
 
-    /// The motion that heads for `heading`: a turn if not facing it, else a cell forward.
-    fn go(&mut self, heading: Heading) -> Motion {
-        if heading == self.heading {
-            self.cell = self.cell.step(heading);
-            self.moves += 1;
-            Motion::Forward
-        } else {
-            let turn = self.heading.turn_to(heading);
-            self.heading = heading;
-            Motion::Turn(turn)
-        }
-    }
-
-    /// The first step of a shortest known route from the robot to `target`, with the number
-    /// of quarter turns and the length of the whole route.
-    pub(crate) fn route_to(
-        &mut self,
-        target: Cell,
-    ) -> Result<Option<(Heading, u16, u16)>, Failure> {
-        let fill = self.flood.fill(
-            &mut self.map,
-            target,
-            FillMode::Known,
-            Stop::Target(self.cell),
-        )?;
-        let Some((_, dist)) = fill.found else {
-            return Ok(None);
-        };
-        let (mut first, mut last, mut turns) = (None, self.heading, 0);
-        walk(&self.map, self.cell, self.heading, dist, |_, h| {
-            first.get_or_insert(h);
-            turns += crate::route::quarter_turns(last, h);
-            last = h;
-            false
-        })?;
-        Ok(first.map(|h| (h, turns, dist)))
-    }
-
-    /// The heading of the first step toward `target` on a shortest known route.
-    pub(crate) fn toward(&mut self, target: Cell) -> Result<Heading, Failure> {
-        self.route_to(target)?
-            .map(|(h, _, _)| h)
-            .ok_or(Failure::NoRoute(target))
+/// The motion that heads for `heading`: a turn if not facing it, else a cell forward (the
+/// pose advanced as if it were carried out).
+fn go(k: &mut Known, heading: Heading) -> Motion {
+    if heading == k.heading {
+        k.cell = k.cell.step(heading);
+        k.moves += 1;
+        Motion::Forward
+    } else {
+        let turn = k.heading.turn_to(heading);
+        k.heading = heading;
+        Motion::Turn(turn)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::observe::FRONT_RANGE_CELLS;
+    use crate::mapping::observe::FRONT_RANGE_CELLS;
 
     /// A toy world in map coordinates: open cells listed, everything else blocked.
     struct World {

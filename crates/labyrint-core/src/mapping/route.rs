@@ -10,9 +10,9 @@
 //! ([`Route::is_truncated`]): the robot drives those and reads the rest later. Nothing is lost
 //! silently.
 
-use crate::cell::{Cell, Heading};
-use crate::flood::{FillMode, Flood, FloodError, Stop};
-use crate::map::{Map, DIST_MOD};
+use crate::mapping::cell::{Cell, Heading};
+use crate::mapping::flood::{FillMode, Flood, FloodError, Stop};
+use crate::mapping::map::{Map, DIST_MOD};
 
 /// Why a route could not be read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -93,7 +93,7 @@ impl<const N: usize> Route<N> {
     /// Reads the route from `from` down the numbers of the last fill to its source.
     ///
     /// `dist` is the true distance of `from` from the fill's source (the fill knows it, see
-    /// [`crate::flood::Fill::found`]); `heading` is the robot's heading at `from`, so that
+    /// [`crate::mapping::flood::Fill::found`]); `heading` is the robot's heading at `from`, so that
     /// the first step goes straight on where it can.
     ///
     /// # Errors
@@ -257,7 +257,7 @@ pub fn quarter_turns(from: Heading, to: Heading) -> u16 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::Knowledge;
+    use crate::mapping::map::Knowledge;
 
     #[test]
     fn route_prefers_straight_in_open_room() {

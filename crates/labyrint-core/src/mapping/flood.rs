@@ -1,7 +1,7 @@
 //! Breadth-first flood fill over the map (SPEC 4.5), with a fixed-size queue.
 //!
 //! A fill numbers cells by their distance from a source cell, writing the numbers into the
-//! map (see [`crate::map`] for the byte layout). It can run to the end ([`Stop::Full`]), stop
+//! map (see [`crate::mapping::map`] for the byte layout). It can run to the end ([`Stop::Full`]), stop
 //! at the first unexplored cell the wave reaches (the seed's early stop for exploration,
 //! [`Stop::FirstUnexplored`]), or stop once a given cell is numbered ([`Stop::Target`]).
 //! [`FillMode`] says whether unexplored cells are passable (optimistic) or not (known cells
@@ -14,10 +14,10 @@
 //! (module `avr`, built for the chip only; see its docs); [`Flood::fill_portable`] is the Rust
 //! loop that the PC always runs, and the chip's benchmark checks the two against each other.
 
-use crate::cell::Cell;
-use crate::cell::CELLS;
-use crate::cellset::CellSet;
-use crate::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
+use crate::mapping::cell::Cell;
+use crate::mapping::cell::CELLS;
+use crate::mapping::cellset::CellSet;
+use crate::mapping::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
 #[cfg(target_arch = "avr")]
 mod avr;
@@ -685,7 +685,7 @@ impl Flood {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::Knowledge;
+    use crate::mapping::map::Knowledge;
 
     fn open_all(map: &mut Map) {
         for i in 0..1024 {

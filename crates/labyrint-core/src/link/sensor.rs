@@ -4,12 +4,12 @@
 //!   [`SensorFrame`] as `0xA5 0x5A`, 17 payload bytes (little endian: `x_v1 x_v2 x_h1 x_h2
 //!   front` as `u16`, gyro `i16`, encoders `u16 u16`, flags `u8` with bit 0 = on goal) and a
 //!   CRC-8 (polynomial 0x07) of the payload: [`SENSOR_FRAME_LEN`] = 20 bytes.
-//! - The PC link (USART0) speaks `labyrint-proto`; see [`crate::remote`].
+//! - The PC link (USART0) speaks `labyrint-proto`; see [`crate::link::remote`].
 //!
 //! [`FrameReader`] takes bytes one by one, finds the sync bytes, checks the CRC and
 //! resynchronises after garbage; it never panics on any byte stream.
 
-use crate::sensor::SensorFrame;
+use crate::control::sensor::SensorFrame;
 
 /// Sync bytes of a sensor frame.
 pub const SENSOR_SYNC: [u8; 2] = [0xA5, 0x5A];

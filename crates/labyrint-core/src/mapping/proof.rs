@@ -6,9 +6,9 @@
 //! lower bound on the true length whatever the unexplored cells turn out to be, and the
 //! pessimistic path is a real path; when they are equal, no unexplored cell can shorten it.
 
-use crate::cell::Cell;
-use crate::flood::{FillMode, Flood, FloodError, Visit};
-use crate::map::Map;
+use crate::mapping::cell::Cell;
+use crate::mapping::flood::{FillMode, Flood, FloodError, Visit};
+use crate::mapping::map::Map;
 
 /// The two bounds on the start-goal distance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -99,7 +99,7 @@ impl Proof {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::map::Knowledge;
+    use crate::mapping::map::Knowledge;
 
     #[test]
     fn corridor_is_proven_once_walled() {

@@ -3,10 +3,38 @@
 //!
 //! [`control_step`] is the whole of one tick on either: take the PC's commands, the sensor
 //! module's frame and the buttons, run [`Robot::step`], set the motors, send the telemetry.
+//! The PC link comes in as a [`PcLink`] (implemented by [`crate::link::remote::RemoteLink`]),
+//! so that the control module does not depend on the link that reports on it.
 
-use crate::remote::{ChipStats, RemoteLink};
-use crate::robot::{Inputs, MotorCommand, Output, Robot};
-use crate::sensor::SensorFrame;
+use crate::control::robot::{Inputs, MotorCommand, Output, Robot};
+use crate::control::sensor::SensorFrame;
+
+/// What the chip measured of a step, for the telemetry.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ChipStats {
+    /// Timer ticks (x 64 cycles) the step took.
+    pub step_ticks: u16,
+    /// Bytes of stack never touched.
+    pub stack_free: u16,
+}
+
+/// The robot's end of the PC link, as one tick uses it.
+pub trait PcLink {
+    /// One byte from the PC: a complete good command frame is carried out at once.
+    fn receive(&mut self, byte: u8, robot: &mut Robot);
+    /// The PC's buttons: (start, package loaded).
+    fn buttons(&self) -> (bool, bool);
+    /// The telemetry of the step that took `inputs` and gave `out`, one frame at a time to
+    /// `send`; then the step is over for the link.
+    fn telemetry(
+        &mut self,
+        robot: &Robot,
+        inputs: &Inputs,
+        out: &Output,
+        chip: ChipStats,
+        send: impl FnMut(&[u8]),
+    );
+}
 
 /// What the control module reads and drives.
 pub trait Hardware {
@@ -35,9 +63,9 @@ pub trait Hardware {
 /// One tick: the PC's commands and the sensor frame in, the buttons read (the PC's count as
 /// pressed too), one robot step, motors and telemetry out. `None` (motors untouched) if no
 /// sensor frame has come.
-pub fn control_step<H: Hardware>(
+pub fn control_step<H: Hardware, L: PcLink>(
     robot: &mut Robot,
-    link: &mut RemoteLink,
+    link: &mut L,
     hw: &mut H,
 ) -> Option<Output> {
     while let Some(b) = hw.pc_byte() {

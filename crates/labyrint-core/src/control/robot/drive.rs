@@ -1,0 +1,178 @@
+//! The driving states (SPEC 4.1-4.3): `drive_and_map`, `drive_forward`, `step_forward` and
+//! `stop`, rolling from one cell centre toward the next.
+//!
+//! 70 mm before the next centre ([`DECIDE_BEFORE_MM`]) the robot reads the walls of that
+//! cell and the corridor ahead ([`observe`]), hands them to the mission and gets the next
+//! motion; a further cell forward keeps it rolling, anything else brakes it to a stop on the
+//! centre. In corridors the PD law centres the robot; a wall edge from the junction detector
+//! switches to `step_forward` (centring off, the gyro holds the heading the walls last gave)
+//! and back on the far side.
+
+use super::io::{duty_for, forward, stopped};
+use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
+use crate::control::pd::{apply, pd, WALL_MM};
+use crate::control::sensor::{SensorFrame, D_MM, T_S_MS};
+use crate::mapping::mission::{Motion, Task};
+use crate::mapping::observe::Observation;
+use crate::mapping::time::{isqrt, CELL_MM};
+
+impl Robot {
+    pub(super) fn drive_state(&self) -> State {
+        if self.mission.task() == Task::Explore {
+            State::DriveAndMap
+        } else {
+            State::DriveForward
+        }
+    }
+
+    /// `drive_and_map`, `drive_forward`, `step_forward` and `stop`: rolling toward the next
+    /// centre.
+    pub(super) fn drive(
+        &mut self,
+        f: &SensorFrame,
+        tele: &mut Telemetry,
+    ) -> (MotorCommand, MotorCommand) {
+        let p = self.params;
+        let cell = CELL_MM as i32;
+        let (jl, jr) = self.junction.update(f.side_mm, p.junction_mm_s);
+        tele.junction = (jl.is_some(), jr.is_some());
+        // A wall edge stands on the boundary halfway to the next centre.
+        for e in [jl, jr].into_iter().flatten() {
+            self.track.wall_edge(e, cell);
+        }
+        let s = self.track.s_mm();
+        // Read the next cell and decide, 70 mm before its centre.
+        if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
+            self.decided = true;
+            let obs = observe(f, DECIDE_BEFORE_MM);
+            match self.mission.step(&obs) {
+                Ok(Motion::Forward) => tele.decision = Some((obs, Motion::Forward)),
+                Ok(m) => {
+                    tele.decision = Some((obs, m));
+                    self.pending = Some(m);
+                    self.state = State::Stop;
+                }
+                Err(e) => {
+                    self.fail(e);
+                    return (stopped(), stopped());
+                }
+            }
+        }
+        // Past the centre while rolling on: the next segment.
+        if s >= cell && self.state != State::Stop {
+            self.track.s_um -= cell * 1000;
+            self.decided = false;
+        }
+        // Speed profile: accelerate to cruise, or brake to rest on the centre.
+        let mut v_max = p.speed_mm_s as i32;
+        if self.state == State::Stop {
+            let mut to_go = cell - self.track.s_mm();
+            if f.front_mm < 450 {
+                // A wall ahead: the centre is 200 mm from it.
+                to_go = to_go.min(f.front_mm as i32 - cell / 2);
+            }
+            if to_go <= 2 || (self.v_ref_mm_s == 0 && to_go < 20) {
+                return self.arrive();
+            }
+            let brake = isqrt(2 * p.brake_mm_s2 as u64 * to_go.max(0) as u64) as i32;
+            v_max = v_max.min(brake.max(40));
+        }
+        let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
+        self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
+        let v = duty_for(&p, self.v_ref_mm_s);
+        let terms = pd(v, f.side_mm, p.gains);
+        tele.pd = terms;
+        let wall_beside = terms.walls.0 || terms.walls.1;
+        let u = if wall_beside && self.state != State::StepForward {
+            // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
+            // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
+            // through the next junction and the base of the next turn.
+            // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
+            if self.quiet >= 3 && terms.e_theta.abs() < 40 {
+                let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
+                self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
+            }
+            terms.u
+        } else {
+            let err = self.track.yaw_mrad - self.yaw_goal_mrad;
+            (-(p.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
+        };
+        // State changes on junction edges: centring off in junctions, back on after.
+        if self.state != State::Stop {
+            let any_edge = jl.is_some() || jr.is_some();
+            self.quiet = if any_edge {
+                0
+            } else {
+                self.quiet.saturating_add(1)
+            };
+            self.state = match self.state {
+                State::DriveAndMap | State::DriveForward if any_edge => State::StepForward,
+                // On the far side: no edge for a few samples and a whole wall beside us.
+                State::StepForward if self.quiet >= 3 && wall_beside => self.drive_state(),
+                other => other,
+            };
+        }
+        let (l, r) = apply(v, u);
+        (forward(l), forward(r))
+    }
+
+    /// On the centre: carry out the pending motion.
+    fn arrive(&mut self) -> (MotorCommand, MotorCommand) {
+        self.v_ref_mm_s = 0;
+        self.track.s_um = 0;
+        self.decided = false;
+        self.state = match self.pending.take() {
+            Some(m) => self.start_motion(m),
+            None => State::Decide,
+        };
+        (stopped(), stopped())
+    }
+}
+
+/// The cell-level observation from a frame, the robot's centre `offset` mm before the
+/// centre of the cell it reads.
+pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
+    // The front sensor of each pair (x_v1 left, x_h2 right) decides: at the reading point it
+    // is the one nearer the cell's centre (the rear one is 130 mm before it, near the edge).
+    let [v1, _, _, h2] = f.side_mm;
+    let d = f.front_mm as i32;
+    let (ahead_open, ahead_blocked) = if d < 400 + offset_mm {
+        (0, true)
+    } else if d < (730 + offset_mm).min(770) {
+        (1, true)
+    } else {
+        (2, false)
+    };
+    Observation {
+        left_blocked: v1 < WALL_MM,
+        right_blocked: h2 < WALL_MM,
+        ahead_open,
+        ahead_blocked,
+        on_goal: f.on_goal,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn observation_thresholds() {
+        let mut f = SensorFrame {
+            side_mm: [100; 4],
+            front_mm: 210,
+            ..SensorFrame::default()
+        };
+        let o = observe(&f, 0);
+        assert_eq!((o.ahead_open, o.ahead_blocked), (0, true));
+        f.front_mm = 600;
+        assert_eq!(observe(&f, 0).ahead_open, 1);
+        f.front_mm = 670;
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 1);
+        f.front_mm = 800;
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 2);
+        f.side_mm = [300, 300, 100, 100];
+        let o = observe(&f, 0);
+        assert!(!o.left_blocked && o.right_blocked);
+    }
+}

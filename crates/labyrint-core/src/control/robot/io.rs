@@ -1,0 +1,169 @@
+//! What goes into the robot's step and what comes out (SPEC 3, 4.1): the frame with the
+//! buttons, the settings a user tunes, the motor commands and the telemetry.
+
+use crate::control::junction::DEFAULT_THRESHOLD_MM_S;
+use crate::control::pd::{Gains, PdTerms};
+use crate::control::robot::{Mode, State};
+use crate::control::sensor::SensorFrame;
+use crate::mapping::cell::{Cell, Heading};
+use crate::mapping::failure::Failure;
+use crate::mapping::mission::{Motion, Task};
+use crate::mapping::observe::Observation;
+
+/// Manual drive commands (from the PC link).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ManualCommand {
+    /// Both motors forward at this duty.
+    Forward(u8),
+    /// Both motors backward at this duty.
+    Back(u8),
+    /// Spin left at this duty.
+    Left(u8),
+    /// Spin right at this duty.
+    Right(u8),
+    /// Motors off.
+    Stop,
+}
+
+/// Settings a user tunes (SPEC 4.2: the gains are found by experiment).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Params {
+    /// The PD gains.
+    pub gains: Gains,
+    /// Cruise speed, mm/s.
+    pub speed_mm_s: u32,
+    /// Acceleration, mm/s^2.
+    pub accel_mm_s2: u32,
+    /// Braking, mm/s^2.
+    pub brake_mm_s2: u32,
+    /// Junction threshold on `Dx_v`, `Dx_h`, mm/s.
+    pub junction_mm_s: u32,
+    /// Duty of both motors when turning on the spot.
+    pub turn_duty: u8,
+    /// Heading hold in `step_forward`: duty steps per radian of heading error.
+    pub heading_gain: i32,
+    /// Duty below which the motors do not turn (feed-forward).
+    pub dead_duty: u8,
+    /// Wheel speed at full duty, mm/s (feed-forward).
+    pub full_speed_mm_s: u32,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Params {
+            gains: Gains::default(),
+            speed_mm_s: 300,
+            accel_mm_s2: 600,
+            brake_mm_s2: 900,
+            junction_mm_s: DEFAULT_THRESHOLD_MM_S,
+            turn_duty: 90,
+            heading_gain: 400,
+            dead_duty: 20,
+            full_speed_mm_s: 600,
+        }
+    }
+}
+
+/// One motor's command: an 8-bit PWM duty and a direction bit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct MotorCommand {
+    /// PWM duty.
+    pub duty: u8,
+    /// Direction bit: forward when set.
+    pub forward: bool,
+}
+
+/// Buttons and link commands that come with a frame.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Inputs {
+    /// The sensor module's frame.
+    pub frame: SensorFrame,
+    /// The autonomous-start button is pressed.
+    pub start: bool,
+    /// The package-loaded button is pressed.
+    pub loaded: bool,
+}
+
+/// What the control module tells the world each step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Telemetry {
+    /// Mode.
+    pub mode: Mode,
+    /// Task of the mission.
+    pub task: Task,
+    /// State.
+    pub state: State,
+    /// The cell the robot is in or heading for, map terms.
+    pub cell: Cell,
+    /// Its heading, map terms.
+    pub heading: Heading,
+    /// The PD law's terms this step.
+    pub pd: PdTerms,
+    /// Distance past the last cell centre, mm.
+    pub s_mm: i32,
+    /// A junction edge was detected this step (left, right).
+    pub junction: (bool, bool),
+    /// The observation and motion of a decision taken this step.
+    pub decision: Option<(Observation, Motion)>,
+    /// Why the mission failed, if it did.
+    pub failure: Option<Failure>,
+    /// Manual mode stopped the motors: the link went quiet ([`crate::control::robot::LINK_TIMEOUT_MS`]).
+    pub link_lost: bool,
+}
+
+/// The step function's answer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Output {
+    /// Left motor.
+    pub left: MotorCommand,
+    /// Right motor.
+    pub right: MotorCommand,
+    /// Telemetry.
+    pub telemetry: Telemetry,
+}
+
+/// The duty that the feed-forward model gives for a wheel speed.
+pub(super) fn duty_for(p: &Params, v_mm_s: i32) -> u8 {
+    if v_mm_s <= 0 {
+        return 0;
+    }
+    let span = 255 - p.dead_duty as i32;
+    (p.dead_duty as i32 + v_mm_s * span / p.full_speed_mm_s.max(1) as i32).clamp(0, 255) as u8
+}
+
+/// Both motors off.
+pub(super) const fn stopped() -> MotorCommand {
+    MotorCommand {
+        duty: 0,
+        forward: true,
+    }
+}
+
+/// A motor forward at `duty`.
+pub(super) const fn forward(duty: u8) -> MotorCommand {
+    MotorCommand {
+        duty,
+        forward: true,
+    }
+}
+
+/// A motor backward at `duty`.
+pub(super) const fn backward(duty: u8) -> MotorCommand {
+    MotorCommand {
+        duty,
+        forward: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn duty_feed_forward_never_overflows() {
+        let p = Params::default();
+        assert_eq!(duty_for(&p, 0), 0);
+        assert_eq!(duty_for(&p, 10_000), 255);
+        assert_eq!(duty_for(&p, 300) as u32, 20 + 300 * 235 / 600);
+    }
+}

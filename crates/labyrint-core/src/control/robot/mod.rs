@@ -1,0 +1,423 @@
+//! The robot: the seed's hierarchical state machine (SPEC 4.1) and the one step function,
+//! called every `T_s` with a sensor frame, answering with two motor commands.
+//!
+//! - **Mode**: [`Mode::Autonomous`] or [`Mode::Manual`].
+//! - **Task**: from the cell-level [`Mission`] (Explore, Return, PickUp, Deliver).
+//! - **State**: [`State`]: `drive_and_map`, `drive_forward`, `step_forward`, `stop`, the turns,
+//!   `decide`, `pick_up`, `drop`. Each state is its own method returning the next state.
+//!
+//! This file holds the machine: the types of its levels, [`Robot::step`] and the transitions
+//! that start a motion. The states' methods are grouped by what they do, and the robot's
+//! sense of where it is has its own file:
+//!
+//! | file | holds |
+//! | --- | --- |
+//! | [`io`] | `Inputs`, `Params`, `MotorCommand`, `Telemetry`, `Output`, `ManualCommand` |
+//! | `drive.rs` | `drive_and_map`, `drive_forward`, `step_forward`, `stop`; [`observe`] |
+//! | `turn.rs` | `turn_left`, `turn_right`, `turn_around` |
+//! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
+//! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
+
+mod drive;
+pub mod io;
+mod tasks;
+mod tracking;
+mod turn;
+
+pub use drive::observe;
+pub use io::{Inputs, ManualCommand, MotorCommand, Output, Params, Telemetry};
+
+use crate::control::junction::JunctionDetector;
+use crate::control::pd::PdTerms;
+use crate::control::sensor::T_S_MS;
+use crate::mapping::failure::Failure;
+use crate::mapping::mission::{Mission, Motion};
+use io::stopped;
+use tracking::Tracking;
+
+/// The top level of the state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Mode {
+    /// The mission drives.
+    Autonomous,
+    /// The PC drives (SPEC 1).
+    Manual,
+}
+
+/// The elementary behaviours (SPEC 4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum State {
+    /// Waiting for the start button (gyro bias is measured meanwhile).
+    Idle,
+    /// At rest on a cell centre: read the walls, ask the mission.
+    Decide,
+    /// Exploring along a corridor: PD centring on, mapping at each cell.
+    DriveAndMap,
+    /// Along a known corridor (returning, delivering): PD centring on.
+    DriveForward,
+    /// Through a junction: centring off, heading held by the gyro.
+    StepForward,
+    /// Braking to rest on the next cell centre.
+    Stop,
+    /// Turning 90 degrees left on the spot.
+    TurnLeft,
+    /// Turning 90 degrees right on the spot.
+    TurnRight,
+    /// Turning 180 degrees on the spot.
+    TurnAround,
+    /// At the start, waiting for the package-loaded button.
+    PickUp,
+    /// Leaving the package in the goal cell.
+    Drop,
+    /// Mission over: motors off.
+    Done,
+    /// The mission failed: motors off.
+    Failed,
+    /// Driven by manual commands.
+    Manual,
+}
+
+impl State {
+    /// Every state, in the order of their codes (`state as u8`).
+    pub const ALL: [State; 14] = [
+        State::Idle,
+        State::Decide,
+        State::DriveAndMap,
+        State::DriveForward,
+        State::StepForward,
+        State::Stop,
+        State::TurnLeft,
+        State::TurnRight,
+        State::TurnAround,
+        State::PickUp,
+        State::Drop,
+        State::Done,
+        State::Failed,
+        State::Manual,
+    ];
+
+    /// The state with this code, as sent on the status link.
+    pub fn from_code(code: u8) -> Option<State> {
+        State::ALL.get(code as usize).copied()
+    }
+}
+
+/// Where the robot reads a cell's walls while rolling: this far before its centre, mm.
+pub const DECIDE_BEFORE_MM: i32 = 70;
+/// In [`Mode::Manual`], the motors stop when no command or heartbeat came over the link for
+/// this long, ms: two of the ground station's heartbeats (one every 100 ms) missed. The robot
+/// then stands still within 500 ms of losing the link, the wheels' run-down included.
+pub const LINK_TIMEOUT_MS: u16 = 200;
+
+/// The control module.
+pub struct Robot {
+    mission: Mission,
+    params: Params,
+    mode: Mode,
+    state: State,
+    /// Motion to carry out once stopped on the centre.
+    pending: Option<Motion>,
+    /// The next cell's walls were read for this segment.
+    decided: bool,
+    /// Odometry, yaw and cell tracking.
+    track: Tracking,
+    v_ref_mm_s: i32,
+    /// The heading the walls last gave (the corridor's direction), mrad.
+    yaw_goal_mrad: i32,
+    turn_start_mrad: i32,
+    turn_target_mrad: i32,
+    settle: u8,
+    wait_steps: u16,
+    junction: JunctionDetector,
+    /// Samples since the last junction edge.
+    quiet: u8,
+    manual: ManualCommand,
+    /// Milliseconds since the link was last heard.
+    link_quiet_ms: u16,
+    failure: Option<Failure>,
+}
+
+impl Robot {
+    /// A robot about to run `mission`, waiting for the start button.
+    pub fn new(mission: Mission, params: Params) -> Robot {
+        Robot {
+            mission,
+            params,
+            mode: Mode::Autonomous,
+            state: State::Idle,
+            pending: None,
+            decided: false,
+            track: Tracking::default(),
+            v_ref_mm_s: 0,
+            yaw_goal_mrad: 0,
+            turn_start_mrad: 0,
+            turn_target_mrad: 0,
+            settle: 0,
+            wait_steps: 0,
+            junction: JunctionDetector::default(),
+            quiet: 0,
+            manual: ManualCommand::Stop,
+            link_quiet_ms: 0,
+            failure: None,
+        }
+    }
+
+    /// The mission (map, pose, task).
+    pub fn mission(&self) -> &Mission {
+        &self.mission
+    }
+
+    /// The state.
+    pub fn state(&self) -> State {
+        self.state
+    }
+
+    /// The mode.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The tunable settings.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// Changes the settings at run time (gains, speed, thresholds).
+    pub fn set_params(&mut self, params: Params) {
+        self.params = params;
+    }
+
+    /// Switches mode. Into Manual the motors stop until a command comes; back to Autonomous
+    /// the robot waits for the start button again.
+    pub fn set_mode(&mut self, mode: Mode) {
+        self.link_heard();
+        if mode != self.mode {
+            self.mode = mode;
+            self.manual = ManualCommand::Stop;
+            self.state = match mode {
+                Mode::Manual => State::Manual,
+                Mode::Autonomous => State::Idle,
+            };
+        }
+    }
+
+    /// A manual drive command (used in Manual mode only). It counts as hearing the link.
+    pub fn manual(&mut self, cmd: ManualCommand) {
+        self.manual = cmd;
+        self.link_heard();
+    }
+
+    /// Something good came over the link (any command, or a heartbeat): Manual mode keeps
+    /// driving for another [`LINK_TIMEOUT_MS`].
+    pub fn link_heard(&mut self) {
+        self.link_quiet_ms = 0;
+    }
+
+    /// Whether Manual mode has stopped the motors for want of the link.
+    pub fn link_lost(&self) -> bool {
+        self.mode == Mode::Manual && self.link_quiet_ms >= LINK_TIMEOUT_MS
+    }
+
+    /// One control step: a frame in, two motor commands and telemetry out.
+    pub fn step(&mut self, inputs: &Inputs) -> Output {
+        let f = &inputs.frame;
+        let rate = self.track.update(f);
+        self.link_quiet_ms = self.link_quiet_ms.saturating_add(T_S_MS as u16);
+        if self.link_lost() {
+            // The link watchdog: a robot driven by hand must not drive on blind.
+            self.manual = ManualCommand::Stop;
+        }
+        let mut tele = Telemetry {
+            mode: self.mode,
+            task: self.mission.task(),
+            state: self.state,
+            cell: self.mission.pose().0,
+            heading: self.mission.pose().1,
+            pd: PdTerms::default(),
+            s_mm: self.track.s_mm(),
+            junction: (false, false),
+            decision: None,
+            failure: self.failure,
+            link_lost: self.link_lost(),
+        };
+        let (left, right) = match self.state {
+            State::Idle => self.idle(inputs),
+            State::Decide => self.decide(f, &mut tele),
+            State::DriveAndMap | State::DriveForward | State::StepForward | State::Stop => {
+                self.drive(f, &mut tele)
+            }
+            State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate),
+            State::PickUp => self.pick_up(inputs),
+            State::Drop => self.drop_package(),
+            State::Done | State::Failed => (stopped(), stopped()),
+            State::Manual => self.manual_drive(),
+        };
+        tele.state = self.state;
+        tele.task = self.mission.task();
+        tele.failure = self.failure;
+        Output {
+            left,
+            right,
+            telemetry: tele,
+        }
+    }
+
+    fn fail(&mut self, e: Failure) {
+        self.failure = Some(e);
+        self.state = State::Failed;
+    }
+
+    /// The state that carries out `motion` from rest on a centre.
+    fn start_motion(&mut self, motion: Motion) -> State {
+        match motion {
+            Motion::Forward => {
+                self.track.s_um = 0;
+                self.decided = false;
+                self.junction.reset();
+                self.drive_state()
+            }
+            Motion::Turn(t) => self.begin_turn(t),
+            Motion::Load => {
+                self.wait_steps = 0;
+                State::PickUp
+            }
+            Motion::Drop => {
+                self.wait_steps = 0;
+                State::Drop
+            }
+            Motion::Done => State::Done,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::io::{backward, forward};
+    use super::*;
+    use crate::control::sensor::SensorFrame;
+    use crate::{StopRule, Strategy};
+
+    fn robot() -> Robot {
+        Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        )
+    }
+
+    fn corridor_frame() -> SensorFrame {
+        SensorFrame {
+            side_mm: [100; 4],
+            front_mm: 800,
+            ..SensorFrame::default()
+        }
+    }
+
+    #[test]
+    fn idle_waits_for_the_start_button_with_motors_off() {
+        let mut r = robot();
+        let mut inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        for _ in 0..5 {
+            let o = r.step(&inputs);
+            assert_eq!(o.telemetry.state, State::Idle);
+            assert_eq!((o.left.duty, o.right.duty), (0, 0));
+        }
+        inputs.start = true;
+        assert_eq!(r.step(&inputs).telemetry.state, State::Decide);
+        // Decide reads the corridor ahead and sets off.
+        let o = r.step(&inputs);
+        assert_eq!(o.telemetry.state, State::DriveAndMap);
+        let (obs, motion) = o.telemetry.decision.unwrap();
+        assert!(obs.left_blocked && obs.right_blocked && obs.ahead_open == 2);
+        assert_eq!(motion, Motion::Forward);
+        // And accelerates, centred: equal duties in the middle of the corridor.
+        let o = r.step(&inputs);
+        assert!(o.left.duty > 0 && o.left.duty == o.right.duty && o.left.forward);
+    }
+
+    #[test]
+    fn manual_mode_stops_when_the_link_goes_quiet() {
+        let mut r = robot();
+        r.set_mode(Mode::Manual);
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        r.manual(ManualCommand::Forward(100));
+        let quiet_steps = (LINK_TIMEOUT_MS as u32 / T_S_MS) as usize;
+        for i in 1..quiet_steps {
+            let o = r.step(&inputs);
+            assert_eq!(o.left, forward(100), "step {i}");
+            assert!(!o.telemetry.link_lost);
+        }
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (stopped(), stopped()));
+        assert!(o.telemetry.link_lost);
+        // Stays stopped, even when the link comes back, until a new command.
+        r.link_heard();
+        let o = r.step(&inputs);
+        assert_eq!(o.left, stopped());
+        assert!(!o.telemetry.link_lost);
+        // A heartbeat a tick keeps a command alive for as long as they come.
+        r.manual(ManualCommand::Left(80));
+        for _ in 0..3 * quiet_steps {
+            r.link_heard();
+            assert_eq!(r.step(&inputs).right, forward(80));
+        }
+    }
+
+    #[test]
+    fn autonomous_mode_drives_on_without_the_link() {
+        let mut r = robot();
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            start: true,
+            ..Inputs::default()
+        };
+        for i in 0..100u16 {
+            let mut f = inputs;
+            f.frame.enc_left = i * 11;
+            f.frame.enc_right = i * 11;
+            let o = r.step(&f);
+            assert!(!o.telemetry.link_lost);
+            if i > 5 {
+                assert!(o.left.duty > 0, "step {i}: {:?}", o.telemetry.state);
+            }
+        }
+    }
+
+    #[test]
+    fn manual_mode_follows_commands_and_returns_to_idle() {
+        let mut r = robot();
+        r.set_mode(Mode::Manual);
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        assert_eq!(r.step(&inputs).telemetry.state, State::Manual);
+        r.manual(ManualCommand::Forward(100));
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (forward(100), forward(100)));
+        r.manual(ManualCommand::Left(80));
+        let o = r.step(&inputs);
+        assert_eq!((o.left, o.right), (backward(80), forward(80)));
+        r.manual(ManualCommand::Back(60));
+        assert_eq!(r.step(&inputs).left, backward(60));
+        r.manual(ManualCommand::Right(70));
+        assert_eq!(r.step(&inputs).right, backward(70));
+        r.manual(ManualCommand::Stop);
+        assert_eq!(r.step(&inputs).left.duty, 0);
+        r.set_mode(Mode::Autonomous);
+        assert_eq!(r.step(&inputs).telemetry.state, State::Idle);
+    }
+
+    #[test]
+    fn state_codes_round_trip() {
+        for s in State::ALL {
+            assert_eq!(State::from_code(s as u8), Some(s));
+        }
+        assert_eq!(State::from_code(200), None);
+    }
+}

@@ -1,0 +1,66 @@
+//! The states around the driving: `idle` before the start, `decide` at rest on a centre,
+//! the tasks' actions at the ends of the way (`pick_up` at the start, `drop` in the goal),
+//! and `manual` (SPEC 1, 4.1).
+
+use super::drive::observe;
+use super::io::{backward, forward, stopped};
+use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry};
+use crate::control::sensor::{SensorFrame, T_S_MS};
+
+impl Robot {
+    /// `Idle`: measure the gyro's bias at rest until the start button.
+    pub(super) fn idle(&mut self, inputs: &Inputs) -> (MotorCommand, MotorCommand) {
+        self.track.sample_bias(inputs.frame.gyro_mrad_s);
+        if inputs.start {
+            self.track.start();
+            self.yaw_goal_mrad = 0;
+            self.state = State::Decide;
+        }
+        (stopped(), stopped())
+    }
+
+    /// `decide`: at rest on a centre, read the walls and ask the mission.
+    pub(super) fn decide(
+        &mut self,
+        f: &SensorFrame,
+        tele: &mut Telemetry,
+    ) -> (MotorCommand, MotorCommand) {
+        let obs = observe(f, 0);
+        match self.mission.step(&obs) {
+            Ok(motion) => {
+                tele.decision = Some((obs, motion));
+                self.state = self.start_motion(motion);
+            }
+            Err(e) => self.fail(e),
+        }
+        (stopped(), stopped())
+    }
+
+    /// `pick_up`: wait for the package-loaded button (re-measuring the gyro's bias).
+    pub(super) fn pick_up(&mut self, inputs: &Inputs) -> (MotorCommand, MotorCommand) {
+        self.wait_steps = self.wait_steps.saturating_add(1);
+        if inputs.loaded && self.wait_steps > 5 {
+            self.state = State::Decide;
+        }
+        (stopped(), stopped())
+    }
+
+    /// `drop`: release the package (half a second), then go on.
+    pub(super) fn drop_package(&mut self) -> (MotorCommand, MotorCommand) {
+        self.wait_steps = self.wait_steps.saturating_add(1);
+        if self.wait_steps as u32 * T_S_MS >= 500 {
+            self.state = State::Decide;
+        }
+        (stopped(), stopped())
+    }
+
+    pub(super) fn manual_drive(&mut self) -> (MotorCommand, MotorCommand) {
+        match self.manual {
+            ManualCommand::Forward(d) => (forward(d), forward(d)),
+            ManualCommand::Back(d) => (backward(d), backward(d)),
+            ManualCommand::Left(d) => (backward(d), forward(d)),
+            ManualCommand::Right(d) => (forward(d), backward(d)),
+            ManualCommand::Stop => (stopped(), stopped()),
+        }
+    }
+}

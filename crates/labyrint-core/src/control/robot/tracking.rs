@@ -1,0 +1,83 @@
+//! Cell tracking and odometry: where the robot is along its way from one cell centre to the
+//! next, and which way it faces.
+//!
+//! `s`, the distance past the centre of the cell the robot last stood in, comes from the
+//! mean of the two wheel encoders; the yaw from the gyro, less the bias measured at rest
+//! before the start. A wall edge the junction detector reports stands on a cell boundary,
+//! halfway between two centres, and so corrects `s` ([`Tracking::wall_edge`]).
+
+use crate::control::junction::Edge;
+use crate::control::sensor::{SensorFrame, D_MM, T_S_MS, UM_PER_TICK};
+
+/// Side sensors sit this far before and behind the robot's centre, mm.
+pub(super) const HALF_D: i32 = D_MM as i32 / 2;
+
+/// Odometry and the gyro's heading, integrated step by step.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Tracking {
+    /// Distance past the last cell centre, um.
+    pub(super) s_um: i32,
+    last_enc: Option<(u16, u16)>,
+    /// Yaw since the start, urad (so that no fraction of a step is lost) and mrad.
+    yaw_urad: i32,
+    pub(super) yaw_mrad: i32,
+    bias_sum: i32,
+    bias_n: i32,
+    bias: i32,
+}
+
+impl Tracking {
+    /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
+    /// the gyro's bias, mrad/s.
+    pub(super) fn update(&mut self, f: &SensorFrame) -> i32 {
+        // Odometry: distance along the track from the encoders' mean.
+        let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
+            Some((l, r)) => (
+                f.enc_left.wrapping_sub(l) as i16 as i32,
+                f.enc_right.wrapping_sub(r) as i16 as i32,
+            ),
+            None => (0, 0),
+        };
+        self.s_um += (dl + dr) * UM_PER_TICK as i32 / 2;
+        let rate = f.gyro_mrad_s as i32 - self.bias;
+        // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost.
+        self.yaw_urad += rate * T_S_MS as i32;
+        self.yaw_mrad = self.yaw_urad / 1000;
+        rate
+    }
+
+    /// At rest before the start: one more sample of the gyro's bias.
+    pub(super) fn sample_bias(&mut self, gyro_mrad_s: i16) {
+        self.bias_sum += gyro_mrad_s as i32;
+        self.bias_n += 1;
+    }
+
+    /// The start: the bias measured so far is taken, the yaw counts from here.
+    pub(super) fn start(&mut self) {
+        if self.bias_n > 0 {
+            self.bias = self.bias_sum / self.bias_n;
+        }
+        self.yaw_urad = 0;
+        self.yaw_mrad = 0;
+    }
+
+    /// Distance past the last cell centre, mm.
+    pub(super) fn s_mm(&self) -> i32 {
+        self.s_um / 1000
+    }
+
+    /// A wall edge seen by the front or rear sensor of a pair: it stands on the boundary
+    /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there.
+    pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
+        let s = self.s_mm();
+        let at = if e.front { s + HALF_D } else { s - HALF_D };
+        if (at - cell_mm / 2).abs() < 60 {
+            let corrected = if e.front {
+                cell_mm / 2 - HALF_D
+            } else {
+                cell_mm / 2 + HALF_D
+            };
+            self.s_um = corrected * 1000;
+        }
+    }
+}

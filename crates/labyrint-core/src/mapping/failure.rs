@@ -1,0 +1,72 @@
+//! Why a mission failed: every way the planner can end without delivering has a name.
+
+use crate::mapping::cell::Cell;
+use crate::mapping::flood::FloodError;
+use crate::mapping::route::RouteError;
+
+/// Why a mission failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Failure {
+    /// A wall follower came back to the same cell with the same heading: it is going round
+    /// in circles and will never find (or prove) more.
+    Loop {
+        /// Where the loop closed.
+        cell: Cell,
+        /// Moves driven until it was detected.
+        moves: u32,
+        /// Whether the goal had been found.
+        goal_found: bool,
+    },
+    /// Everything reachable was explored and no goal was seen.
+    GoalNotFound,
+    /// Everything reachable was explored and the path still cannot be proven shortest.
+    Unprovable,
+    /// A target cell could not be reached through known cells.
+    NoRoute(Cell),
+    /// A flood fill failed.
+    Flood(FloodError),
+    /// A route could not be read back.
+    Route(RouteError),
+}
+
+impl core::fmt::Display for Failure {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Failure::Loop {
+                cell,
+                moves,
+                goal_found,
+            } => write!(
+                f,
+                "wall follower went round in a loop (back at map cell ({}, {}) with the same heading after {moves} moves) {}",
+                cell.row(),
+                cell.col(),
+                if *goal_found {
+                    "without proving the shortest path"
+                } else {
+                    "without finding the goal"
+                }
+            ),
+            Failure::GoalNotFound => write!(f, "explored everything reachable: no goal found"),
+            Failure::Unprovable => write!(f, "explored everything reachable: shortest path not proven"),
+            Failure::NoRoute(c) => write!(f, "no known route to map cell ({}, {})", c.row(), c.col()),
+            Failure::Flood(e) => write!(f, "{e}"),
+            Failure::Route(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl core::error::Error for Failure {}
+
+impl From<FloodError> for Failure {
+    fn from(e: FloodError) -> Self {
+        Failure::Flood(e)
+    }
+}
+
+impl From<RouteError> for Failure {
+    fn from(e: RouteError) -> Self {
+        Failure::Route(e)
+    }
+}

@@ -1,0 +1,178 @@
+//! What the robot knows at a moment (SPEC 4.4, 4.5): the map, the flood engine that numbers
+//! it, its pose, the cells it has stood in, the goal once seen, and the start-goal proof of
+//! the map as it is.
+//!
+//! The [`crate::Mission`] owns one and writes each observation into it; the strategies
+//! ([`crate::mapping::explore`]) are handed it to choose where to go. Both ask it for routes:
+//! [`Known::route_to`] fills from a target and reads the route back down the numbers.
+//!
+//! The pose is in map terms: the robot starts at [`Cell::ORIGIN`] facing map north (see the
+//! crate docs: the map is a torus, so this is no loss).
+
+use crate::mapping::cell::{Cell, Heading};
+use crate::mapping::cellset::CellSet;
+use crate::mapping::failure::Failure;
+use crate::mapping::flood::{FillMode, Flood, Stop};
+use crate::mapping::map::{Knowledge, Map};
+use crate::mapping::observe::{close_extent, Extent, Observation};
+use crate::mapping::proof::Proof;
+use crate::mapping::route::{quarter_turns, walk};
+
+/// The robot's knowledge of the maze and of where it is.
+///
+/// Memory: map 1024 B, flood engine 1032 B, the visited set 128 B, and some 40 B of pose,
+/// extent and proof.
+pub struct Known {
+    pub(crate) map: Map,
+    pub(crate) flood: Flood,
+    pub(crate) visited: CellSet,
+    pub(crate) extent: Extent,
+    pub(crate) cell: Cell,
+    pub(crate) heading: Heading,
+    pub(crate) start: Cell,
+    pub(crate) goal: Option<Cell>,
+    /// The proof of the current map, `None` until asked for and whenever the map changes.
+    pub(crate) proof: Option<Proof>,
+    /// [`Flood::fills`] when the proof was computed: while it is unchanged, the map holds the
+    /// proof's start distances.
+    pub(crate) proof_fill: u16,
+    /// Cells driven so far.
+    pub(crate) moves: u32,
+}
+
+impl Known {
+    /// Nothing known yet: the robot at [`Cell::ORIGIN`], facing map north.
+    pub fn new() -> Known {
+        Known {
+            map: Map::new(),
+            flood: Flood::new(),
+            visited: CellSet::new(),
+            extent: Extent::default(),
+            cell: Cell::ORIGIN,
+            heading: Heading::North,
+            start: Cell::ORIGIN,
+            goal: None,
+            proof: None,
+            proof_fill: 0,
+            moves: 0,
+        }
+    }
+
+    /// The map as the robot knows it.
+    pub fn map(&self) -> &Map {
+        &self.map
+    }
+
+    /// The robot's cell and heading in map terms.
+    pub fn pose(&self) -> (Cell, Heading) {
+        (self.cell, self.heading)
+    }
+
+    /// The start cell (map terms).
+    pub fn start(&self) -> Cell {
+        self.start
+    }
+
+    /// The goal, once seen.
+    pub fn goal(&self) -> Option<Cell> {
+        self.goal
+    }
+
+    /// Cells the robot has stood in.
+    pub fn visited(&self) -> &CellSet {
+        &self.visited
+    }
+
+    /// Cells driven so far.
+    pub fn moves(&self) -> u32 {
+        self.moves
+    }
+
+    /// Writes what the robot sees where it stands into the map (closing the spare torus row
+    /// or column once the maze's extent allows it), notes the cell visited and the goal if it
+    /// stands on it. A change drops the cached proof.
+    pub(crate) fn observe(&mut self, obs: &Observation) {
+        let (mut changed, mut closed) = (false, (None, None));
+        let extent = &mut self.extent;
+        obs.apply(&mut self.map, self.cell, self.heading, |c, k| {
+            changed = true;
+            if k == Knowledge::Open {
+                let (r, col) = extent.note_open(c);
+                closed = (closed.0.or(r), closed.1.or(col));
+            }
+        });
+        changed |= close_extent(&mut self.map, closed);
+        if changed {
+            self.proof = None;
+        }
+        self.visited.insert(self.cell);
+        if obs.on_goal && self.goal.is_none() {
+            self.goal = Some(self.cell);
+            self.proof = None;
+        }
+    }
+
+    /// The start-goal proof for the current map (cached until the map changes).
+    ///
+    /// # Errors
+    ///
+    /// If a fill fails.
+    pub fn proof(&mut self) -> Result<Option<Proof>, Failure> {
+        let Some(goal) = self.goal else {
+            return Ok(None);
+        };
+        if self.proof.is_none() {
+            self.proof = Some(Proof::check(
+                &mut self.flood,
+                &mut self.map,
+                self.start,
+                goal,
+            )?);
+            self.proof_fill = self.flood.fills();
+        }
+        Ok(self.proof)
+    }
+
+    /// Whether `cell` may still hold something to learn: not visited, not known blocked.
+    pub(crate) fn unvisited(&self, cell: Cell) -> bool {
+        !self.visited.contains(cell) && self.map.knowledge(cell) != Knowledge::Blocked
+    }
+
+    /// The first step of a shortest known route from the robot to `target`, with the number
+    /// of quarter turns and the length of the whole route.
+    pub(crate) fn route_to(
+        &mut self,
+        target: Cell,
+    ) -> Result<Option<(Heading, u16, u16)>, Failure> {
+        let fill = self.flood.fill(
+            &mut self.map,
+            target,
+            FillMode::Known,
+            Stop::Target(self.cell),
+        )?;
+        let Some((_, dist)) = fill.found else {
+            return Ok(None);
+        };
+        let (mut first, mut last, mut turns) = (None, self.heading, 0);
+        walk(&self.map, self.cell, self.heading, dist, |_, h| {
+            first.get_or_insert(h);
+            turns += quarter_turns(last, h);
+            last = h;
+            false
+        })?;
+        Ok(first.map(|h| (h, turns, dist)))
+    }
+
+    /// The heading of the first step toward `target` on a shortest known route.
+    pub(crate) fn toward(&mut self, target: Cell) -> Result<Heading, Failure> {
+        self.route_to(target)?
+            .map(|(h, _, _)| h)
+            .ok_or(Failure::NoRoute(target))
+    }
+}
+
+impl Default for Known {
+    fn default() -> Self {
+        Known::new()
+    }
+}
