@@ -6,10 +6,14 @@
 //! compares exploration strategies over many mazes; `labyrint station` is the ground station
 //! in the browser and `labyrint replay` plays a recorded session back in it. Run `labyrint --help` for the commands.
 
+mod bench_cmd;
+mod common;
 mod explore_cmd;
+mod hil_cmd;
 mod maze_cmd;
 mod run_cmd;
 mod station_cmd;
+mod tune_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -30,13 +34,13 @@ enum Command {
     /// The main job: the whole timed mission in the physics simulator.
     Run(run_cmd::RunArgs),
     /// The mission with the firmware in simavr (hardware in the loop).
-    Hil(run_cmd::HilArgs),
+    Hil(hil_cmd::HilArgs),
     /// Sweep K_P x K_D in the physics simulator: RMS lateral error and contacts.
-    Tune(run_cmd::TuneArgs),
+    Tune(tune_cmd::TuneArgs),
     /// Run one mission at cell level and report its phases.
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
-    Bench(explore_cmd::BenchArgs),
+    Bench(bench_cmd::BenchArgs),
     /// The ground station in the browser: live map, sensors, manual driving, tuning.
     Station(station_cmd::StationArgs),
     /// Play a recorded station session back in the station.
@@ -48,10 +52,10 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Maze(cmd) => maze_cmd::run(cmd),
         Command::Run(args) => run_cmd::run(args),
-        Command::Tune(args) => run_cmd::tune(args),
-        Command::Hil(args) => run_cmd::hil(args),
+        Command::Tune(args) => tune_cmd::tune(args),
+        Command::Hil(args) => hil_cmd::hil(args),
         Command::Explore(args) => explore_cmd::explore(args),
-        Command::Bench(args) => explore_cmd::bench(args),
+        Command::Bench(args) => bench_cmd::bench(args),
         Command::Station(args) => station_cmd::station(args),
         Command::Replay(args) => station_cmd::replay(args),
     };

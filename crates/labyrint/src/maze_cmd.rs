@@ -1,16 +1,12 @@
 //! `labyrint maze`: check, show, render and generate maze files.
 
+use crate::common::load;
 use clap::Subcommand;
 use labyrint_maze::render::{self, Svg};
-use labyrint_maze::{generate, parse, parse_file, Maze};
+use labyrint_maze::{generate, parse_file};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
-
-/// The built-in default maze: a course-like maze made by `labyrint maze gen --seed 2018`.
-pub const DEFAULT_MAZE: &str = include_str!("../mazes/default.maze");
-/// The name the built-in maze goes by in reports.
-pub const DEFAULT_MAZE_NAME: &str = "built-in:default.maze";
 
 /// Subcommands of `labyrint maze`.
 #[derive(Subcommand)]
@@ -64,18 +60,6 @@ struct CheckReport<'a> {
     cols: usize,
     open_cells: usize,
     shortest_path: u32,
-}
-
-/// Loads `file`, or the built-in maze when `None`.
-pub fn load(file: Option<&Path>) -> Result<(String, Maze), String> {
-    match file {
-        Some(f) => parse_file(f)
-            .map(|m| (f.display().to_string(), m))
-            .map_err(|e| e.to_string()),
-        None => parse(DEFAULT_MAZE_NAME, DEFAULT_MAZE)
-            .map(|m| (DEFAULT_MAZE_NAME.to_string(), m))
-            .map_err(|e| e.to_string()),
-    }
 }
 
 /// Runs a `labyrint maze` subcommand.

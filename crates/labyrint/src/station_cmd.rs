@@ -1,6 +1,6 @@
 //! `labyrint station` and `labyrint replay`: the ground station in the browser.
 
-use crate::maze_cmd;
+use crate::common::load;
 use clap::Args;
 use labyrint_sim::physics::Config;
 use labyrint_station::hub::StationMsg;
@@ -73,7 +73,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             link::serial(path, args.baud)?,
         ),
         None if args.hil => {
-            let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
+            let (name, maze) = load(args.maze.as_deref())?;
             let cfg = Config {
                 seed: args.seed,
                 ..Config::default()
@@ -84,7 +84,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             )
         }
         None => {
-            let (name, maze) = maze_cmd::load(args.maze.as_deref())?;
+            let (name, maze) = load(args.maze.as_deref())?;
             let cfg = Config {
                 seed: args.seed,
                 ..Config::default()

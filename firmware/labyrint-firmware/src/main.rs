@@ -26,10 +26,10 @@
 use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
 use core::cell::RefCell;
-use labyrint_core::control::hal::{control_step, Hardware};
-use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
-use labyrint_core::link::remote::RemoteLink;
+use labyrint_core::control::hal::{control_step, Hardware, PcLink};
 use labyrint_core::control::robot::{MotorCommand, Params, Robot};
+use labyrint_core::link::remote::RemoteLink;
+use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
 use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
 
 /// Timer1 ticks of one `T_s` (20 MHz / 64 = 312.5 kHz, 20 ms = 6250).

@@ -1,0 +1,113 @@
+//! The body: the robot's outline, its two motor sides and their kinematics, and contacts
+//! with the walls.
+//!
+//! 0.25 m long, 0.20 m wide, track 0.17 m. Each side's wheel speed follows its PWM duty
+//! through a first-order motor (time constant 60 ms) with a dead band (duty 20) and
+//! saturation (0.6 m/s at duty 255), times a per-side gain (`1 +- mismatch`, sign by seed);
+//! optional wheel slip (the ground moves `1 - slip` of what the wheel turns). The outline is
+//! checked against blocked cells every millisecond: a contact is counted and the robot
+//! stopped where it was.
+
+use super::world::blocked;
+use labyrint_core::MotorCommand;
+use labyrint_maze::Maze;
+
+/// Robot length, m.
+pub const ROBOT_LENGTH_M: f64 = 0.25;
+/// Robot width, m.
+pub const ROBOT_WIDTH_M: f64 = 0.20;
+/// Distance between the wheels, m.
+pub const TRACK_M: f64 = 0.17;
+/// Wheel speed at full duty with gain 1, m/s.
+pub const FULL_SPEED_M_S: f64 = 0.6;
+/// Duty below which a motor does not turn.
+pub const DEAD_DUTY: f64 = 20.0;
+/// Motor time constant, s.
+pub const MOTOR_TAU_S: f64 = 0.06;
+/// Physics step, s.
+pub(crate) const DT: f64 = 0.001;
+
+/// The robot's body: pose, wheel speeds, motor gains, wheel travel, contact.
+pub(crate) struct Body {
+    pub(crate) x: f64,
+    pub(crate) y: f64,
+    pub(crate) a: f64,
+    pub(crate) vl: f64,
+    pub(crate) vr: f64,
+    pub(crate) gain_l: f64,
+    pub(crate) gain_r: f64,
+    pub(crate) travel_l: f64,
+    pub(crate) travel_r: f64,
+    pub(crate) in_contact: bool,
+}
+
+impl Body {
+    /// A point `(fx, fy)` of the robot's frame (x forward, y left) in world coordinates.
+    pub(crate) fn to_world(&self, fx: f64, fy: f64) -> (f64, f64) {
+        let (c, s) = (self.a.cos(), self.a.sin());
+        (self.x + fx * c - fy * s, self.y + fx * s + fy * c)
+    }
+}
+
+/// The wheel speed a motor command settles to, m/s.
+fn motor_target(cmd: MotorCommand, gain: f64) -> f64 {
+    let duty = cmd.duty as f64;
+    let v = if duty <= DEAD_DUTY {
+        0.0
+    } else {
+        gain * FULL_SPEED_M_S * (duty - DEAD_DUTY) / (255.0 - DEAD_DUTY)
+    };
+    if cmd.forward {
+        v
+    } else {
+        -v
+    }
+}
+
+/// One millisecond of the body: motors, kinematics, contacts (counted in `contacts`).
+pub(crate) fn physics_step(
+    maze: &Maze,
+    b: &mut Body,
+    cmds: (MotorCommand, MotorCommand),
+    slip: f64,
+    contacts: &mut u32,
+) {
+    let k = DT / MOTOR_TAU_S;
+    b.vl += (motor_target(cmds.0, b.gain_l) - b.vl) * k;
+    b.vr += (motor_target(cmds.1, b.gain_r) - b.vr) * k;
+    b.travel_l += b.vl * DT;
+    b.travel_r += b.vr * DT;
+    let ground = 1.0 - slip;
+    let v = (b.vl + b.vr) / 2.0 * ground;
+    let w = (b.vr - b.vl) / TRACK_M * ground;
+    let (px, py, pa) = (b.x, b.y, b.a);
+    b.x += v * b.a.cos() * DT;
+    b.y += v * b.a.sin() * DT;
+    b.a += w * DT;
+    let (hl, hw) = (ROBOT_LENGTH_M / 2.0, ROBOT_WIDTH_M / 2.0);
+    let outline = [
+        (hl, hw),
+        (hl, -hw),
+        (-hl, hw),
+        (-hl, -hw),
+        (hl, 0.0),
+        (-hl, 0.0),
+        (0.0, hw),
+        (0.0, -hw),
+    ];
+    let hit = outline.iter().any(|&(fx, fy)| {
+        let (x, y) = b.to_world(fx, fy);
+        blocked(maze, x, y)
+    });
+    if hit {
+        if !b.in_contact {
+            *contacts += 1;
+        }
+        b.in_contact = true;
+        (b.x, b.y, b.a) = (px, py, pa);
+        b.vl = 0.0;
+        b.vr = 0.0;
+    } else {
+        b.in_contact = false;
+    }
+}

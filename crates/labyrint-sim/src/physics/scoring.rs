@@ -1,0 +1,162 @@
+//! Scoring against ground truth: the lateral offset from the corridor's centre line and the
+//! heading error in straight corridors, and every wall edge a side sensor passes (the true
+//! junction edges), matched against the edges the control module detected.
+//!
+//! None of it reaches the control module: it is what the bench and the tests judge it by.
+
+use super::body::Body;
+use super::sensors::SIDE_SENSORS;
+use super::world::{blocked, cell_at, CELL_M};
+use super::PhysicsRun;
+use labyrint_core::State;
+use labyrint_maze::Maze;
+
+/// The ground truth gathered over a run.
+#[derive(Default)]
+pub(crate) struct Scoring {
+    lateral_sq: f64,
+    heading_sq: f64,
+    lateral_n: u64,
+    max_lateral_m: f64,
+    /// Where the current straight run began.
+    straight_since: (f64, f64),
+    edges: Edges,
+}
+
+/// Driving along a corridor (not stopping, turning or standing).
+fn driving(s: State) -> bool {
+    matches!(
+        s,
+        State::DriveAndMap | State::DriveForward | State::StepForward
+    )
+}
+
+impl Scoring {
+    /// A run starting with the body here.
+    pub(crate) fn new(body: &Body) -> Scoring {
+        Scoring {
+            straight_since: (body.x, body.y),
+            ..Scoring::default()
+        }
+    }
+
+    /// One sample: the control module is in `state` (it was in `last_state`), and detected
+    /// these junction edges (left, right).
+    pub(crate) fn sample(
+        &mut self,
+        maze: &Maze,
+        body: &Body,
+        state: State,
+        last_state: State,
+        sample: u64,
+        junction: (bool, bool),
+    ) {
+        if !driving(state) || state != last_state && !driving(last_state) {
+            self.straight_since = (body.x, body.y);
+        }
+        if !driving(state) {
+            self.edges.pause();
+            return;
+        }
+        self.edges.sample(maze, body, sample, junction);
+        let axis = (body.a / std::f64::consts::FRAC_PI_2).round() * std::f64::consts::FRAC_PI_2;
+        let (row, col) = cell_at(body.x, body.y);
+        let (cx, cy) = (col as f64 * CELL_M + 0.2, -(row as f64 * CELL_M + 0.2));
+        let (ux, uy) = (axis.cos(), axis.sin());
+        let lateral = -(body.x - cx) * uy + (body.y - cy) * ux;
+        let side = |s: f64| blocked(maze, cx - uy * s * CELL_M, cy + ux * s * CELL_M);
+        // Straight corridors only, after their first cell (the PD needs one to take over
+        // from a turn, a junction or a room).
+        if !(side(1.0) && side(-1.0)) {
+            self.straight_since = (body.x, body.y);
+        }
+        let (sx, sy) = self.straight_since;
+        let moved = ((body.x - sx).powi(2) + (body.y - sy).powi(2)).sqrt();
+        if moved > CELL_M && state != State::StepForward {
+            self.lateral_sq += lateral * lateral;
+            self.heading_sq += (body.a - axis).powi(2);
+            self.lateral_n += 1;
+            self.max_lateral_m = self.max_lateral_m.max(lateral.abs());
+        }
+    }
+
+    /// The figures into the run's result.
+    pub(crate) fn finish(&self, out: &mut PhysicsRun) {
+        out.max_lateral_m = self.max_lateral_m;
+        if self.lateral_n > 0 {
+            out.rms_lateral_m = (self.lateral_sq / self.lateral_n as f64).sqrt();
+            out.rms_heading_rad = (self.heading_sq / self.lateral_n as f64).sqrt();
+        }
+        let (tr, det, fa, mi) = self.edges.score();
+        (
+            out.junctions_true,
+            out.junctions_detected,
+            out.junctions_false,
+            out.junctions_missed,
+        ) = (tr, det, fa, mi);
+    }
+}
+
+/// True wall edges passed by the side sensors, and the detector's events, for scoring.
+#[derive(Default)]
+struct Edges {
+    /// Last wall state seen by each side sensor (true: wall within 0.2 m beside it).
+    last: Option<[bool; 4]>,
+    /// Samples at which a true edge was passed, per side (left, right).
+    truth: [Vec<u64>; 2],
+    /// Samples at which the detector fired, per side.
+    detected: [Vec<u64>; 2],
+}
+
+impl Edges {
+    /// Not driving straight: the next sample starts afresh.
+    fn pause(&mut self) {
+        self.last = None;
+    }
+
+    fn sample(&mut self, maze: &Maze, body: &Body, sample: u64, det: (bool, bool)) {
+        // Ground truth: is the cell beside each sensor blocked?
+        let walls: [bool; 4] = std::array::from_fn(|i| {
+            let (fx, fy, dir) = SIDE_SENSORS[i];
+            let (sx, sy) = body.to_world(fx, fy);
+            let a = body.a + dir;
+            blocked(maze, sx + 0.2 * a.cos(), sy + 0.2 * a.sin())
+        });
+        if let Some(last) = self.last {
+            for (i, side) in [(0usize, 0usize), (1, 0), (2, 1), (3, 1)] {
+                if walls[i] != last[i] {
+                    self.truth[side].push(sample);
+                }
+            }
+        }
+        self.last = Some(walls);
+        // One edge may push the rate over the threshold two samples running: one event.
+        for (side, fired) in [(0, det.0), (1, det.1)] {
+            let v = &mut self.detected[side];
+            if fired && v.last().is_none_or(|&l| sample > l + 2) {
+                v.push(sample);
+            }
+        }
+    }
+
+    /// (true, detected, false, missed): a detection within 3 samples of a true edge on the
+    /// same side matches it.
+    fn score(&self) -> (u32, u32, u32, u32) {
+        let near = |a: u64, b: u64| a.abs_diff(b) <= 3;
+        let mut fa = 0;
+        let mut mi = 0;
+        for side in 0..2 {
+            fa += self.detected[side]
+                .iter()
+                .filter(|&&d| !self.truth[side].iter().any(|&t| near(d, t)))
+                .count();
+            mi += self.truth[side]
+                .iter()
+                .filter(|&&t| !self.detected[side].iter().any(|&d| near(d, t)))
+                .count();
+        }
+        let tr = self.truth[0].len() + self.truth[1].len();
+        let det = self.detected[0].len() + self.detected[1].len();
+        (tr as u32, det as u32, fa as u32, mi as u32)
+    }
+}

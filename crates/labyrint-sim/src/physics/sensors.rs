@@ -1,0 +1,57 @@
+//! The sensors, sampled every `T_s = 20 ms`: the four side IR sensors and the forward one by
+//! ray casting, through a Sharp-like distance-to-voltage curve, Gaussian noise, a 10-bit ADC
+//! and the core's linearisation table; a gyro with bias and noise; wheel encoders; the floor
+//! sensor over the goal's black square.
+
+use super::body::{Body, TRACK_M};
+use super::world::{cell_at, ray};
+use labyrint_core::control::sensor::{
+    front_mm, side_mm, FRONT_C, FRONT_K, SIDE_C, SIDE_K, UM_PER_TICK,
+};
+use labyrint_core::SensorFrame;
+use labyrint_maze::{Maze, Rng};
+
+/// One Sharp-like reading: true distance in m to the sensor module's millimetres.
+fn reading(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64, side: bool) -> u16 {
+    let d_mm = (d_m * 1000.0).max(min_mm);
+    let mv = k as f64 / (d_mm + c as f64);
+    let mv = mv * (1.0 + noise * 0.012 * rng.gauss()) + noise * 4.0 * rng.gauss();
+    let adc = (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16;
+    if side {
+        side_mm(adc)
+    } else {
+        front_mm(adc)
+    }
+}
+
+/// Sensor positions in the robot frame (x forward, y left), and their directions.
+pub(crate) const SIDE_SENSORS: [(f64, f64, f64); 4] = [
+    (0.06, 0.10, std::f64::consts::FRAC_PI_2), // x_v1: left front
+    (-0.06, 0.10, std::f64::consts::FRAC_PI_2), // x_v2: left rear
+    (-0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h1: right rear
+    (0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h2: right front
+];
+
+/// This sample's frame: what the sensors read of the maze from the body's pose.
+pub(crate) fn sense(maze: &Maze, body: &Body, rng: &mut Rng, noise: f64, bias: f64) -> SensorFrame {
+    let mut side = [0u16; 4];
+    for (i, &(fx, fy, dir)) in SIDE_SENSORS.iter().enumerate() {
+        let (sx, sy) = body.to_world(fx, fy);
+        let d = ray(maze, sx, sy, body.a + dir, 0.6);
+        side[i] = reading(rng, noise, d, SIDE_K, SIDE_C, 40.0, true);
+    }
+    let d = ray(maze, body.x, body.y, body.a, 1.2);
+    let front = reading(rng, noise, d, FRONT_K, FRONT_C, 100.0, false);
+    let rate = (body.vr - body.vl) / TRACK_M + bias + noise * 0.005 * rng.gauss();
+    let tick = UM_PER_TICK as f64 / 1e6;
+    let goal = maze.goal();
+    let (r, c) = cell_at(body.x, body.y);
+    SensorFrame {
+        side_mm: side,
+        front_mm: front,
+        gyro_mrad_s: (rate * 1000.0).round().clamp(-32000.0, 32000.0) as i16,
+        enc_left: ((body.travel_l / tick).floor() as i64).rem_euclid(65536) as u16,
+        enc_right: ((body.travel_r / tick).floor() as i64).rem_euclid(65536) as u16,
+        on_goal: (r, c) == (goal.row as isize, goal.col as isize),
+    }
+}

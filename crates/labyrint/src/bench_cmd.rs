@@ -1,0 +1,179 @@
+//! `labyrint bench`: strategies and stop rules compared over many mazes, in parallel, at
+//! cell level (or, with `--physics`, the mission in the physics simulator).
+
+use crate::common::{load_all, maze_files, parse_stop, parse_strategy};
+use crate::explore_cmd::{report, RunReport};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use labyrint_core::{StopRule, Strategy, TimeModel};
+use labyrint_sim::cell::run;
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Options of `labyrint bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Maze files or directories of them.
+    #[arg(long, required = true, num_args = 1..)]
+    mazes: Vec<PathBuf>,
+    /// Comma-separated strategies (default: all five).
+    #[arg(long, value_delimiter = ',', value_parser = parse_strategy)]
+    strategies: Vec<Strategy>,
+    /// Comma-separated stop rules (default: proven).
+    #[arg(long, value_delimiter = ',', value_parser = parse_stop)]
+    stop: Vec<StopRule>,
+    /// Print one JSON object per run per line instead of the table.
+    #[arg(long, conflicts_with = "csv")]
+    json: bool,
+    /// Print one CSV row per run instead of the table.
+    #[arg(long)]
+    csv: bool,
+    /// Run the missions in the physics simulator instead of at cell level.
+    #[arg(long)]
+    physics: bool,
+    /// Seeds per maze in the physics simulator (seeds 1..=N).
+    #[arg(long, default_value_t = 1)]
+    seeds: u64,
+    /// Motor gain mismatch in the physics simulator.
+    #[arg(long, default_value_t = 0.05)]
+    mismatch: f64,
+}
+
+/// Runs `labyrint bench`.
+pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
+    if args.physics {
+        return crate::run_cmd::bench_physics(
+            &args.mazes,
+            &args.strategies,
+            &args.stop,
+            args.seeds,
+            args.mismatch,
+            args.json,
+        );
+    }
+    let files = maze_files(&args.mazes)?;
+    let mazes = load_all(&files)?;
+    let strategies = if args.strategies.is_empty() {
+        Strategy::ALL.to_vec()
+    } else {
+        args.strategies
+    };
+    let stops = if args.stop.is_empty() {
+        vec![StopRule::Proven]
+    } else {
+        args.stop
+    };
+    let time = TimeModel::DEFAULT;
+    let jobs: Vec<(usize, Strategy, StopRule)> = (0..mazes.len())
+        .flat_map(|i| {
+            let stops = &stops;
+            strategies
+                .iter()
+                .flat_map(move |&s| stops.iter().map(move |&r| (i, s, r)))
+        })
+        .collect();
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed_precise} eta {eta}")
+            .map_err(|e| e.to_string())?,
+    );
+    let started = std::time::Instant::now();
+    let reports: Vec<RunReport> = jobs
+        .par_iter()
+        .map(|&(i, s, r)| {
+            let (name, maze) = &mazes[i];
+            let rep = report(name, maze, s, r, &run(maze, s, r, &time), &time);
+            bar.inc(1);
+            rep
+        })
+        .collect();
+    bar.finish_and_clear();
+    let wall = started.elapsed().as_secs_f64();
+    if args.json {
+        for rep in &reports {
+            println!("{}", serde_json::to_string(rep).map_err(|e| e.to_string())?);
+        }
+    } else if args.csv {
+        println!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure");
+        for r in &reports {
+            println!(
+                "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{}",
+                r.maze,
+                r.strategy,
+                r.stop,
+                r.completed,
+                r.on_shortest,
+                r.mission_time_s,
+                r.explore_time_s,
+                r.lower_bound_time_s,
+                r.cells_visited,
+                r.open_cells,
+                r.moves,
+                r.turns,
+                r.route_cells,
+                r.true_shortest_cells,
+                r.failure.as_deref().unwrap_or("").replace(',', ";")
+            );
+        }
+    } else {
+        print_table(&reports, &strategies, &stops, mazes.len());
+        println!("{} runs in {wall:.1} s", reports.len());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn print_table(reports: &[RunReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {
+    println!(
+        "{:<11} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}",
+        "strategy",
+        "stop",
+        "completed",
+        "shortest%",
+        "mean s",
+        "median s",
+        "worst s",
+        "x bound",
+        "visited"
+    );
+    for &stop in stops {
+        for &s in strategies {
+            let runs: Vec<&RunReport> = reports
+                .iter()
+                .filter(|r| r.strategy == s.name() && r.stop == stop.name())
+                .collect();
+            let done: Vec<&&RunReport> = runs.iter().filter(|r| r.completed).collect();
+            let mut times: Vec<f64> = done.iter().map(|r| r.mission_time_s).collect();
+            times.sort_by(f64::total_cmp);
+            let n = done.len().max(1) as f64;
+            let mean = times.iter().sum::<f64>() / n;
+            let median = if times.is_empty() {
+                0.0
+            } else {
+                times[times.len() / 2]
+            };
+            let worst = times.last().copied().unwrap_or(0.0);
+            let ratio = done
+                .iter()
+                .map(|r| r.mission_time_s / r.lower_bound_time_s)
+                .sum::<f64>()
+                / n;
+            let visited = done.iter().map(|r| r.cells_visited as f64).sum::<f64>() / n;
+            let shortest = 100.0 * runs.iter().filter(|r| r.on_shortest).count() as f64
+                / runs.len().max(1) as f64;
+            println!(
+                "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2} {:>9.1}",
+                s.name(),
+                stop.name(),
+                done.len(),
+                mazes,
+                shortest,
+                mean,
+                median,
+                worst,
+                ratio,
+                visited
+            );
+        }
+    }
+}

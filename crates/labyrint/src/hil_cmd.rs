@@ -1,0 +1,146 @@
+//! `labyrint hil`: the mission with the firmware in simavr (hardware in the loop) and the
+//! robot in the physics simulator; the report adds the chip's cycles, stack and telemetry.
+
+#[cfg(feature = "hil")]
+use crate::common::load;
+#[cfg(feature = "hil")]
+use crate::run_cmd::{print_mission, report, RunReport};
+use clap::Args;
+#[cfg(feature = "hil")]
+use labyrint_sim::physics::Config;
+#[cfg(feature = "hil")]
+use serde::Serialize;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Options of `labyrint hil`.
+#[derive(Args)]
+pub struct HilArgs {
+    /// Maze file; the built-in maze if left out.
+    #[arg(long)]
+    maze: Option<PathBuf>,
+    /// The firmware ELF (built by `cargo xtask firmware`).
+    #[arg(
+        long,
+        default_value = "firmware/target/avr-none/release/labyrint-firmware.elf"
+    )]
+    elf: PathBuf,
+    /// Seed of the noise, gyro bias and mismatch sign.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Motor gain mismatch.
+    #[arg(long, default_value_t = 0.05)]
+    mismatch: f64,
+    /// Simulated seconds after which the run is stopped.
+    #[arg(long, default_value_t = 900.0)]
+    time_limit: f64,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[cfg(feature = "hil")]
+#[derive(Serialize)]
+struct HilReport {
+    #[serde(flatten)]
+    run: RunReport,
+    cycles_per_step_max: u64,
+    cycles_per_step_mean: f64,
+    stack_peak_bytes: u32,
+    data_bss_bytes: u32,
+    status_frames: u64,
+    status_frames_dropped: u16,
+}
+
+/// `.data + .bss` of an ELF, from `avr-size -A`.
+#[cfg(feature = "hil")]
+fn data_bss(elf: &std::path::Path) -> Option<u32> {
+    let out = std::process::Command::new("avr-size")
+        .arg("-A")
+        .arg(elf)
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    let size = |name: &str| -> u32 {
+        text.lines()
+            .find_map(|l| {
+                let mut f = l.split_whitespace();
+                (f.next() == Some(name))
+                    .then(|| f.next()?.parse().ok())
+                    .flatten()
+            })
+            .unwrap_or(0)
+    };
+    Some(size(".data") + size(".bss"))
+}
+
+/// Without the `hil` feature: says how to get it.
+#[cfg(not(feature = "hil"))]
+pub fn hil(_: HilArgs) -> Result<ExitCode, String> {
+    Err(
+        "this labyrint was built without hardware in the loop: build it with \
+         `cargo build --release --features hil` (needs libclang-dev, libelf-dev, zlib1g-dev, \
+         pkg-config; `cargo xtask install-deps` installs them)"
+            .into(),
+    )
+}
+
+#[cfg(feature = "hil")]
+/// Runs `labyrint hil`: the firmware in simavr, the robot in the physics simulator.
+pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
+    let (name, maze) = load(args.maze.as_deref())?;
+    let cfg = Config {
+        seed: args.seed,
+        mismatch: args.mismatch,
+        time_limit_s: args.time_limit,
+        ..Config::default()
+    };
+    let h = labyrint_hil::run(&maze, &cfg, &args.elf)?;
+    let statics = data_bss(&args.elf).ok_or("avr-size not found: install binutils-avr")?;
+    let rep = HilReport {
+        run: report(&name, &maze, &cfg, &h.physics),
+        cycles_per_step_max: h.cycles_per_step_max,
+        cycles_per_step_mean: h.cycles_per_step_mean,
+        stack_peak_bytes: h.stack_peak_bytes(statics),
+        data_bss_bytes: statics,
+        status_frames: h.status_frames,
+        status_frames_dropped: h.status_dropped,
+    };
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string(&rep).map_err(|e| e.to_string())?
+        );
+    } else {
+        let r = &rep.run;
+        println!(
+            "{name}: firmware in simavr (ATmega1284P, 20 MHz), seed {}",
+            r.seed
+        );
+        print_mission(r, &h.physics.phase_s);
+        println!(
+            "  control step: max {} cycles ({:.2} ms), mean {:.0} cycles",
+            rep.cycles_per_step_max,
+            rep.cycles_per_step_max as f64 / 20_000.0,
+            rep.cycles_per_step_mean
+        );
+        println!(
+            "  RAM: static {} B + peak stack {} B = {} B of 16384",
+            rep.data_bss_bytes,
+            rep.stack_peak_bytes,
+            rep.data_bss_bytes + rep.stack_peak_bytes
+        );
+        println!(
+            "  simulated {:.1} s in {:.1} s; telemetry of {} steps, {} frames dropped",
+            r.sim_time_s, r.sim_wall_s, rep.status_frames, rep.status_frames_dropped
+        );
+        if let Some(f) = &r.failure {
+            println!("  FAILED: {f}");
+        }
+    }
+    Ok(if rep.run.completed {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
