@@ -15,6 +15,10 @@
 //!   (simavr, 20 MHz); `--decisions` lists the cycles of every planner decision.
 //! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
 //! - `fuzz [--runs N]`: the link protocol's decoder under cargo-fuzz (default a million runs).
+//! - `layering`: fails if any two sibling modules of a crate import each other (see
+//!   [`layering`]); part of `ci`.
+
+mod layering;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
@@ -62,9 +66,10 @@ fn main() -> ExitCode {
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
         Some("fuzz") => fuzz(&args[1..]),
+        Some("layering") => layering_check(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N]>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] | layering>"
             );
             return ExitCode::from(2);
         }
@@ -181,6 +186,7 @@ fn ci() -> Result<(), String> {
         ],
         &[],
     )?;
+    layering_check()?;
     // The firmware first: the hardware-in-the-loop tests run its ELF.
     firmware(Report::Text)?;
     let (passed, failed) = cargo_test(&root)?;
@@ -197,6 +203,40 @@ fn ci() -> Result<(), String> {
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
+    Ok(())
+}
+
+/// Every crate of both workspaces (and this one): no two sibling modules import each other.
+fn layering_check() -> Result<(), String> {
+    let root = root();
+    let mut crates = Vec::new();
+    for group in ["crates", "firmware"] {
+        let dir = root.join(group);
+        let entries = std::fs::read_dir(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for e in entries.filter_map(Result::ok) {
+            let src = e.path().join("src");
+            if src.is_dir() {
+                crates.push(src);
+            }
+        }
+    }
+    crates.push(root.join("xtask/src"));
+    crates.sort();
+    let mut circles = 0;
+    for src in &crates {
+        for c in layering::check(src)? {
+            let name = src.strip_prefix(&root).unwrap_or(src).display().to_string();
+            eprintln!("{name}: {c}");
+            circles += 1;
+        }
+    }
+    eprintln!(
+        "layering: {} crates, {circles} import circles",
+        crates.len()
+    );
+    if circles > 0 {
+        return Err(format!("{circles} import circles between sibling modules"));
+    }
     Ok(())
 }
 

@@ -48,7 +48,7 @@
 //! map, and two open cells are neighbours on the torus exactly when they are neighbours in the
 //! maze. No re-centring is ever needed, and no cell is ever out of range.
 #![no_std]
-// The one exception: the flood fill's inner loop in AVR assembly (`flood::avr`, chip only).
+// The one exception: the flood fill's inner loop in AVR assembly (`mapping::flood::avr`, chip only).
 #![deny(unsafe_code)]
 #![cfg_attr(target_arch = "avr", feature(asm_experimental_arch))]
 #![deny(missing_docs)]

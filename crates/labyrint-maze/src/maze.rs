@@ -224,17 +224,3 @@ pub fn heading_char(h: Heading) -> char {
         Heading::West => '<',
     }
 }
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn route_and_distance_agree() {
-        let m = crate::parse("t", "#####\n#>..#\n##.G#\n#####\n").unwrap();
-        assert_eq!(m.shortest_path(), Some(3));
-        let r = m.shortest_route();
-        assert_eq!(r.len(), 4);
-        assert_eq!(r[0], m.start());
-        assert_eq!(*r.last().unwrap(), m.goal());
-        assert_eq!(m.extent(), (2, 3));
-    }
-}

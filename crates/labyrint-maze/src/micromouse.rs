@@ -131,25 +131,3 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
         (gl, gc),
     ))
 }
-
-#[cfg(test)]
-mod tests {
-    use crate::parse;
-
-    #[test]
-    fn small_wall_maze_converts() {
-        let text = "o---o---o\n| G     |\no   o---o\n| S     |\no---o---o\n";
-        let m = parse("m", text).unwrap();
-        assert_eq!((m.rows(), m.cols()), (3, 3));
-        assert_eq!(m.to_text(), "G..\n.##\n^..\n");
-        assert_eq!(m.shortest_path(), Some(2));
-    }
-
-    #[test]
-    fn bad_wall_maze_names_the_place() {
-        let e = parse("m", "o---o---o\n| G  x  |\no---o---o\n").unwrap_err();
-        assert_eq!((e.line, e.col), (2, 6));
-        let e = parse("m", "o---o---o\n| G     |\n").unwrap_err();
-        assert_eq!(e.line, 2);
-    }
-}

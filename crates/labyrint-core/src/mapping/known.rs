@@ -4,7 +4,7 @@
 //!
 //! The [`crate::Mission`] owns one and writes each observation into it; the strategies
 //! ([`crate::mapping::explore`]) are handed it to choose where to go. Both ask it for routes:
-//! [`Known::route_to`] fills from a target and reads the route back down the numbers.
+//! `Known::route_to` fills from a target and reads the route back down the numbers.
 //!
 //! The pose is in map terms: the robot starts at [`Cell::ORIGIN`] facing map north (see the
 //! crate docs: the map is a torus, so this is no loss).

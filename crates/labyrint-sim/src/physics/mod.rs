@@ -19,9 +19,6 @@ mod scoring;
 mod sensors;
 pub mod world;
 
-pub use body::{DEAD_DUTY, FULL_SPEED_M_S, MOTOR_TAU_S, ROBOT_LENGTH_M, ROBOT_WIDTH_M, TRACK_M};
-pub use world::{ray, CELL_M};
-
 use crate::frame::Frame;
 use body::{physics_step, Body, DT};
 use labyrint_core::control::hal::{control_step, Hardware};
@@ -33,7 +30,7 @@ use labyrint_maze::{Maze, Pos, Rng};
 use scoring::Scoring;
 use sensors::sense;
 use std::time::Instant;
-use world::{cell_at, heading_angle};
+use world::{cell_at, heading_angle, CELL_M};
 
 /// Settings of one physics run.
 #[derive(Clone, Copy, Debug)]
