@@ -1,8 +1,7 @@
 //! `labyrint bench`: strategies and stop rules compared over many mazes, in parallel, at
 //! cell level (or, with `--physics`, the mission in the physics simulator).
 
-use crate::common::{load_all, maze_files, parse_stop, parse_strategy};
-use crate::explore_cmd::{report, RunReport};
+use crate::common::{cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_core::{StopRule, Strategy, TimeModel};
@@ -79,11 +78,11 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             .map_err(|e| e.to_string())?,
     );
     let started = std::time::Instant::now();
-    let reports: Vec<RunReport> = jobs
+    let reports: Vec<CellReport> = jobs
         .par_iter()
         .map(|&(i, s, r)| {
             let (name, maze) = &mazes[i];
-            let rep = report(name, maze, s, r, &run(maze, s, r, &time), &time);
+            let rep = cell_report(name, maze, s, r, &run(maze, s, r, &time), &time);
             bar.inc(1);
             rep
         })
@@ -123,7 +122,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn print_table(reports: &[RunReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {
+fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {
     println!(
         "{:<11} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}",
         "strategy",
@@ -138,11 +137,11 @@ fn print_table(reports: &[RunReport], strategies: &[Strategy], stops: &[StopRule
     );
     for &stop in stops {
         for &s in strategies {
-            let runs: Vec<&RunReport> = reports
+            let runs: Vec<&CellReport> = reports
                 .iter()
                 .filter(|r| r.strategy == s.name() && r.stop == stop.name())
                 .collect();
-            let done: Vec<&&RunReport> = runs.iter().filter(|r| r.completed).collect();
+            let done: Vec<&&CellReport> = runs.iter().filter(|r| r.completed).collect();
             let mut times: Vec<f64> = done.iter().map(|r| r.mission_time_s).collect();
             times.sort_by(f64::total_cmp);
             let n = done.len().max(1) as f64;

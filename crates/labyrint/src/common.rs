@@ -1,11 +1,15 @@
 //! What the commands share: loading mazes (files, folders, the built-in one), the parsers of
-//! strategy and stop-rule names, and the report pieces every mission report prints (the
-//! delivered-route line, the mission picture). The commands use this module; it uses none
-//! of them.
+//! strategy and stop-rule names, and the reports: of a cell-level run ([`CellReport`]) and of
+//! a physics run ([`PhysicsReport`]), the delivered-route line, the mission picture. The
+//! commands use this module; it uses none of them.
 
-use labyrint_core::{StopRule, Strategy};
+use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
 use labyrint_maze::{parse, parse_file, Maze};
+use labyrint_sim::cell::{lower_bound_ms, Run};
+use labyrint_sim::physics::{Config, PhysicsRun};
+use serde::Serialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The built-in default maze: a course-like maze made by `labyrint maze gen --seed 2018`.
@@ -102,4 +106,141 @@ pub fn load_all(files: &[PathBuf]) -> Result<Vec<(String, Maze)>, String> {
                 .map_err(|e| e.to_string())
         })
         .collect()
+}
+
+/// One cell-level run, as `explore --json` and `bench --json` print it.
+#[derive(Serialize)]
+pub struct CellReport {
+    pub maze: String,
+    pub strategy: &'static str,
+    pub stop: &'static str,
+    pub completed: bool,
+    pub failure: Option<String>,
+    pub mission_time_s: f64,
+    pub explore_time_s: f64,
+    pub goal_found_s: Option<f64>,
+    pub phases: BTreeMap<&'static str, f64>,
+    pub cells_visited: u32,
+    pub moves: u32,
+    pub turns: u32,
+    pub open_cells: usize,
+    pub route_cells: usize,
+    pub true_shortest_cells: u32,
+    pub on_shortest: bool,
+    pub lower_bound_time_s: f64,
+}
+
+/// The report of one cell-level run.
+pub fn cell_report(
+    name: &str,
+    maze: &Maze,
+    strategy: Strategy,
+    stop: StopRule,
+    r: &Run,
+    time: &TimeModel,
+) -> CellReport {
+    let true_shortest = maze.shortest_path().unwrap_or(0);
+    let route_cells = r.route.len().saturating_sub(1);
+    let on_shortest = r.completed
+        && route_cells as u32 == true_shortest
+        && r.route.first() == Some(&maze.start())
+        && r.route.last() == Some(&maze.goal());
+    CellReport {
+        maze: name.to_string(),
+        strategy: strategy.name(),
+        stop: stop.name(),
+        completed: r.completed,
+        failure: r.failure.clone(),
+        mission_time_s: r.mission_ms() as f64 / 1000.0,
+        explore_time_s: r.phase_ms[0] as f64 / 1000.0,
+        goal_found_s: r.goal_found_ms.map(|ms| ms as f64 / 1000.0),
+        phases: Phase::ALL
+            .iter()
+            .zip(r.phase_ms)
+            .map(|(p, ms)| (p.name(), ms as f64 / 1000.0))
+            .collect(),
+        cells_visited: r.cells_visited,
+        moves: r.moves,
+        turns: r.turns,
+        open_cells: maze.open_cells(),
+        route_cells,
+        true_shortest_cells: true_shortest,
+        on_shortest,
+        lower_bound_time_s: lower_bound_ms(maze, time) as f64 / 1000.0,
+    }
+}
+
+/// One physics run, as `run --json`, `bench --physics --json` and `hil --json` print it.
+#[derive(Serialize)]
+pub struct PhysicsReport {
+    pub maze: String,
+    pub seed: u64,
+    pub strategy: &'static str,
+    pub stop: &'static str,
+    pub completed: bool,
+    pub failure: Option<String>,
+    pub mission_time_s: f64,
+    pub phases: BTreeMap<&'static str, f64>,
+    pub on_shortest: bool,
+    pub route_cells: usize,
+    pub true_shortest_cells: u32,
+    pub collisions: u32,
+    pub rms_lateral_error_m: f64,
+    pub max_lateral_error_m: f64,
+    pub rms_heading_error_rad: f64,
+    pub junctions_true: u32,
+    pub junctions_detected: u32,
+    pub junctions_false: u32,
+    pub junctions_missed: u32,
+    pub sim_wall_s: f64,
+    pub sim_time_s: f64,
+}
+
+/// The report of a physics run.
+pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> PhysicsReport {
+    let shortest = maze.shortest_path().unwrap_or(0);
+    let route_cells = r.route.len().saturating_sub(1);
+    PhysicsReport {
+        maze: name.to_string(),
+        seed: cfg.seed,
+        strategy: cfg.strategy.name(),
+        stop: cfg.stop.name(),
+        completed: r.completed,
+        failure: r.failure.clone(),
+        mission_time_s: r.mission_s(),
+        phases: Phase::ALL
+            .iter()
+            .zip(r.phase_s)
+            .map(|(p, s)| (p.name(), s))
+            .collect(),
+        on_shortest: r.completed
+            && route_cells as u32 == shortest
+            && r.route.first() == Some(&maze.start())
+            && r.route.last() == Some(&maze.goal()),
+        route_cells,
+        true_shortest_cells: shortest,
+        collisions: r.collisions,
+        rms_lateral_error_m: r.rms_lateral_m,
+        max_lateral_error_m: r.max_lateral_m,
+        rms_heading_error_rad: r.rms_heading_rad,
+        junctions_true: r.junctions_true,
+        junctions_detected: r.junctions_detected,
+        junctions_false: r.junctions_false,
+        junctions_missed: r.junctions_missed,
+        sim_wall_s: r.sim_wall_s,
+        sim_time_s: r.sim_s,
+    }
+}
+
+/// The phases, the total, the delivered route and the wall contacts, as text.
+pub fn print_mission(rep: &PhysicsReport, phase_s: &[f64; 5]) {
+    for (p, s) in Phase::ALL.iter().zip(phase_s) {
+        println!("  {:<12} {:>8.1} s", p.name(), s);
+    }
+    println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
+    println!(
+        "{}",
+        route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
+    );
+    println!("  wall contacts {}", rep.collisions);
 }

@@ -2,9 +2,7 @@
 //! robot in the physics simulator; the report adds the chip's cycles, stack and telemetry.
 
 #[cfg(feature = "hil")]
-use crate::common::load;
-#[cfg(feature = "hil")]
-use crate::run_cmd::{print_mission, report, RunReport};
+use crate::common::{load, physics_report, print_mission, PhysicsReport};
 use clap::Args;
 #[cfg(feature = "hil")]
 use labyrint_sim::physics::Config;
@@ -43,7 +41,7 @@ pub struct HilArgs {
 #[derive(Serialize)]
 struct HilReport {
     #[serde(flatten)]
-    run: RunReport,
+    run: PhysicsReport,
     cycles_per_step_max: u64,
     cycles_per_step_mean: f64,
     stack_peak_bytes: u32,
@@ -98,7 +96,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
     let h = labyrint_hil::run(&maze, &cfg, &args.elf)?;
     let statics = data_bss(&args.elf).ok_or("avr-size not found: install binutils-avr")?;
     let rep = HilReport {
-        run: report(&name, &maze, &cfg, &h.physics),
+        run: physics_report(&name, &maze, &cfg, &h.physics),
         cycles_per_step_max: h.cycles_per_step_max,
         cycles_per_step_mean: h.cycles_per_step_mean,
         stack_peak_bytes: h.stack_peak_bytes(statics),

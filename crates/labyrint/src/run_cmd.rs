@@ -1,14 +1,12 @@
 //! `labyrint run`: the whole timed mission in the physics simulator (the main job).
 
 use crate::common::{
-    load, load_all, maze_files, parse_stop, parse_strategy, route_line, write_mission_svg,
+    load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
+    write_mission_svg, PhysicsReport,
 };
 use clap::Args;
-use labyrint_core::{Phase, StopRule, Strategy};
-use labyrint_maze::Maze;
-use labyrint_sim::physics::{self, Config, PhysicsRun};
-use serde::Serialize;
-use std::collections::BTreeMap;
+use labyrint_core::{StopRule, Strategy};
+use labyrint_sim::physics::{self, Config};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -50,32 +48,6 @@ pub struct RunArgs {
     json: bool,
 }
 
-/// One physics run, as printed by `--json`.
-#[derive(Serialize)]
-pub struct RunReport {
-    maze: String,
-    pub seed: u64,
-    strategy: &'static str,
-    stop: &'static str,
-    pub completed: bool,
-    pub failure: Option<String>,
-    mission_time_s: f64,
-    phases: BTreeMap<&'static str, f64>,
-    on_shortest: bool,
-    route_cells: usize,
-    true_shortest_cells: u32,
-    collisions: u32,
-    rms_lateral_error_m: f64,
-    max_lateral_error_m: f64,
-    rms_heading_error_rad: f64,
-    junctions_true: u32,
-    junctions_detected: u32,
-    junctions_false: u32,
-    junctions_missed: u32,
-    pub sim_wall_s: f64,
-    pub sim_time_s: f64,
-}
-
 /// The settings of a run from the command line.
 pub fn config(args: &RunArgs) -> Config {
     let mut cfg = Config {
@@ -99,61 +71,12 @@ pub fn config(args: &RunArgs) -> Config {
     cfg
 }
 
-/// The report of a physics run.
-pub fn report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> RunReport {
-    let shortest = maze.shortest_path().unwrap_or(0);
-    let route_cells = r.route.len().saturating_sub(1);
-    RunReport {
-        maze: name.to_string(),
-        seed: cfg.seed,
-        strategy: cfg.strategy.name(),
-        stop: cfg.stop.name(),
-        completed: r.completed,
-        failure: r.failure.clone(),
-        mission_time_s: r.mission_s(),
-        phases: Phase::ALL
-            .iter()
-            .zip(r.phase_s)
-            .map(|(p, s)| (p.name(), s))
-            .collect(),
-        on_shortest: r.completed
-            && route_cells as u32 == shortest
-            && r.route.first() == Some(&maze.start())
-            && r.route.last() == Some(&maze.goal()),
-        route_cells,
-        true_shortest_cells: shortest,
-        collisions: r.collisions,
-        rms_lateral_error_m: r.rms_lateral_m,
-        max_lateral_error_m: r.max_lateral_m,
-        rms_heading_error_rad: r.rms_heading_rad,
-        junctions_true: r.junctions_true,
-        junctions_detected: r.junctions_detected,
-        junctions_false: r.junctions_false,
-        junctions_missed: r.junctions_missed,
-        sim_wall_s: r.sim_wall_s,
-        sim_time_s: r.sim_s,
-    }
-}
-
-/// The phases, the total, the delivered route and the wall contacts, as text.
-pub fn print_mission(rep: &RunReport, phase_s: &[f64; 5]) {
-    for (p, s) in Phase::ALL.iter().zip(phase_s) {
-        println!("  {:<12} {:>8.1} s", p.name(), s);
-    }
-    println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
-    println!(
-        "{}",
-        route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
-    );
-    println!("  wall contacts {}", rep.collisions);
-}
-
 /// Runs `labyrint run`.
 pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let (name, maze) = load(args.maze.as_deref())?;
     let cfg = config(&args);
     let r = physics::run(&maze, &cfg);
-    let rep = report(&name, &maze, &cfg, &r);
+    let rep = physics_report(&name, &maze, &cfg, &r);
     if let Some(path) = &args.svg {
         let title = format!("{name}: physics run, {} / {}", rep.strategy, rep.stop);
         write_mission_svg(path, &maze, &r.known, &r.trajectory, &r.route, &title)?;
@@ -239,7 +162,7 @@ pub fn bench_physics(
         .map_err(|e| e.to_string())?,
     );
     let started = std::time::Instant::now();
-    let reports: Vec<RunReport> = jobs
+    let reports: Vec<PhysicsReport> = jobs
         .par_iter()
         .map(|&(i, strategy, stop, seed)| {
             let (name, maze) = &mazes[i];
@@ -250,7 +173,7 @@ pub fn bench_physics(
                 stop,
                 ..Config::default()
             };
-            let rep = report(name, maze, &cfg, &physics::run(maze, &cfg));
+            let rep = physics_report(name, maze, &cfg, &physics::run(maze, &cfg));
             bar.inc(1);
             rep
         })
@@ -278,11 +201,11 @@ pub fn bench_physics(
     );
     for &stop in &stops {
         for &s in &strategies {
-            let runs: Vec<&RunReport> = reports
+            let runs: Vec<&PhysicsReport> = reports
                 .iter()
                 .filter(|r| r.strategy == s.name() && r.stop == stop.name())
                 .collect();
-            let done: Vec<&&RunReport> = runs.iter().filter(|r| r.completed).collect();
+            let done: Vec<&&PhysicsReport> = runs.iter().filter(|r| r.completed).collect();
             let n = done.len().max(1) as f64;
             let mean = done.iter().map(|r| r.mission_time_s).sum::<f64>() / n;
             let worst = done.iter().map(|r| r.mission_time_s).fold(0.0, f64::max);

@@ -15,12 +15,16 @@
 //! loop that the PC always runs, and the chip's benchmark checks the two against each other.
 
 use crate::mapping::cell::Cell;
-use crate::mapping::cell::CELLS;
 use crate::mapping::cellset::CellSet;
-use crate::mapping::map::{Map, BLOCKED, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
+use crate::mapping::map::{Map, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 
 #[cfg(target_arch = "avr")]
 mod avr;
+mod levels;
+mod marks;
+
+use levels::{overflow, Levels, Ring};
+use marks::{MapMarks, Marks, SetMarks};
 
 /// Capacity of the flood queue, in cells: 511 (a ring of 512 slots, one spare, 1024 bytes).
 ///
@@ -123,78 +127,6 @@ impl core::fmt::Display for FloodError {
 
 impl core::error::Error for FloodError {}
 
-/// Where a fill records which cells it has reached.
-trait Marks {
-    /// Whether `cell` is known blocked.
-    fn blocked(&self, cell: Cell) -> bool;
-    /// Forgets every mark and marks `source` at distance 0.
-    fn reset(&mut self, source: Cell);
-    /// The byte of cell index `i` as a map with this fill's marks would hold it: its low seven
-    /// bits are [`OPEN_UNREACHED`] exactly when the cell is passable and not reached yet, and
-    /// then bit 7 says whether it is unexplored.
-    fn byte(&self, i: u16) -> u8;
-    /// Marks cell index `i`, whose [`Marks::byte`] was `byte`, reached at distance `dist_mod`
-    /// (modulo 126).
-    fn mark(&mut self, i: u16, byte: u8, dist_mod: u8);
-}
-
-/// The seed's way: the numbers go into the map bytes.
-struct MapMarks<'a>(&'a mut Map);
-
-impl Marks for MapMarks<'_> {
-    fn blocked(&self, cell: Cell) -> bool {
-        self.0.raw(cell) == BLOCKED
-    }
-
-    fn reset(&mut self, source: Cell) {
-        self.0.clear_numbers();
-        self.0.write_number(source, 0);
-    }
-
-    #[inline(always)]
-    fn byte(&self, i: u16) -> u8 {
-        // Blocked cells have all seven low bits set; reached cells hold a distance.
-        self.0.bytes()[i as usize & (CELLS - 1)]
-    }
-
-    #[inline(always)]
-    fn mark(&mut self, i: u16, byte: u8, dist_mod: u8) {
-        self.0.write_byte(i, (byte & UNEXPLORED_BIT) | dist_mod);
-    }
-}
-
-/// Marks in a separate set; the map is only read.
-struct SetMarks<'a> {
-    map: &'a Map,
-    reached: &'a mut CellSet,
-}
-
-impl Marks for SetMarks<'_> {
-    fn blocked(&self, cell: Cell) -> bool {
-        self.map.raw(cell) == BLOCKED
-    }
-
-    fn reset(&mut self, source: Cell) {
-        *self.reached = CellSet::new();
-        self.reached.insert(source);
-    }
-
-    #[inline(always)]
-    fn byte(&self, i: u16) -> u8 {
-        let cell = Cell::from_index(i);
-        match self.map.raw(cell) {
-            BLOCKED => BLOCKED,
-            _ if self.reached.contains(cell) => 0,
-            b => (b & UNEXPLORED_BIT) | OPEN_UNREACHED,
-        }
-    }
-
-    #[inline(always)]
-    fn mark(&mut self, i: u16, _: u8, _: u8) {
-        self.reached.insert(Cell::from_index(i));
-    }
-}
-
 /// The flood-fill engine: just its queue, reused by every fill.
 pub struct Flood {
     /// The ring (`QUEUE_SLOTS` words) and two words the chip's loop counts in.
@@ -280,104 +212,6 @@ fn next_residue(r: u8) -> u8 {
     }
 }
 
-/// Where a fill stands when its queue runs full: the distance of the next level's cells,
-/// its residue, and how many of them are known.
-struct Levels {
-    dist: u16,
-    next_mod: u8,
-    pushed: u16,
-}
-
-/// A full ring: its slots, the head (also the tail), and where the level being popped ends.
-struct Ring<'a> {
-    q: &'a [u16],
-    head: usize,
-    level_end: usize,
-}
-
-/// A fill's queue ran full while cell index `i` was looked at: its cells go into two sets and
-/// the fill goes on level by level ([`by_levels`]). `i` goes back into its level (its
-/// neighbours looked at already are numbered, or pruned and offered again, as the API allows).
-/// Marks and callback are trait objects: one copy of this rare path, not one per caller.
-#[inline(never)]
-fn overflow(
-    marks: &mut dyn Marks,
-    ring: Ring<'_>,
-    i: u16,
-    mut st: Levels,
-    out: Fill,
-    known_only: bool,
-    visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
-) -> Result<Fill, FloodError> {
-    let step = |k: usize| if k + 1 >= ring.q.len() { 0 } else { k + 1 };
-    let (mut level, mut next) = (CellSet::new(), CellSet::new());
-    level.insert(Cell::from_index(i));
-    // The unpopped cells of this level, then (from `level_end` round to the tail, which is
-    // the head) the next level's.
-    let mut k = ring.head;
-    while k != ring.level_end {
-        level.insert(Cell::from_index(ring.q[k]));
-        k = step(k);
-    }
-    loop {
-        next.insert(Cell::from_index(ring.q[k]));
-        st.pushed += 1;
-        k = step(k);
-        if k == ring.head {
-            break;
-        }
-    }
-    by_levels(marks, level, next, st, out, known_only, visit)
-}
-
-/// The rest of a fill whose queue ran full, one level at a time: `level` holds the cells
-/// still to be looked at from (at distance `st.dist - 1`), `next` those found at `st.dist`.
-/// Cells are looked at in index order within a level, so distances, marks and the callback's
-/// distances are those of the queue; only the order among equals differs.
-fn by_levels(
-    marks: &mut dyn Marks,
-    mut level: CellSet,
-    mut next: CellSet,
-    mut st: Levels,
-    mut out: Fill,
-    known_only: bool,
-    visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
-) -> Result<Fill, FloodError> {
-    loop {
-        for i in 0..CELLS as u16 {
-            if !level.contains(Cell::from_index(i)) {
-                continue;
-            }
-            for n in neighbours(i) {
-                match offer(marks, n, st.dist, st.next_mod, known_only, visit) {
-                    Offer::Nothing => {}
-                    Offer::Found => {
-                        out.reached += st.pushed + 1;
-                        out.max_dist = st.dist;
-                        out.found = Some((Cell::from_index(n), st.dist));
-                        return Ok(out);
-                    }
-                    Offer::Push => {
-                        next.insert(Cell::from_index(n));
-                        st.pushed += 1;
-                    }
-                }
-            }
-        }
-        if st.pushed == 0 {
-            return Ok(out);
-        }
-        out.reached += st.pushed;
-        out.max_dist = st.dist;
-        out.peak_queue = out.peak_queue.max(st.pushed);
-        st.dist += 1;
-        st.next_mod = next_residue(st.next_mod);
-        level = next;
-        next = CellSet::new();
-        st.pushed = 0;
-    }
-}
-
 impl Default for Flood {
     fn default() -> Self {
         Flood::new()
@@ -440,7 +274,7 @@ impl Flood {
                 Stop::Target(t) => Some(t),
                 _ => None,
             };
-            if map.raw(source) == BLOCKED {
+            if map.raw(source) == crate::mapping::map::BLOCKED {
                 return Err(FloodError::SourceBlocked(source));
             }
             self.fills = self.fills.wrapping_add(1);
