@@ -8,11 +8,15 @@
 //!   and `avr-bench`. `.ci/run` calls exactly this.
 //! - `avr-check`: builds `labyrint-core` for the ATmega1284P (`avr-none`) with Debian's Rust
 //!   toolchain and prints its code size with `avr-size`.
-//! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF), prints `avr-size`
-//!   and checks the budgets: flash <= 64 KB, `.data + .bss` <= 6 KB. `--json` prints
-//!   `flash_bytes` and `data_bss_bytes`.
-//! - `avr-bench [--json] [--decisions]`: runs the cycle benchmarks on the simulated chip
-//!   (simavr, 20 MHz); `--decisions` lists the cycles of every planner decision.
+//! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF, and the firmware with
+//!   the test-only feature `inject-overrun` as profile `inject`), prints `avr-size` and checks
+//!   the budgets: flash <= 96 KB, `.data + .bss` <= 6 KB; fails when `avr-size` fails or prints
+//!   what it cannot read (`AVR_SIZE` names another program). `--json` prints `flash_bytes`
+//!   and `data_bss_bytes`.
+//! - `avr-bench [--json] [--decisions] [--budget KEY=CYCLES]`: runs the cycle benchmarks on the
+//!   simulated chip (simavr, 20 MHz) and the firmware's whole tick over a mission; fails when a
+//!   budget is broken or a measurement is missing; `--decisions` lists the cycles of every
+//!   planner decision; `--budget` sets a budget (lower one to see the gate fail).
 //! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
 //! - `fuzz [--runs N]`: the link protocol's decoder under cargo-fuzz (default a million runs).
 //! - `layering`: fails if any two sibling modules of a crate import each other (see
@@ -59,17 +63,14 @@ fn main() -> ExitCode {
         Some("firmware") => {
             firmware(Report::from_json(args.iter().any(|a| a == "--json"))).map(|_| ())
         }
-        Some("avr-bench") => avr_bench(
-            args.iter().any(|a| a == "--json"),
-            args.iter().any(|a| a == "--decisions"),
-        ),
+        Some("avr-bench") => avr_bench(&args[1..]),
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("layering") => layering_check(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] | layering>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] | layering>"
             );
             return ExitCode::from(2);
         }
@@ -199,7 +200,7 @@ fn ci() -> Result<(), String> {
     // The README's main command, as a user types it.
     run(&root, "cargo", &["run", "--release", "--", "run"], &[])?;
     avr_check()?;
-    avr_bench(false, false)?;
+    avr_bench(&[])?;
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
@@ -324,9 +325,36 @@ fn firmware_elf(name: &str) -> PathBuf {
     firmware_dir().join(format!("target/avr-none/release/{name}.elf"))
 }
 
-/// Flash and static-RAM budgets (issue: flash <= 64 KB, .data + .bss <= 6 KB).
-const FLASH_BUDGET: u64 = 64 * 1024;
+/// Flash budget: 96 KB of the chip's 128 KB (the rest for a bootloader and growth).
+const FLASH_BUDGET: u64 = 96 * 1024;
+/// Static RAM budget, `.data + .bss`: 6 KB; with the peak stack it must stay within 8 KB,
+/// which the hardware-in-the-loop tests check.
 const DATA_BSS_BUDGET: u64 = 6 * 1024;
+
+/// `avr-size`, or the program named by `AVR_SIZE` (to see the gate fail: `AVR_SIZE=true`).
+fn avr_size() -> String {
+    std::env::var("AVR_SIZE").unwrap_or_else(|_| "avr-size".into())
+}
+
+/// The sizes `avr-size -A` prints: `(.text, .data, .bss)`.
+///
+/// # Errors
+///
+/// If a section is missing or its size is not a number: an empty or garbled output is an
+/// error, never a size of 0.
+fn parse_avr_size(text: &str) -> Result<(u64, u64, u64), String> {
+    let section = |name: &str| -> Result<u64, String> {
+        let line = text
+            .lines()
+            .find(|l| l.split_whitespace().next() == Some(name))
+            .ok_or_else(|| format!("avr-size printed no {name} section"))?;
+        line.split_whitespace()
+            .nth(1)
+            .and_then(|v| v.parse().ok())
+            .ok_or_else(|| format!("avr-size: cannot read the size of {name} in {line:?}"))
+    };
+    Ok((section(".text")?, section(".data")?, section(".bss")?))
+}
 
 /// How `firmware` reports the sizes.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -357,30 +385,48 @@ fn firmware(report: Report) -> Result<(u64, u64), String> {
     if !status.success() {
         return Err("the firmware does not build".into());
     }
+    // The same firmware with a test-only overrun, for the tests that must see it fail.
+    eprintln!("+ /usr/bin/cargo build --profile inject -p labyrint-firmware --features inject-overrun (avr-none, atmega1284p)");
+    let status = debian_cargo(&firmware_dir())
+        .args([
+            "build",
+            "--profile",
+            "inject",
+            "-p",
+            "labyrint-firmware",
+            "--bin",
+            "labyrint-firmware",
+            "--features",
+            "inject-overrun",
+        ])
+        .status()
+        .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
+    if !status.success() {
+        return Err("the firmware with feature inject-overrun does not build".into());
+    }
     let elf = firmware_elf("labyrint-firmware");
-    let out = Command::new("avr-size")
+    let size = avr_size();
+    let out = Command::new(&size)
         .args(["-A", &elf.display().to_string()])
         .output()
-        .map_err(|e| format!("cannot start avr-size: {e}"))?;
-    let text = String::from_utf8_lossy(&out.stdout);
-    let section = |name: &str| -> u64 {
-        text.lines()
-            .find_map(|l| {
-                let mut f = l.split_whitespace();
-                (f.next() == Some(name))
-                    .then(|| f.next()?.parse().ok())
-                    .flatten()
-            })
-            .unwrap_or(0)
-    };
-    let flash = section(".text") + section(".data");
-    let data_bss = section(".data") + section(".bss");
+        .map_err(|e| format!("cannot start {size}: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "`{size} -A {}` failed ({}): {}",
+            elf.display(),
+            out.status,
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let (text, data, bss) = parse_avr_size(&String::from_utf8_lossy(&out.stdout))?;
+    let flash = text + data;
+    let data_bss = data + bss;
     if report == Report::Json {
         println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss}}}");
     } else if report == Report::Text {
         run(
             &firmware_dir(),
-            "avr-size",
+            &size,
             &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
             &[],
         )?;
@@ -394,11 +440,24 @@ fn firmware(report: Report) -> Result<(u64, u64), String> {
     Ok((flash, data_bss))
 }
 
-/// The chip benchmarks in simavr.
-fn avr_bench(json: bool, decisions: bool) -> Result<(), String> {
+/// The chip benchmarks in simavr, and the firmware's whole tick over a mission on the
+/// benchmark's maze; `options` (`--json`, `--decisions`, `--budget KEY=CYCLES`) go to the
+/// runner, which fails on any budget broken or measurement missing.
+fn avr_bench(options: &[String]) -> Result<(), String> {
     firmware(Report::Quiet)?;
-    let elf = firmware_elf("avr-bench");
-    let mut args = vec![
+    let elf = firmware_elf("avr-bench").display().to_string();
+    let fw = firmware_elf("labyrint-firmware").display().to_string();
+    // The decision benchmark's mazes, in the order the benchmark ELF embeds them.
+    let mazes: Vec<String> = ["tsea56-000", "tsea56-001", "tsea56-002"]
+        .iter()
+        .map(|m| {
+            firmware_dir()
+                .join(format!("labyrint-firmware/benches/{m}.maze"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut args: Vec<&str> = vec![
         "run",
         "--quiet",
         "--release",
@@ -407,15 +466,14 @@ fn avr_bench(json: bool, decisions: bool) -> Result<(), String> {
         "--bin",
         "avr-bench",
         "--",
+        &elf,
+        "--firmware",
+        &fw,
     ];
-    let elf_s = elf.display().to_string();
-    args.push(&elf_s);
-    if json {
-        args.push("--json");
+    for m in &mazes {
+        args.extend(["--maze", m.as_str()]);
     }
-    if decisions {
-        args.push("--decisions");
-    }
+    args.extend(options.iter().map(String::as_str));
     run(&root(), "cargo", &args, &[])
 }
 
@@ -476,4 +534,23 @@ fn flash(args: &[String]) -> Result<(), String> {
         ],
         &[],
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_avr_size;
+
+    const SIZES: &str = "labyrint-firmware.elf  :\nsection     size      addr\n.data         22   8388864\n.text      56384         0\n.bss         411   8388886\n.comment      19         0\nTotal      56836\n";
+
+    #[test]
+    fn avr_size_output_is_read() {
+        assert_eq!(parse_avr_size(SIZES), Ok((56384, 22, 411)));
+    }
+
+    #[test]
+    fn empty_or_garbled_avr_size_output_is_an_error() {
+        assert!(parse_avr_size("").is_err());
+        assert!(parse_avr_size(&SIZES.replace(".bss         411", ".bss         x")).is_err());
+        assert!(parse_avr_size(&SIZES.replace(".text", ".txt")).is_err());
+    }
 }

@@ -170,12 +170,17 @@ proptest! {
                 map.set(c, if open(c) { Knowledge::Open } else { Knowledge::Blocked });
             }
         }
+        // The shortest path through the cells known open, and through every cell not known
+        // blocked, by the reference BFS.
+        let known_len = reference_fill(&map, false, start)[goal.index()];
+        let optimistic_len = reference_fill(&map, true, start)[goal.index()];
         let proof = Proof::check(&mut Flood::new(), &mut map, start, goal).unwrap();
+        prop_assert_eq!(proof.optimistic.map(u32::from), optimistic_len);
+        prop_assert_eq!(proof.pessimistic.map(u32::from), known_len);
         if let (Some(o), Some(t)) = (proof.optimistic, true_len) {
             prop_assert!(o as u32 <= t, "optimistic is a lower bound");
         }
         if let Some(p) = proof.pessimistic {
-            prop_assert!(Some(p as u32) >= true_len.map(|t| t.min(p as u32)));
             prop_assert!(true_len.is_some());
             prop_assert!(p as u32 >= true_len.unwrap(), "pessimistic is a real path");
         }

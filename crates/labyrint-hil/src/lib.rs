@@ -11,8 +11,11 @@
 //!   simulated motors;
 //! - the firmware's telemetry on USART0 (the ground station's protocol, `labyrint-proto`)
 //!   gives its state and phase, and, in the `Chip` frame that ends every step, the cycles the
-//!   step took (Timer1 ticks x 64), the stack never touched and the junction edges; commands
-//!   can go the other way ([`Session::step`]), so the ground station can drive the firmware.
+//!   step took (Timer1 ticks x 64), the whole previous tick, the overruns, missed ticks and
+//!   dropped frames the chip counted, the stack never touched and the junction edges; the
+//!   frames' sequence numbers show any frame lost on the way ([`HilRun::status_frames_gaps`]);
+//!   commands can go the other way ([`Session::step`]), so the ground station can drive the
+//!   firmware.
 
 use avr_tester::AvrTester;
 use labyrint_core::control::robot::{MotorCommand, State};
@@ -42,6 +45,17 @@ pub struct HilRun {
     pub status_frames: u64,
     /// Telemetry frames dropped as malformed.
     pub status_dropped: u16,
+    /// Telemetry frames missing between good ones, by their sequence numbers.
+    pub status_frames_gaps: u32,
+    /// The longest whole tick the chip measured, CPU cycles: from the tick's start to the end
+    /// of all its main loop did (commands, frame, step, motors, telemetry, stack check).
+    pub tick_max_cycles: u64,
+    /// Ticks whose work ran into the next tick's period, as the chip counted them.
+    pub tick_overruns: u32,
+    /// Timer periods with no step at all, as the chip counted them.
+    pub ticks_missed: u32,
+    /// Telemetry frames the chip dropped for want of room in its send ring.
+    pub frames_dropped: u32,
 }
 
 impl HilRun {
@@ -64,6 +78,10 @@ pub struct Session<'a> {
     sum: u64,
     n: u64,
     stack_free_min: u16,
+    tick_max: u64,
+    overruns: u32,
+    missed: u32,
+    dropped: u32,
 }
 
 impl<'a> Session<'a> {
@@ -93,6 +111,10 @@ impl<'a> Session<'a> {
             sum: 0,
             n: 0,
             stack_free_min: u16::MAX,
+            tick_max: 0,
+            overruns: 0,
+            missed: 0,
+            dropped: 0,
         })
     }
 
@@ -130,6 +152,11 @@ impl<'a> Session<'a> {
                         stack_free,
                         junction_left,
                         junction_right,
+                        tick_cycles,
+                        tick_max_cycles,
+                        tick_overruns,
+                        ticks_missed,
+                        frames_dropped,
                     } => {
                         let cycles = step_ticks as u64 * 64;
                         self.max = self.max.max(cycles);
@@ -137,6 +164,16 @@ impl<'a> Session<'a> {
                         self.n += 1;
                         self.stack_free_min = self.stack_free_min.min(stack_free);
                         self.junction = (junction_left, junction_right);
+                        // The chip's own maximum, and the ticks as they come (a frame lost
+                        // would not lose a long tick).
+                        self.tick_max = self
+                            .tick_max
+                            .max(tick_max_cycles as u64)
+                            .max(tick_cycles as u64);
+                        // Counts since reset: the latest is the total.
+                        self.overruns = self.overruns.max(tick_overruns as u32);
+                        self.missed = self.missed.max(ticks_missed as u32);
+                        self.dropped = self.dropped.max(frames_dropped as u32);
                     }
                     _ => {}
                 }
@@ -167,6 +204,11 @@ impl<'a> Session<'a> {
             stack_free_min: self.stack_free_min,
             status_frames: self.n,
             status_dropped: self.decoder.stats().dropped().min(u16::MAX as u32) as u16,
+            status_frames_gaps: self.decoder.stats().seq_gaps,
+            tick_max_cycles: self.tick_max,
+            tick_overruns: self.overruns,
+            ticks_missed: self.missed,
+            frames_dropped: self.dropped,
         }
     }
 }
@@ -216,6 +258,8 @@ fn measure_pwm(avr: &mut AvrTester) -> (MotorCommand, MotorCommand) {
 pub struct BenchCycles {
     /// `(id, cycles of each pulse)`, in the order the benchmarks ran.
     pub runs: Vec<(u8, Vec<u64>)>,
+    /// Every pulse in the order it came: `(id, cycles)`.
+    pub pulses: Vec<(u8, u64)>,
 }
 
 impl BenchCycles {
@@ -265,10 +309,13 @@ pub fn bench(elf: &Path, max_cycles: u64) -> Result<BenchCycles, String> {
         let id = id_pins(&mut avr);
         if high {
             start = now;
-        } else if let Some((_, v)) = out.runs.iter_mut().find(|(i, _)| *i == id) {
-            v.push(now - start);
         } else {
-            out.runs.push((id, vec![now - start]));
+            out.pulses.push((id, now - start));
+            if let Some((_, v)) = out.runs.iter_mut().find(|(i, _)| *i == id) {
+                v.push(now - start);
+            } else {
+                out.runs.push((id, vec![now - start]));
+            }
         }
     }
     Err(format!(

@@ -1,17 +1,30 @@
 //! The firmware in simavr against the physics simulator: whole missions, the same delivered
 //! route as the PC simulation on the same maze and seed, no wall contact, and the firmware's
-//! own cycle and stack figures within budget.
+//! own figures within budget: the whole tick at most half of `T_s` with no overrun and no
+//! missed tick, no telemetry frame lost or dropped, static RAM and stack within 8 KB.
 //!
-//! Needs the firmware ELF: `cargo xtask firmware` builds it (`cargo xtask ci` does so before
-//! the tests).
+//! The checks are shown to fail: the firmware built with feature `inject-overrun` (one tick
+//! 500,000 cycles longer) and a telemetry stream with one frame taken out must both be caught.
+//!
+//! Needs the firmware ELFs and `avr-size`: `cargo xtask firmware` builds both ELFs
+//! (`cargo xtask ci` does so before the tests).
 
-use labyrint_maze::parse_file;
+use labyrint_hil::{HilRun, Session};
+use labyrint_maze::{parse_file, Maze};
+use labyrint_proto::{Decoder, ToPc};
 use labyrint_sim::physics::{self, Config};
 use std::path::{Path, PathBuf};
 
-fn elf() -> PathBuf {
+/// The worst whole tick allowed: half of `T_s` (20 ms at 20 MHz).
+const TICK_BUDGET_CYCLES: u64 = 200_000;
+/// Static RAM and peak stack together.
+const RAM_BUDGET_BYTES: u32 = 8 * 1024;
+
+fn firmware(profile: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../firmware/target/avr-none/release/labyrint-firmware.elf");
+        .join("../../firmware/target/avr-none")
+        .join(profile)
+        .join("labyrint-firmware.elf");
     assert!(
         p.is_file(),
         "firmware ELF missing at {}: run `cargo xtask firmware` first",
@@ -20,19 +33,107 @@ fn elf() -> PathBuf {
     p
 }
 
-/// Static RAM of the firmware (`.data + .bss`), bytes: checked against `avr-size` by
-/// `cargo xtask firmware`; 433 at the time of writing (the serial links' interrupt rings).
-const STATIC_RAM_MAX: u32 = 512;
+fn elf() -> PathBuf {
+    firmware("release")
+}
 
-fn mission(maze: &str) {
+/// `.data + .bss` of the ELF, as `avr-size` measures it.
+fn static_ram(elf: &Path) -> u32 {
+    let out = std::process::Command::new("avr-size")
+        .arg("-A")
+        .arg(elf)
+        .output()
+        .expect("avr-size is missing: apt-get install binutils-avr (cargo xtask install-deps)");
+    assert!(out.status.success(), "avr-size failed on {}", elf.display());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let size = |name: &str| -> u32 {
+        text.lines()
+            .find_map(|l| {
+                let mut f = l.split_whitespace();
+                (f.next() == Some(name)).then(|| f.next()?.parse().ok())?
+            })
+            .unwrap_or_else(|| panic!("avr-size printed no size of {name}: {text}"))
+    };
+    size(".data") + size(".bss")
+}
+
+fn load(maze: &str) -> Maze {
     let file = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/mazes")
         .join(maze);
-    let maze_data = parse_file(&file).unwrap();
-    let cfg = Config {
+    parse_file(&file).unwrap()
+}
+
+fn config() -> Config {
+    Config {
         time_limit_s: 600.0,
         ..Config::default()
+    }
+}
+
+/// Every budget the firmware's figures must hold; the list of those broken.
+fn budgets(hil: &HilRun, static_ram: u32) -> Vec<String> {
+    let mut broken = Vec::new();
+    let mut check = |ok: bool, what: String| {
+        if !ok {
+            broken.push(what);
+        }
     };
+    check(
+        hil.status_frames > 0 && hil.cycles_per_step_max > 0,
+        format!("no step measured ({} Chip frames)", hil.status_frames),
+    );
+    check(
+        hil.tick_max_cycles <= TICK_BUDGET_CYCLES,
+        format!(
+            "whole tick {} cycles, over {TICK_BUDGET_CYCLES}",
+            hil.tick_max_cycles
+        ),
+    );
+    check(
+        hil.tick_max_cycles >= hil.cycles_per_step_max,
+        format!(
+            "whole tick {} shorter than the step inside it, {}",
+            hil.tick_max_cycles, hil.cycles_per_step_max
+        ),
+    );
+    check(
+        hil.tick_overruns == 0,
+        format!("{} tick overruns", hil.tick_overruns),
+    );
+    check(
+        hil.ticks_missed == 0,
+        format!("{} ticks missed", hil.ticks_missed),
+    );
+    check(
+        hil.status_dropped == 0,
+        format!("{} telemetry frames malformed", hil.status_dropped),
+    );
+    check(
+        hil.status_frames_gaps == 0,
+        format!(
+            "{} telemetry frames lost (sequence gaps)",
+            hil.status_frames_gaps
+        ),
+    );
+    check(
+        hil.frames_dropped == 0,
+        format!(
+            "{} telemetry frames dropped on the chip",
+            hil.frames_dropped
+        ),
+    );
+    let peak = hil.stack_peak_bytes(static_ram);
+    check(
+        static_ram + peak <= RAM_BUDGET_BYTES,
+        format!("static RAM {static_ram} B + peak stack {peak} B over {RAM_BUDGET_BYTES}"),
+    );
+    broken
+}
+
+fn mission(maze: &str) {
+    let maze_data = load(maze);
+    let cfg = config();
     let hil = labyrint_hil::run(&maze_data, &cfg, &elf()).unwrap();
     let pc = physics::run(&maze_data, &cfg);
     let r = &hil.physics;
@@ -47,20 +148,23 @@ fn mission(maze: &str) {
         maze_data.shortest_path().unwrap(),
         "{maze}: a true shortest path"
     );
-    assert_eq!(hil.status_dropped, 0);
-    assert!(
-        hil.cycles_per_step_max > 0 && hil.cycles_per_step_max < 400_000,
-        "{maze}: a step fits T_s"
-    );
-    let peak = hil.stack_peak_bytes(STATIC_RAM_MAX);
-    assert!(
-        STATIC_RAM_MAX + peak <= 8 * 1024,
-        "{maze}: static RAM + stack {peak}"
-    );
+    let statics = static_ram(&elf());
+    let broken = budgets(&hil, statics);
     eprintln!(
-        "{maze}: {:.1} s simulated in {:.1} s, steps max {} mean {:.0} cycles, stack peak {} B",
-        r.sim_s, r.sim_wall_s, hil.cycles_per_step_max, hil.cycles_per_step_mean, peak
+        "{maze}: {:.1} s simulated in {:.1} s, whole tick max {} cycles ({} overruns, {} missed), step max {} mean {:.0} cycles, stack peak {} B + static {statics} B, telemetry {} frames, {} gaps, {} dropped on the chip",
+        r.sim_s,
+        r.sim_wall_s,
+        hil.tick_max_cycles,
+        hil.tick_overruns,
+        hil.ticks_missed,
+        hil.cycles_per_step_max,
+        hil.cycles_per_step_mean,
+        hil.stack_peak_bytes(statics),
+        hil.status_frames,
+        hil.status_frames_gaps,
+        hil.frames_dropped
     );
+    assert!(broken.is_empty(), "{maze}: {broken:?}");
 }
 
 #[test]
@@ -91,4 +195,65 @@ fn tsea56_036() {
 #[test]
 fn tsea56_015() {
     mission("tsea56/tsea56-015.maze");
+}
+
+/// The firmware with one tick 500,000 cycles longer (feature `inject-overrun`, tick 300):
+/// the whole-tick checks catch it, as an overrun and a tick far over budget.
+#[test]
+fn an_injected_long_tick_fails_the_budgets() {
+    let elf = firmware("inject");
+    let maze = load("handmade/corridor.maze");
+    let hil = labyrint_hil::run(&maze, &config(), &elf).unwrap();
+    assert!(hil.physics.completed, "{:?}", hil.physics.failure);
+    assert!(
+        hil.tick_max_cycles >= 500_000,
+        "the long tick measured as {} cycles",
+        hil.tick_max_cycles
+    );
+    assert!(hil.tick_overruns >= 1, "no overrun counted");
+    let broken = budgets(&hil, static_ram(&elf));
+    eprintln!("injected overrun: {broken:?}");
+    assert!(
+        broken.iter().any(|b| b.contains("whole tick"))
+            && broken.iter().any(|b| b.contains("overrun")),
+        "{broken:?}"
+    );
+}
+
+/// A telemetry frame taken out of the firmware's stream shows as one sequence gap, which the
+/// budgets refuse.
+#[test]
+fn a_lost_telemetry_frame_shows_as_a_gap() {
+    let maze = load("handmade/tiny.maze");
+    let mut s = Session::new(&maze, &config(), &elf()).unwrap();
+    let mut bytes = Vec::new();
+    for _ in 0..100 {
+        if s.step(&[], true, &mut bytes) {
+            break;
+        }
+    }
+    let whole = s.finish();
+    assert_eq!(whole.status_frames_gaps, 0, "the stream as sent");
+    // Frames end with 0x00: take the 50th out.
+    let frames: Vec<&[u8]> = bytes.split_inclusive(|&b| b == 0).collect();
+    assert!(frames.len() > 100, "{} frames", frames.len());
+    let mut decoder = Decoder::<ToPc>::new();
+    for (i, f) in frames.iter().enumerate() {
+        if i != 50 {
+            for &b in *f {
+                decoder.push(b);
+            }
+        }
+    }
+    let stats = decoder.stats();
+    assert_eq!(stats.seq_gaps, 1, "{stats:?}");
+    let lost = HilRun {
+        status_frames_gaps: stats.seq_gaps,
+        ..whole
+    };
+    let broken = budgets(&lost, static_ram(&elf()));
+    assert!(
+        broken.iter().any(|b| b.contains("sequence gaps")),
+        "{broken:?}"
+    );
 }

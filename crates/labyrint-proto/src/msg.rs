@@ -108,16 +108,33 @@ pub enum ToPc {
         /// Back to the start after the drop.
         home_ms: u32,
     },
-    /// The last frame of every control step: what the chip measured of it.
+    /// The last frame of every control step: what the chip measured of it, of the whole
+    /// previous tick, and counts since reset (all 0 off the chip).
     Chip {
-        /// Timer ticks (x 64 CPU cycles) the step took; 0 off the chip.
+        /// Timer ticks (x 64 CPU cycles) from the tick's start to the motors being set.
         step_ticks: u16,
-        /// Bytes of stack never touched; 0 off the chip.
+        /// Bytes of stack never touched.
         stack_free: u16,
         /// Junction edges detected this step: left.
         junction_left: bool,
         /// Junction edges detected this step: right.
         junction_right: bool,
+        /// The previous tick, whole (everything the main loop did in it), CPU cycles.
+        #[cfg_attr(feature = "serde", serde(default))]
+        tick_cycles: u32,
+        /// The longest whole tick since reset, CPU cycles.
+        #[cfg_attr(feature = "serde", serde(default))]
+        tick_max_cycles: u32,
+        /// Ticks since reset whose work ran past the next tick's start.
+        #[cfg_attr(feature = "serde", serde(default))]
+        tick_overruns: u16,
+        /// Timer periods since reset with no step.
+        #[cfg_attr(feature = "serde", serde(default))]
+        ticks_missed: u16,
+        /// Telemetry frames since reset dropped on the chip (no room to send them); each is
+        /// also a gap in the sequence numbers.
+        #[cfg_attr(feature = "serde", serde(default))]
+        frames_dropped: u16,
     },
 }
 
@@ -285,11 +302,21 @@ impl Wire for ToPc {
                 stack_free,
                 junction_left,
                 junction_right,
+                tick_cycles,
+                tick_max_cycles,
+                tick_overruns,
+                ticks_missed,
+                frames_dropped,
             } => {
                 w.u16(step_ticks);
                 w.u16(stack_free);
                 w.bool(junction_left);
                 w.bool(junction_right);
+                w.u32(tick_cycles);
+                w.u32(tick_max_cycles);
+                w.u16(tick_overruns);
+                w.u16(ticks_missed);
+                w.u16(frames_dropped);
             }
             ToPc::PhaseTimes {
                 explore_ms,
@@ -360,6 +387,11 @@ impl Wire for ToPc {
                 stack_free: r.u16()?,
                 junction_left: r.bool()?,
                 junction_right: r.bool()?,
+                tick_cycles: r.u32()?,
+                tick_max_cycles: r.u32()?,
+                tick_overruns: r.u16()?,
+                ticks_missed: r.u16()?,
+                frames_dropped: r.u16()?,
             },
             0x09 => ToPc::PhaseTimes {
                 explore_ms: r.u32()?,

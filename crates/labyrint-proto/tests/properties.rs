@@ -76,12 +76,25 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
             deliver_ms: t[3],
             home_ms: t[4],
         }),
-        any::<(u16, u16, bool, bool)>().prop_map(|(step_ticks, stack_free, l, r)| ToPc::Chip {
-            step_ticks,
-            stack_free,
-            junction_left: l,
-            junction_right: r,
-        }),
+        (
+            any::<(u16, u16, bool, bool)>(),
+            any::<(u32, u32, u16, u16, u16)>()
+        )
+            .prop_map(
+                |((step_ticks, stack_free, l, r), (tick, max, overruns, missed, dropped))| {
+                    ToPc::Chip {
+                        step_ticks,
+                        stack_free,
+                        junction_left: l,
+                        junction_right: r,
+                        tick_cycles: tick,
+                        tick_max_cycles: max,
+                        tick_overruns: overruns,
+                        ticks_missed: missed,
+                        frames_dropped: dropped,
+                    }
+                }
+            ),
     ]
 }
 
@@ -211,7 +224,7 @@ fn other_version_is_dropped() {
     // Decode by hand, change the version, fix the CRC, encode again: only the version is wrong.
     let mut raw = [0u8; 64];
     let n = labyrint_proto::cobs::decode(&f[..f.len() - 1], &mut raw).unwrap();
-    raw[0] = 2;
+    raw[0] = labyrint_proto::VERSION.wrapping_add(1);
     let crc = labyrint_proto::crc16(&raw[..n - 2]);
     raw[n - 2..n].copy_from_slice(&crc.to_be_bytes());
     let mut enc = [0u8; 64];

@@ -118,3 +118,32 @@ fn every_start_heading_works() {
         assert!(r.moves < STEP_LIMIT);
     }
 }
+
+/// README and docs/bench.md: `best` is at least 5 % faster than the seed's `nearest` over the
+/// whole mission on `tsea56/` (documented 7.1 %) and `micromouse/` (5.6 %), mean mission
+/// time at cell level, every delivery a true shortest path.
+#[test]
+fn best_beats_nearest_by_five_percent_on_tsea56_and_micromouse() {
+    let time = TimeModel::DEFAULT;
+    for sub in ["tsea56", "micromouse"] {
+        let mazes = mazes(sub);
+        let mean = |s: Strategy| {
+            let total: u64 = mazes
+                .iter()
+                .map(|(name, maze)| {
+                    let r = run(maze, s, StopRule::Proven, &time);
+                    assert_true_shortest(name, maze, &r);
+                    r.mission_ms()
+                })
+                .sum();
+            total as f64 / mazes.len() as f64 / 1000.0
+        };
+        let (nearest, best) = (mean(Strategy::Nearest), mean(Strategy::Best));
+        let gain = 100.0 * (1.0 - best / nearest);
+        eprintln!("{sub}: nearest {nearest:.1} s, best {best:.1} s, gain {gain:.1} %");
+        assert!(
+            gain >= 5.0,
+            "{sub}: best {best:.1} s against nearest {nearest:.1} s is only {gain:.1} % faster"
+        );
+    }
+}

@@ -14,18 +14,18 @@ fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
         && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
 }
 
-/// The judgement: every `tsea56/` and `handmade/` maze, default noise, +-10 % motor
-/// mismatch, five seeds each: completed, no wall contact, a true shortest delivery, centring
-/// within 1.5 cm RMS and 5 cm max, junction edges all found and none invented.
-#[test]
-fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
+/// The README's physics table, one row: every `tsea56/` and `handmade/` maze, default noise,
+/// five seeds each, at this motor mismatch: completed, no wall contact, a true shortest
+/// delivery, junction edges all found and none invented, and the centring no worse than 1.5
+/// times the documented figures (RMS over all runs, and the largest offset of any run).
+fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64) {
     let mut n = 0;
     let (mut sq, mut samples_max) = (0.0, 0.0f64);
     for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
         for seed in 1..=5 {
             let cfg = Config {
                 seed,
-                mismatch: 0.10,
+                mismatch,
                 ..Config::default()
             };
             let r = run(&maze, &cfg);
@@ -36,16 +36,38 @@ fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
             assert_eq!(r.junctions_missed, 0, "{what}");
             assert_eq!(r.junctions_false, 0, "{what}");
             assert_eq!(r.junctions_detected, r.junctions_true, "{what}");
-            assert!(r.max_lateral_m <= 0.05, "{what}: max {}", r.max_lateral_m);
             sq += r.rms_lateral_m * r.rms_lateral_m;
             samples_max = samples_max.max(r.max_lateral_m);
             n += 1;
         }
     }
     assert_eq!(n, 65 * 5);
-    let rms = (sq / n as f64).sqrt();
-    assert!(rms <= 0.015, "RMS lateral error {rms}");
-    assert!(samples_max <= 0.05);
+    let (rms_mm, max_mm) = ((sq / n as f64).sqrt() * 1000.0, samples_max * 1000.0);
+    eprintln!(
+        "mismatch +-{:.0} %: RMS {rms_mm:.2} mm, max {max_mm:.2} mm",
+        mismatch * 100.0
+    );
+    assert!(
+        rms_mm <= 1.5 * rms_doc_mm,
+        "RMS lateral error {rms_mm:.2} mm, documented {rms_doc_mm} mm"
+    );
+    assert!(
+        max_mm <= 1.5 * max_doc_mm,
+        "largest lateral error {max_mm:.2} mm, documented {max_doc_mm} mm"
+    );
+}
+
+/// README: +-10 %, 325 / 325, 0 contacts, RMS 2.3 mm, max 5.2 mm, no junction edge missed or
+/// invented.
+#[test]
+fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
+    physics_row(0.10, 2.3, 5.2);
+}
+
+/// README: +-5 %, 325 / 325, 0 contacts, RMS 1.2 mm, max 3.5 mm.
+#[test]
+fn missions_complete_with_five_percent_mismatch_over_five_seeds() {
+    physics_row(0.05, 1.2, 3.5);
 }
 
 #[test]

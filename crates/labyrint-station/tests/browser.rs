@@ -250,6 +250,12 @@ async fn station_in_headless_chromium() {
     )
     .await;
     assert_eq!(errors, json!(0), "no frame dropped on the way");
+    let lost = js(
+        &c,
+        "return window.labyrint.st.link ? window.labyrint.st.link.lost : -1",
+    )
+    .await;
+    assert_eq!(lost, json!(0), "no frame lost on the way (sequence gaps)");
     c.close().await.unwrap();
     // The session was recorded.
     let rec = labyrint_station::record::Recording::read(&record).unwrap();

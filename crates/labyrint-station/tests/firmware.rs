@@ -47,4 +47,5 @@ fn station_drives_and_tunes_the_firmware_in_simavr() {
     assert!(chip > 20, "the chip reports its cycles per step");
     let s = *l.stats.lock().unwrap();
     assert_eq!(s.dropped(), 0, "{s:?}");
+    assert_eq!(s.seq_gaps, 0, "no telemetry frame lost: {s:?}");
 }

@@ -212,5 +212,6 @@ fn serial_link_over_a_pseudo_terminal() {
     assert!(moving, "the mission started over the line");
     let s = *l.stats.lock().unwrap();
     assert!(s.ok >= 2 && s.dropped() == 0, "{s:?}");
+    assert_eq!(s.seq_gaps, 0, "no telemetry frame lost on the line: {s:?}");
     drop(station_end);
 }

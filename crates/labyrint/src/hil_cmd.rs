@@ -48,6 +48,11 @@ struct HilReport {
     data_bss_bytes: u32,
     status_frames: u64,
     status_frames_dropped: u16,
+    status_frames_gaps: u32,
+    tick_max_cycles: u64,
+    tick_overruns: u32,
+    ticks_missed: u32,
+    frames_dropped_on_chip: u32,
 }
 
 /// `.data + .bss` of an ELF, from `avr-size -A`.
@@ -103,6 +108,11 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
         data_bss_bytes: statics,
         status_frames: h.status_frames,
         status_frames_dropped: h.status_dropped,
+        status_frames_gaps: h.status_frames_gaps,
+        tick_max_cycles: h.tick_max_cycles,
+        tick_overruns: h.tick_overruns,
+        ticks_missed: h.ticks_missed,
+        frames_dropped_on_chip: h.frames_dropped,
     };
     if args.json {
         println!(
@@ -117,7 +127,14 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
         );
         print_mission(r, &h.physics.phase_s);
         println!(
-            "  control step: max {} cycles ({:.2} ms), mean {:.0} cycles",
+            "  whole tick: max {} cycles ({:.2} ms of 20), {} overruns, {} ticks missed",
+            rep.tick_max_cycles,
+            rep.tick_max_cycles as f64 / 20_000.0,
+            rep.tick_overruns,
+            rep.ticks_missed
+        );
+        println!(
+            "  step (frame, Robot::step, motors): max {} cycles ({:.2} ms), mean {:.0} cycles",
             rep.cycles_per_step_max,
             rep.cycles_per_step_max as f64 / 20_000.0,
             rep.cycles_per_step_mean
@@ -129,8 +146,13 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
             rep.data_bss_bytes + rep.stack_peak_bytes
         );
         println!(
-            "  simulated {:.1} s in {:.1} s; telemetry of {} steps, {} frames dropped",
-            r.sim_time_s, r.sim_wall_s, rep.status_frames, rep.status_frames_dropped
+            "  simulated {:.1} s in {:.1} s; telemetry of {} steps: {} frames malformed, {} lost (sequence gaps), {} dropped on the chip",
+            r.sim_time_s,
+            r.sim_wall_s,
+            rep.status_frames,
+            rep.status_frames_dropped,
+            rep.status_frames_gaps,
+            rep.frames_dropped_on_chip
         );
         if let Some(f) = &r.failure {
             println!("  FAILED: {f}");

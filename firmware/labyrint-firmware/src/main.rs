@@ -6,7 +6,7 @@
 //!
 //! | what | where |
 //! | --- | --- |
-//! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; the main loop polls `OCF1A` (busy-wait, no sleep) |
+//! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; its compare-match interrupt counts the periods, the main loop polls the count (busy-wait, no sleep) |
 //! | motors | Timer0 fast PWM: `OC0A` = PB3 left, `OC0B` = PB4 right (9.8 kHz); direction PB0 left, PB1 right (high = forward) |
 //! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link::sensor` sensor frames with CRC-8; the receive interrupt fills a 64-byte ring |
 //! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::link::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
@@ -16,7 +16,19 @@
 //! | panic | motors off (duties 0), then the watchdog resets the chip |
 //!
 //! Stack measurement: at reset the free RAM between the end of `.bss` and the stack pointer is
-//! painted with `0xAA`; every step reports how much of it was never overwritten.
+//! painted with `0xAA`; every step checks a slice of it ([`StackWatch`]) and reports how much
+//! was never overwritten.
+//!
+//! Timing, measured so that it cannot wrap: the period count of the Timer1 interrupt and
+//! `TCNT1` together give the time since any tick's start ([`Chip::since`]), so a tick that
+//! runs over one or many periods is measured as long as it was. Every tick's whole time (from
+//! its period's start to the end of all the main loop did in it), the longest, the overruns
+//! (ticks that ran into the next period) and the missed periods (no step at all) go out in the
+//! next step's `Chip` frame, with the telemetry frames dropped for want of room.
+//!
+//! Feature `inject-overrun` (tests only): tick 300 busy-waits 500,000 cycles more, so that the
+//! checks of the whole tick can be seen to fail (`cargo xtask firmware` builds it as profile
+//! `inject`).
 #![no_std]
 #![no_main]
 // The USART0 receive interrupt (avr-device's `interrupt` attribute); the build already runs
@@ -25,8 +37,8 @@
 
 use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
-use core::cell::RefCell;
-use labyrint_core::control::hal::{control_step, Hardware, PcLink};
+use core::cell::{Cell, RefCell};
+use labyrint_core::control::hal::{control_step, ChipStats, Hardware, PcLink};
 use labyrint_core::control::robot::{MotorCommand, Params, Robot};
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
@@ -38,6 +50,9 @@ const TICKS_PER_STEP: u16 = 6250;
 const UBRR: u16 = 9;
 /// Stack paint.
 const PAINT: u8 = 0xAA;
+/// Painted bytes checked per tick: the whole painted area (some 11.5 KB) in a dozen ticks, at
+/// some 7 cycles a byte (the whole scan every tick cost about 110,000).
+const STACK_SLICE: usize = 1024;
 
 extern "C" {
     static mut __bss_end: u8;
@@ -89,6 +104,17 @@ static PC_TX: Mutex<RefCell<Ring<256>>> = Mutex::new(RefCell::new(Ring::new()));
 /// UCSR0B: receive interrupt, data-register-empty interrupt, receiver, transmitter.
 const UCSR0B_IDLE: u8 = 0b1001_1000;
 const UCSR0B_SENDING: u8 = 0b1011_1000;
+
+/// Timer1 periods since reset, counted by its compare-match interrupt.
+static PERIODS: Mutex<Cell<u32>> = Mutex::new(Cell::new(0));
+
+#[avr_device::interrupt(atmega1284p)]
+fn TIMER1_COMPA() {
+    interrupt::free(|cs| {
+        let p = PERIODS.borrow(cs);
+        p.set(p.get().wrapping_add(1));
+    });
+}
 
 #[avr_device::interrupt(atmega1284p)]
 fn USART0_UDRE() {
@@ -147,38 +173,71 @@ fn panic(_: &core::panic::PanicInfo) -> ! {
 /// reach `main`'s. (Inlined, it painted over `main`'s locals, which LLVM is free to set up
 /// before the call: the PC link's state came out garbled.)
 #[inline(never)]
-fn paint_stack() {
+fn paint_stack() -> usize {
     // A local's address is just below the stack pointer here.
     let marker = 0u8;
     let sp = core::hint::black_box(&marker) as *const u8 as usize;
+    let top = sp - 16;
     // SAFETY: the bytes between the end of .bss and just below the current stack pointer are
     // unused at this point; only they are written.
     unsafe {
         let mut p = core::ptr::addr_of_mut!(__bss_end);
-        while (p as usize) < sp - 16 {
+        while (p as usize) < top {
             p.write_volatile(PAINT);
             p = p.add(1);
         }
     }
+    top
 }
 
-/// Bytes of painted RAM still untouched above `.bss`.
-fn stack_free() -> u16 {
-    let mut n = 0u16;
-    // SAFETY: reads only, of RAM above .bss that was painted at start.
-    unsafe {
-        let mut p = core::ptr::addr_of!(__bss_end);
-        while p.read_volatile() == PAINT && n < 16000 {
-            n += 1;
-            p = p.add(1);
+/// The stack's low-water mark, found a slice at a time.
+///
+/// `mark` is the lowest address found overwritten (at first the top of the painted area);
+/// each tick checks [`STACK_SLICE`] bytes from `cursor` up, and starts again from the bottom
+/// when it reaches the mark or finds a byte overwritten below it. A byte once overwritten
+/// stays so, so the mark reaches the deepest the stack has been within a dozen ticks.
+struct StackWatch {
+    bottom: usize,
+    mark: usize,
+    cursor: usize,
+}
+
+impl StackWatch {
+    /// After [`paint_stack`]: the painted area from the end of `.bss` up to `top`.
+    fn new(top: usize) -> StackWatch {
+        let bottom = core::ptr::addr_of!(__bss_end) as usize;
+        StackWatch {
+            bottom,
+            mark: top,
+            cursor: bottom,
         }
     }
-    n
+
+    /// Checks the next slice; returns the bytes never overwritten (below the mark).
+    fn check(&mut self) -> u16 {
+        let end = (self.cursor + STACK_SLICE).min(self.mark);
+        let mut found = false;
+        for p in self.cursor..end {
+            // SAFETY: reads only, of RAM between the end of .bss and the mark, which lies
+            // below every stack frame but the deepest the stack has reached.
+            if unsafe { (p as *const u8).read_volatile() } != PAINT {
+                self.mark = p;
+                found = true;
+                break;
+            }
+        }
+        self.cursor = if found || end >= self.mark {
+            self.bottom
+        } else {
+            end
+        };
+        (self.mark - self.bottom).min(u16::MAX as usize) as u16
+    }
 }
 
 #[avr_device::entry]
 fn main() -> ! {
-    paint_stack();
+    let painted_top = paint_stack();
     let dp = Peripherals::take().unwrap();
     // Watchdog: 250 ms (WDP2 | WDP0), reset mode.
     avr_device::asm::wdr();
@@ -201,6 +260,8 @@ fn main() -> ! {
         .ocr1a()
         .write(|w| unsafe { w.bits(TICKS_PER_STEP - 1) });
     dp.TC1.tccr1b().write(|w| unsafe { w.bits(0b0000_1011) });
+    // OCIE1A: the compare-match interrupt counts the periods.
+    dp.TC1.timsk1().write(|w| unsafe { w.bits(0b0000_0010) });
     // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 both ways, USART1 receives.
     dp.USART0.ubrr0().write(|w| unsafe { w.bits(UBRR) });
     dp.USART0.ucsr0a().write(|w| unsafe { w.bits(0b0000_0010) });
@@ -225,7 +286,12 @@ fn main() -> ! {
         reader: SensorReader::new(SENSOR_SYNC),
         frame: None,
         tick_start: 0,
+        stack: StackWatch::new(painted_top),
+        stats: ChipStats::default(),
     };
+    let mut last_period: Option<u32> = None;
+    #[cfg(feature = "inject-overrun")]
+    let mut ticks = 0u32;
     loop {
         avr_device::asm::wdr();
         chip.drain_sensor_link();
@@ -235,13 +301,26 @@ fn main() -> ! {
         }
         // The tick. Between polls, wait 1500 cycles: a byte takes 800 cycles at 250 kbaud and
         // the USART holds two plus the one being shifted in (2400 cycles), so nothing is lost,
-        // and the register polls (slow in simavr) stay few.
-        if chip.dp.TC1.tifr1().read().bits() & 0b10 == 0 {
+        // and the polls (slow in simavr) stay few.
+        let period = interrupt::free(|cs| PERIODS.borrow(cs).get());
+        if last_period == Some(period) {
             avr_device::asm::delay_cycles(1500);
             continue;
         }
-        chip.dp.TC1.tifr1().write(|w| unsafe { w.bits(0b10) });
-        chip.tick_start = chip.dp.TC1.tcnt1().read().bits();
+        if let Some(last) = last_period {
+            let missed = period.wrapping_sub(last).wrapping_sub(1);
+            chip.stats.ticks_missed = chip.stats.ticks_missed.saturating_add(missed as u16);
+        }
+        last_period = Some(period);
+        // The tick began at its compare match, when TCNT1 went to 0.
+        chip.tick_start = period;
+        #[cfg(feature = "inject-overrun")]
+        {
+            ticks += 1;
+            if ticks == 300 {
+                avr_device::asm::delay_cycles(500_000);
+            }
+        }
         if let Some(out) = control_step(&mut robot, &mut link, &mut chip) {
             let running = !matches!(
                 out.telemetry.state,
@@ -254,18 +333,49 @@ fn main() -> ! {
                 .portc()
                 .write(|w| unsafe { w.bits(running as u8) });
         }
+        // All this tick did is done: its whole time, for the next step's telemetry.
+        let ticks = chip.since(chip.tick_start);
+        let s = &mut chip.stats;
+        s.tick_cycles = ticks.saturating_mul(64);
+        s.tick_max_cycles = s.tick_max_cycles.max(s.tick_cycles);
+        if ticks > TICKS_PER_STEP as u32 {
+            s.tick_overruns = s.tick_overruns.saturating_add(1);
+        }
     }
 }
 
-/// The chip's side of [`Hardware`]: registers, the sensor link's reader, the tick's start.
+/// The chip's side of [`Hardware`]: registers, the sensor link's reader, the tick's start,
+/// the stack watch and what is measured of the ticks.
 struct Chip {
     dp: Peripherals,
     reader: SensorReader,
     frame: Option<SensorFrame>,
-    tick_start: u16,
+    /// The Timer1 period the current tick began with.
+    tick_start: u32,
+    stack: StackWatch,
+    /// The whole-tick figures and the counts; `step_ticks` and `stack_free` filled per step.
+    stats: ChipStats,
 }
 
 impl Chip {
+    /// Timer1 ticks (x 64 cycles) since the start of `period`: whole periods and `TCNT1`,
+    /// read together, so that it never wraps (a u32 of ticks lasts 3.8 hours).
+    fn since(&self, period: u32) -> u32 {
+        interrupt::free(|cs| {
+            let tc1 = &self.dp.TC1;
+            let mut count = tc1.tcnt1().read().bits();
+            let mut p = PERIODS.borrow(cs).get();
+            if tc1.tifr1().read().bits() & 0b10 != 0 {
+                // A compare match the interrupt has not counted yet: TCNT1 has gone round.
+                count = tc1.tcnt1().read().bits();
+                p = p.wrapping_add(1);
+            }
+            p.wrapping_sub(period)
+                .saturating_mul(TICKS_PER_STEP as u32)
+                .saturating_add(count as u32)
+        })
+    }
+
     /// Takes every byte the USART1 interrupt kept into the frame reader.
     fn drain_sensor_link(&mut self) {
         while let Some(b) = interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().pop()) {
@@ -302,30 +412,28 @@ impl Hardware for Chip {
     /// One frame to the PC, into the transmit ring whole, or not at all when the ring has
     /// no room for it (the PC sees the gap in the sequence numbers); the interrupt sends it.
     fn send_pc(&mut self, bytes: &[u8]) {
-        interrupt::free(|cs| {
+        let sent = interrupt::free(|cs| {
             let mut tx = PC_TX.borrow(cs).borrow_mut();
-            if tx.len + bytes.len() <= tx.buf.len() {
-                for &b in bytes {
-                    tx.push(b);
-                }
-                self.dp
-                    .USART0
-                    .ucsr0b()
-                    .write(|w| unsafe { w.bits(UCSR0B_SENDING) });
+            if tx.len + bytes.len() > tx.buf.len() {
+                return false;
             }
+            for &b in bytes {
+                tx.push(b);
+            }
+            self.dp
+                .USART0
+                .ucsr0b()
+                .write(|w| unsafe { w.bits(UCSR0B_SENDING) });
+            true
         });
-    }
-
-    fn step_ticks(&mut self) -> u16 {
-        let now = self.dp.TC1.tcnt1().read().bits();
-        if now >= self.tick_start {
-            now - self.tick_start
-        } else {
-            now + TICKS_PER_STEP - self.tick_start
+        if !sent {
+            self.stats.frames_dropped = self.stats.frames_dropped.saturating_add(1);
         }
     }
 
-    fn stack_free(&mut self) -> u16 {
-        stack_free()
+    fn chip_stats(&mut self) -> ChipStats {
+        self.stats.step_ticks = self.since(self.tick_start).min(u16::MAX as u32) as u16;
+        self.stats.stack_free = self.stack.check();
+        self.stats
     }
 }

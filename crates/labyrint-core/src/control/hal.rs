@@ -9,13 +9,27 @@
 use crate::control::robot::{Inputs, MotorCommand, Output, Robot};
 use crate::control::sensor::SensorFrame;
 
-/// What the chip measured of a step, for the telemetry.
+/// What the chip measured, for the telemetry: of this step so far, of the whole previous
+/// tick, and counts since reset. All 0 where there is no chip to measure.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ChipStats {
-    /// Timer ticks (x 64 cycles) the step took.
+    /// Timer ticks (x 64 cycles) from this tick's start to the motors being set: the sensor
+    /// frame and `Robot::step`.
     pub step_ticks: u16,
     /// Bytes of stack never touched.
     pub stack_free: u16,
+    /// The previous tick, whole, CPU cycles: from its start (the timer's period) to the end
+    /// of all the main loop did before it waited again (commands, frame, step, motors,
+    /// telemetry, the stack check).
+    pub tick_cycles: u32,
+    /// The longest whole tick since reset, CPU cycles.
+    pub tick_max_cycles: u32,
+    /// Ticks since reset whose work ran past the start of the next one.
+    pub tick_overruns: u16,
+    /// Timer periods since reset that passed with no step at all.
+    pub ticks_missed: u16,
+    /// Telemetry frames since reset that the chip dropped for want of room to send them.
+    pub frames_dropped: u16,
 }
 
 /// The robot's end of the PC link, as one tick uses it.
@@ -50,13 +64,10 @@ pub trait Hardware {
     }
     /// Sends bytes over the PC link (one protocol frame at a time).
     fn send_pc(&mut self, bytes: &[u8]);
-    /// CPU cycles / 64 spent in this tick so far (0 where there is no CPU to count).
-    fn step_ticks(&mut self) -> u16 {
-        0
-    }
-    /// Bytes of stack never touched (0 where not measured).
-    fn stack_free(&mut self) -> u16 {
-        0
+    /// What the chip measured (all 0 where there is no chip), read once a step, after the
+    /// motors are set and before the telemetry is sent.
+    fn chip_stats(&mut self) -> ChipStats {
+        ChipStats::default()
     }
 }
 
@@ -81,10 +92,7 @@ pub fn control_step<H: Hardware, L: PcLink>(
     };
     let out = robot.step(&inputs);
     hw.set_motors(out.left, out.right);
-    let chip = ChipStats {
-        step_ticks: hw.step_ticks(),
-        stack_free: hw.stack_free(),
-    };
+    let chip = hw.chip_stats();
     link.telemetry(robot, &inputs, &out, chip, |bytes| hw.send_pc(bytes));
     Some(out)
 }

@@ -236,6 +236,11 @@ impl PcLink for RemoteLink {
                 stack_free: chip.stack_free,
                 junction_left: t.junction.0,
                 junction_right: t.junction.1,
+                tick_cycles: chip.tick_cycles,
+                tick_max_cycles: chip.tick_max_cycles,
+                tick_overruns: chip.tick_overruns,
+                ticks_missed: chip.ticks_missed,
+                frames_dropped: chip.frames_dropped,
             },
             &mut send,
         );

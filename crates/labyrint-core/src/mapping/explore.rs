@@ -35,7 +35,9 @@ use crate::mapping::failure::Failure;
 use crate::mapping::flood::{FillMode, Visit};
 use crate::mapping::known::Known;
 use crate::mapping::map::{Knowledge, DIST_MOD};
+use crate::mapping::proof::Proof;
 use crate::mapping::route::quarter_turns;
+use core::task::Poll;
 
 /// An exploration strategy.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -175,6 +177,23 @@ pub struct Explorer {
     target: Option<Cell>,
     relevant: CellSet,
     reached: CellSet,
+    /// Where a decision left pending stands (see [`Resume`]).
+    resume: Resume,
+}
+
+/// How far a decision left pending has got. A decision yields where its work is kept in
+/// state that outlives it (the proof in [`Known`], the relevant set here), so that the chip
+/// can spread its fills over control ticks: after the stop rule's proof, if it had to be
+/// computed, and after [`Strategy::Best`]'s relevance search.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+enum Resume {
+    /// A fresh decision.
+    #[default]
+    Fresh,
+    /// The stop rule's proof is computed (and not proven).
+    Proved,
+    /// [`Strategy::Best`]'s relevance search is done: candidates and the way home are next.
+    Relevant,
 }
 
 impl Explorer {
@@ -188,6 +207,7 @@ impl Explorer {
             target: None,
             relevant: CellSet::new(),
             reached: CellSet::new(),
+            resume: Resume::Fresh,
         }
     }
 
@@ -202,26 +222,50 @@ impl Explorer {
     }
 
     /// The exploration decision: the heading to go, or `None` when exploration is over.
-    pub(crate) fn explore(&mut self, k: &mut Known) -> Result<Option<Heading>, Failure> {
-        if k.goal.is_some() && self.strategy != Strategy::Full {
+    ///
+    /// `Pending` when the decision yields (see [`Resume`]): the next call goes on where it
+    /// stopped, with the map unchanged in between.
+    pub(crate) fn explore(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
+        let r = self.explore_part(k);
+        if !matches!(r, Ok(Poll::Pending)) {
+            self.resume = Resume::Fresh;
+        }
+        r
+    }
+
+    fn explore_part(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
+        if self.resume == Resume::Fresh && k.goal.is_some() && self.strategy != Strategy::Full {
             match self.stop {
-                StopRule::Explored => return Ok(None),
+                StopRule::Explored => return Ok(Poll::Ready(None)),
                 StopRule::Proven => {
+                    let fills = k.flood.fills();
                     if k.proof()?.is_some_and(|p| p.proven()) {
-                        return Ok(None);
+                        return Ok(Poll::Ready(None));
+                    }
+                    if k.flood.fills() != fills {
+                        // The proof was computed now: the rest in the next call.
+                        self.resume = Resume::Proved;
+                        return Ok(Poll::Pending);
                     }
                 }
             }
         }
         let next = match self.strategy {
-            Strategy::WallLeft => return self.follow_wall(k, Turn::Left).map(Some),
-            Strategy::WallRight => return self.follow_wall(k, Turn::Right).map(Some),
+            Strategy::WallLeft => {
+                return self.follow_wall(k, Turn::Left).map(Some).map(Poll::Ready)
+            }
+            Strategy::WallRight => {
+                return self.follow_wall(k, Turn::Right).map(Some).map(Poll::Ready)
+            }
             Strategy::Nearest | Strategy::Full => Explorer::nearest(k)?,
-            Strategy::Best => self.best(k)?,
+            Strategy::Best => match self.best(k)? {
+                Poll::Ready(h) => h,
+                Poll::Pending => return Ok(Poll::Pending),
+            },
         };
         match next {
-            Some(h) => Ok(Some(h)),
-            None => self.exhausted(k).map(|()| None),
+            Some(h) => Ok(Poll::Ready(Some(h))),
+            None => self.exhausted(k).map(|()| Poll::Ready(None)),
         }
     }
 
@@ -260,8 +304,10 @@ impl Explorer {
 
     /// [`Strategy::Best`]: keep going for the chosen target while it still matters, else
     /// choose a new one.
-    fn best(&mut self, k: &mut Known) -> Result<Option<Heading>, Failure> {
-        if let Some(t) = self.target {
+    fn best(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
+        if self.resume == Resume::Relevant {
+            // The target was dropped before the relevance search.
+        } else if let Some(t) = self.target {
             let matters = if k.goal.is_none() {
                 k.unvisited(t)
             } else {
@@ -269,7 +315,7 @@ impl Explorer {
             };
             if matters && t != k.cell {
                 if let Some((h, _, _)) = k.route_to(t)? {
-                    return Ok(Some(h));
+                    return Ok(Poll::Ready(Some(h)));
                 }
             }
             self.target = None;
@@ -277,12 +323,15 @@ impl Explorer {
         let choice = if k.goal.is_none() {
             self.search_step(k)?
         } else {
-            self.prove_step(k)?
+            match self.prove_step(k)? {
+                Poll::Ready(c) => c,
+                Poll::Pending => return Ok(Poll::Pending),
+            }
         };
-        Ok(choice.map(|(t, h)| {
+        Ok(Poll::Ready(choice.map(|(t, h)| {
             self.target = Some(t);
             h
-        }))
+        })))
     }
 
     /// Before the goal is seen: an adjacent unvisited cell, the side opening before straight
@@ -443,19 +492,33 @@ impl Explorer {
     /// cell of its distance from the start (an optimistic fill from the start that stops once
     /// every candidate has its distance). Without it `best` gained 3.2 % on `tsea56/`; with
     /// it, and a wider choice before the goal is seen, 7.1 % (see docs/bench.md).
-    fn prove_step(&mut self, k: &mut Known) -> Result<Option<(Cell, Heading)>, Failure> {
+    ///
+    /// In two parts: the relevance search, then (`Pending` in between) the candidates and the
+    /// way home.
+    fn prove_step(&mut self, k: &mut Known) -> Result<Poll<Option<(Cell, Heading)>>, Failure> {
         let Some(goal) = k.goal else {
-            return Ok(None);
+            return Ok(Poll::Ready(None));
         };
+        if self.resume == Resume::Relevant {
+            // The relevance search of the proof in `k` is done; nothing changed the map since.
+            let Some(Proof {
+                pessimistic: Some(known),
+                ..
+            }) = k.proof
+            else {
+                return Ok(Poll::Ready(None));
+            };
+            return self.prove_choice(k, known).map(Poll::Ready);
+        }
         if k.proof.is_some() && k.proof_fill != k.flood.fills() {
             // The proof's start distances were overwritten since: compute it again.
             k.proof = None;
         }
         let Some(proof) = k.proof()? else {
-            return Ok(None);
+            return Ok(Poll::Ready(None));
         };
         let (Some(lo_len), Some(known)) = (proof.optimistic, proof.pessimistic) else {
-            return Ok(None);
+            return Ok(Poll::Ready(None));
         };
         // The map now holds the proof's start distances, pruned A*-style: a cell that even
         // the open torus cannot join to the goal in under `known` steps is not relevant, nor
@@ -501,11 +564,29 @@ impl Explorer {
                 Visit::Pass
             },
         )?;
+        self.resume = Resume::Relevant;
+        Ok(Poll::Pending)
+    }
+
+    /// The second part of [`Explorer::prove_step`]: of the nearest relevant cells, the one
+    /// cheapest counting the way home; `known` is the proof's pessimistic length.
+    fn prove_choice(
+        &mut self,
+        k: &mut Known,
+        known: u16,
+    ) -> Result<Option<(Cell, Heading)>, Failure> {
         let (mut cands, count) = self.candidates(k, true)?;
         let cands = &mut cands[..count];
         if self.params.home_permille > 0 && cands.len() > 1 {
             let mut left = cands.len();
             let relevant = &self.relevant;
+            // Every candidate lies within `reach` of the robot on the torus.
+            let robot = k.cell;
+            let reach = cands
+                .iter()
+                .map(|x| robot.torus_distance(x.cell))
+                .max()
+                .unwrap_or(0);
             k.flood
                 .fill_with(&mut k.map, k.start, FillMode::Optimistic, |c, _, d| {
                     if relevant.contains(c) {
@@ -517,9 +598,12 @@ impl Explorer {
                             }
                         }
                     }
-                    // Relevant cells lie under `known` from the start (`d_start + d_goal <
-                    // known`): nothing farther needs a number.
-                    if d >= known {
+                    // A candidate lies under `known` from the start (`d_start + d_goal <
+                    // known`), so a cell on a shortest way to it has `d` plus its distance to
+                    // the candidate under `known`; that distance is at least its torus
+                    // distance to the robot less `reach`. The rest is pruned, A*-style toward
+                    // the robot: one torus distance a cell.
+                    if d + robot.torus_distance(c).saturating_sub(reach) >= known {
                         Visit::Prune
                     } else {
                         Visit::Pass

@@ -18,6 +18,7 @@ use crate::mapping::known::Known;
 use crate::mapping::map::Map;
 use crate::mapping::observe::Observation;
 use crate::mapping::proof::Proof;
+use core::task::Poll;
 
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -194,31 +195,61 @@ impl Mission {
         self.known.proof()
     }
 
-    /// Takes in what the robot sees where it stands and answers with the next motion. The
-    /// pose is advanced as if the motion were carried out.
+    /// Takes in what the robot sees where it stands and answers with the next motion, the
+    /// whole decision at once ([`Mission::begin`] and [`Mission::resume`] until it is
+    /// ready). The pose is advanced as if the motion were carried out.
     ///
     /// # Errors
     ///
     /// A [`Failure`] ends the mission; every later call returns it again.
     pub fn step(&mut self, obs: &Observation) -> Result<Motion, Failure> {
-        if let Some(f) = self.failure {
-            return Err(f);
+        let mut poll = self.begin(obs);
+        loop {
+            if let Poll::Ready(r) = poll {
+                return r;
+            }
+            poll = self.resume();
         }
-        self.known.observe(obs);
-        let motion = self.decide();
-        if let Err(f) = motion {
-            self.failure = Some(f);
-        }
-        motion
     }
 
-    fn decide(&mut self) -> Result<Motion, Failure> {
+    /// Takes in what the robot sees where it stands and starts the decision: the next motion
+    /// if it is ready, else `Pending`, and [`Mission::resume`] goes on with it. A decision
+    /// yields at most twice, where its work so far is kept (after computing the proof, after
+    /// the relevance search of [`Strategy::Best`]): the chip spreads its flood fills over
+    /// control ticks so that no tick runs past its budget. The map does not change while a
+    /// decision is pending; the result is the same as [`Mission::step`]'s.
+    pub fn begin(&mut self, obs: &Observation) -> Poll<Result<Motion, Failure>> {
+        if let Some(f) = self.failure {
+            return Poll::Ready(Err(f));
+        }
+        self.known.observe(obs);
+        self.resume()
+    }
+
+    /// Goes on with the decision [`Mission::begin`] left pending (without one, decides
+    /// afresh from the map as it is).
+    pub fn resume(&mut self) -> Poll<Result<Motion, Failure>> {
+        if let Some(f) = self.failure {
+            return Poll::Ready(Err(f));
+        }
+        match self.decide() {
+            Ok(Poll::Pending) => Poll::Pending,
+            Ok(Poll::Ready(m)) => Poll::Ready(Ok(m)),
+            Err(f) => {
+                self.failure = Some(f);
+                Poll::Ready(Err(f))
+            }
+        }
+    }
+
+    fn decide(&mut self) -> Result<Poll<Motion>, Failure> {
         let k = &mut self.known;
         loop {
             match self.task {
                 Task::Explore => match self.explorer.explore(k)? {
-                    Some(h) => return Ok(go(k, h)),
-                    None => self.task = Task::Return,
+                    Poll::Pending => return Ok(Poll::Pending),
+                    Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
+                    Poll::Ready(None) => self.task = Task::Return,
                 },
                 Task::Return if k.cell == k.start => {
                     if self.delivered {
@@ -229,11 +260,11 @@ impl Mission {
                 }
                 Task::Return => {
                     let h = k.toward(k.start)?;
-                    return Ok(go(k, h));
+                    return Ok(Poll::Ready(go(k, h)));
                 }
                 Task::PickUp if !self.loaded => {
                     self.loaded = true;
-                    return Ok(Motion::Load);
+                    return Ok(Poll::Ready(Motion::Load));
                 }
                 Task::PickUp => self.task = Task::Deliver,
                 Task::Deliver => {
@@ -241,12 +272,12 @@ impl Mission {
                     if k.cell == goal {
                         self.delivered = true;
                         self.task = Task::Return;
-                        return Ok(Motion::Drop);
+                        return Ok(Poll::Ready(Motion::Drop));
                     }
                     let h = k.toward(goal)?;
-                    return Ok(go(k, h));
+                    return Ok(Poll::Ready(go(k, h)));
                 }
-                Task::Done => return Ok(Motion::Done),
+                Task::Done => return Ok(Poll::Ready(Motion::Done)),
             }
         }
     }

@@ -10,16 +10,23 @@
 //! | 1 | full flood fill of an empty (all open) 32 x 32 map |
 //! | 2 | early-stop flood on a half-explored corpus map (`benches/half-explored.map`) |
 //! | 3 | the proof check (two fills) on that map |
-//! | 4 | the planner's decision at each cell of a whole cell-level mission on `tsea56-000` |
+//! | 4 | the planner's decision at each cell of whole cell-level missions on `tsea56-000`, `-001` and `-002` (`benches/`): the part of it that one control tick runs ([`Mission::begin`]) |
 //! | 5 | the control step in a corridor |
 //! | 6 | the control step at a junction (an opening on both sides) |
 //! | 7 | one pulse per random fill on which the chip's fill was checked against the portable one |
 //! | 8 | one pulse per check that found a difference (map byte, [`Fill`] field or error) |
+//! | 9 | one pulse after each mission of benchmark 4 that finished (`Motion::Done`) |
+//! | 10 | one pulse after each mission of benchmark 4 that failed or ran out of decisions |
+//! | 11 | each later part of a decision that yielded ([`Mission::resume`]), in its own tick |
+//!
+//! The runner fails unless every benchmark pulsed, every mission of benchmark 4 finished and
+//! timed as many decisions as the same missions make on the PC.
 #![no_std]
 #![no_main]
 
 use avr_device::atmega1284p::Peripherals;
 use core::hint::black_box;
+use core::task::Poll;
 use labyrint_core::control::robot::{Inputs, Params, Robot};
 use labyrint_core::{
     Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Motion, Observation, Proof,
@@ -27,7 +34,12 @@ use labyrint_core::{
 };
 
 static HALF: &[u8; 1024] = include_bytes!("../../benches/half-explored.map");
-static MAZE: &str = include_str!("../../benches/tsea56-000.maze");
+/// The decision benchmark's mazes, in the order `cargo xtask avr-bench` names them.
+static MAZES: [&str; 3] = [
+    include_str!("../../benches/tsea56-000.maze"),
+    include_str!("../../benches/tsea56-001.maze"),
+    include_str!("../../benches/tsea56-002.maze"),
+];
 
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
@@ -65,8 +77,9 @@ impl Bench {
     }
 }
 
-/// The embedded maze, as a grid: open cells, start, heading, goal.
+/// An embedded maze, as a grid: open cells, start, heading, goal.
 struct Grid {
+    text: &'static str,
     rows: i16,
     cols: i16,
 }
@@ -77,7 +90,7 @@ impl Grid {
             return b'#';
         }
         let mut row = 0;
-        for line in MAZE.lines().filter(|l| !l.starts_with(';')) {
+        for line in self.text.lines().filter(|l| !l.starts_with(';')) {
             if row == r {
                 return line.as_bytes().get(c as usize).copied().unwrap_or(b'#');
             }
@@ -164,13 +177,25 @@ fn bench_fills(b: &mut Bench) {
     b.measure(|| Proof::check(&mut flood, &mut half, Cell::ORIGIN, goal).ok());
 }
 
-/// Benchmark 4: every decision of a whole cell-level mission.
+/// Benchmark 4: every decision of whole cell-level missions, one part a tick.
 #[inline(never)]
 fn bench_decisions(b: &mut Bench) {
+    for text in MAZES {
+        bench_mission(b, text);
+    }
+}
+
+/// One mission of benchmark 4.
+#[inline(never)]
+fn bench_mission(b: &mut Bench, text: &'static str) {
     b.id(4);
-    let mut grid = Grid { rows: 0, cols: 0 };
+    let mut grid = Grid {
+        text,
+        rows: 0,
+        cols: 0,
+    };
     let (mut r, mut c, mut h) = (0i16, 0i16, Heading::North);
-    for (row, line) in MAZE.lines().filter(|l| !l.starts_with(';')).enumerate() {
+    for (row, line) in text.lines().filter(|l| !l.starts_with(';')).enumerate() {
         grid.rows = row as i16 + 1;
         grid.cols = line.len() as i16;
         for (col, ch) in line.bytes().enumerate() {
@@ -181,19 +206,33 @@ fn bench_decisions(b: &mut Bench) {
     }
     let mut mission = Mission::new(Strategy::Best, StopRule::Proven);
     let mut heading_maze = h;
+    let mut finished = false;
     for _ in 0..400 {
         let obs = grid.observe(r, c, heading_maze);
-        let motion = b.measure(|| mission.step(&obs));
+        let mut poll = b.measure(|| mission.begin(&obs));
+        while poll.is_pending() {
+            b.id(11);
+            poll = b.measure(|| mission.resume());
+            b.id(4);
+        }
+        let Poll::Ready(motion) = poll else {
+            break;
+        };
         match motion {
             Ok(Motion::Forward) => {
                 let (dr, dc) = heading_maze.delta();
                 (r, c) = (r + dr, c + dc);
             }
             Ok(Motion::Turn(t)) => heading_maze = heading_maze.turned(t),
-            Ok(Motion::Done) | Err(_) => break,
+            Ok(Motion::Done) => {
+                finished = true;
+                break;
+            }
+            Err(_) => break,
             Ok(_) => {}
         }
     }
+    b.pulse(if finished { 9 } else { 10 });
 }
 
 /// Benchmarks 5 and 6: the control step.

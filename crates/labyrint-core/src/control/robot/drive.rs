@@ -15,6 +15,7 @@ use crate::control::sensor::{SensorFrame, D_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
 use crate::mapping::time::{isqrt, CELL_MM};
+use core::task::Poll;
 
 impl Robot {
     pub(super) fn drive_state(&self) -> State {
@@ -41,11 +42,21 @@ impl Robot {
             self.track.wall_edge(e, cell);
         }
         let s = self.track.s_mm();
-        // Read the next cell and decide, 70 mm before its centre.
-        if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
+        // Read the next cell and decide, 70 mm before its centre; a decision the mission left
+        // pending goes on, one part a tick.
+        let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
             self.decided = true;
             let obs = observe(f, DECIDE_BEFORE_MM);
-            match self.mission.step(&obs) {
+            self.planning = Some(obs);
+            Some(self.mission.begin(&obs))
+        } else if self.planning.is_some() {
+            Some(self.mission.resume())
+        } else {
+            None
+        };
+        if let (Some(Poll::Ready(r)), Some(obs)) = (poll, self.planning) {
+            self.planning = None;
+            match r {
                 Ok(Motion::Forward) => tele.decision = Some((obs, Motion::Forward)),
                 Ok(m) => {
                     tele.decision = Some((obs, m));
@@ -59,19 +70,25 @@ impl Robot {
             }
         }
         // Past the centre while rolling on: the next segment.
-        if s >= cell && self.state != State::Stop {
+        if s >= cell && self.state != State::Stop && self.planning.is_none() {
             self.track.s_um -= cell * 1000;
             self.decided = false;
         }
-        // Speed profile: accelerate to cruise, or brake to rest on the centre.
+        // Speed profile: accelerate to cruise, or brake to rest on the centre: for a stop, and
+        // while a decision is pending (it may be one).
         let mut v_max = p.speed_mm_s as i32;
-        if self.state == State::Stop {
+        if self.state == State::Stop || self.planning.is_some() {
             let mut to_go = cell - self.track.s_mm();
             if f.front_mm < 450 {
                 // A wall ahead: the centre is 200 mm from it.
                 to_go = to_go.min(f.front_mm as i32 - cell / 2);
             }
             if to_go <= 2 || (self.v_ref_mm_s == 0 && to_go < 20) {
+                if self.planning.is_some() {
+                    // On the centre and still deciding: wait there.
+                    self.v_ref_mm_s = 0;
+                    return (stopped(), stopped());
+                }
                 return self.arrive();
             }
             let brake = isqrt(2 * p.brake_mm_s2 as u64 * to_go.max(0) as u64) as i32;

@@ -32,6 +32,7 @@ use crate::control::pd::PdTerms;
 use crate::control::sensor::T_S_MS;
 use crate::mapping::failure::Failure;
 use crate::mapping::mission::{Mission, Motion};
+use crate::mapping::observe::Observation;
 use io::stopped;
 use tracking::Tracking;
 
@@ -117,6 +118,8 @@ pub struct Robot {
     state: State,
     /// Motion to carry out once stopped on the centre.
     pending: Option<Motion>,
+    /// A decision the mission left pending, with the observation it began with.
+    planning: Option<Observation>,
     /// The next cell's walls were read for this segment.
     decided: bool,
     /// Odometry, yaw and cell tracking.
@@ -146,6 +149,7 @@ impl Robot {
             mode: Mode::Autonomous,
             state: State::Idle,
             pending: None,
+            planning: None,
             decided: false,
             track: Tracking::default(),
             v_ref_mm_s: 0,

@@ -6,6 +6,7 @@ use super::drive::observe;
 use super::io::{backward, forward, stopped};
 use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry};
 use crate::control::sensor::{SensorFrame, T_S_MS};
+use core::task::Poll;
 
 impl Robot {
     /// `Idle`: measure the gyro's bias at rest until the start button.
@@ -25,13 +26,24 @@ impl Robot {
         f: &SensorFrame,
         tele: &mut Telemetry,
     ) -> (MotorCommand, MotorCommand) {
-        let obs = observe(f, 0);
-        match self.mission.step(&obs) {
-            Ok(motion) => {
-                tele.decision = Some((obs, motion));
-                self.state = self.start_motion(motion);
+        // At rest: the decision may take a few ticks (see `Mission::begin`).
+        let (obs, poll) = match self.planning {
+            Some(obs) => (obs, self.mission.resume()),
+            None => {
+                let obs = observe(f, 0);
+                self.planning = Some(obs);
+                (obs, self.mission.begin(&obs))
             }
-            Err(e) => self.fail(e),
+        };
+        if let Poll::Ready(r) = poll {
+            self.planning = None;
+            match r {
+                Ok(motion) => {
+                    tele.decision = Some((obs, motion));
+                    self.state = self.start_motion(motion);
+                }
+                Err(e) => self.fail(e),
+            }
         }
         (stopped(), stopped())
     }
