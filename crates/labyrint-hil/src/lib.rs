@@ -252,6 +252,36 @@ fn measure_pwm(avr: &mut AvrTester) -> (MotorCommand, MotorCommand) {
     )
 }
 
+/// The static RAM of an ELF, `.data + .bss`, as `avr-size -A` measures it.
+///
+/// # Errors
+///
+/// If `avr-size` is missing or fails, or prints no readable `.data` or `.bss` size.
+pub fn static_ram(elf: &std::path::Path) -> Result<u32, String> {
+    let out = std::process::Command::new("avr-size")
+        .arg("-A")
+        .arg(elf)
+        .output()
+        .map_err(|e| format!("cannot run avr-size ({e}): install binutils-avr"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "avr-size -A {} failed: {}",
+            elf.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let size = |name: &str| -> Result<u32, String> {
+        text.lines()
+            .find_map(|l| {
+                let mut f = l.split_whitespace();
+                (f.next() == Some(name)).then(|| f.next()?.parse().ok())?
+            })
+            .ok_or_else(|| format!("avr-size printed no size of {name} for {}", elf.display()))
+    };
+    Ok(size(".data")? + size(".bss")?)
+}
+
 /// Cycle counts of the chip benchmarks (`firmware/labyrint-firmware/src/bin/avr-bench.rs`):
 /// for each benchmark id, the cycles of each measured pulse.
 #[derive(Clone, Debug, Default)]

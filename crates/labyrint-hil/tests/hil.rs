@@ -37,24 +37,10 @@ fn elf() -> PathBuf {
     firmware("release")
 }
 
-/// `.data + .bss` of the ELF, as `avr-size` measures it.
+/// `.data + .bss` of the ELF, as `avr-size` measures it (a test that fails loudly where
+/// `avr-size` is missing).
 fn static_ram(elf: &Path) -> u32 {
-    let out = std::process::Command::new("avr-size")
-        .arg("-A")
-        .arg(elf)
-        .output()
-        .expect("avr-size is missing: apt-get install binutils-avr (cargo xtask install-deps)");
-    assert!(out.status.success(), "avr-size failed on {}", elf.display());
-    let text = String::from_utf8_lossy(&out.stdout);
-    let size = |name: &str| -> u32 {
-        text.lines()
-            .find_map(|l| {
-                let mut f = l.split_whitespace();
-                (f.next() == Some(name)).then(|| f.next()?.parse().ok())?
-            })
-            .unwrap_or_else(|| panic!("avr-size printed no size of {name}: {text}"))
-    };
-    size(".data") + size(".bss")
+    labyrint_hil::static_ram(elf).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn load(maze: &str) -> Maze {

@@ -55,28 +55,6 @@ struct HilReport {
     frames_dropped_on_chip: u32,
 }
 
-/// `.data + .bss` of an ELF, from `avr-size -A`.
-#[cfg(feature = "hil")]
-fn data_bss(elf: &std::path::Path) -> Option<u32> {
-    let out = std::process::Command::new("avr-size")
-        .arg("-A")
-        .arg(elf)
-        .output()
-        .ok()?;
-    let text = String::from_utf8_lossy(&out.stdout);
-    let size = |name: &str| -> u32 {
-        text.lines()
-            .find_map(|l| {
-                let mut f = l.split_whitespace();
-                (f.next() == Some(name))
-                    .then(|| f.next()?.parse().ok())
-                    .flatten()
-            })
-            .unwrap_or(0)
-    };
-    Some(size(".data") + size(".bss"))
-}
-
 /// Without the `hil` feature: says how to get it.
 #[cfg(not(feature = "hil"))]
 pub fn hil(_: HilArgs) -> Result<ExitCode, String> {
@@ -99,7 +77,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
         ..Config::default()
     };
     let h = labyrint_hil::run(&maze, &cfg, &args.elf)?;
-    let statics = data_bss(&args.elf).ok_or("avr-size not found: install binutils-avr")?;
+    let statics = labyrint_hil::static_ram(&args.elf)?;
     let rep = HilReport {
         run: physics_report(&name, &maze, &cfg, &h.physics),
         cycles_per_step_max: h.cycles_per_step_max,
