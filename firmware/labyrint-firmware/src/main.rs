@@ -309,7 +309,8 @@ fn main() -> ! {
         }
         if let Some(last) = last_period {
             let missed = period.wrapping_sub(last).wrapping_sub(1);
-            chip.stats.ticks_missed = chip.stats.ticks_missed.saturating_add(missed as u16);
+            let missed = missed.min(u16::MAX as u32) as u16;
+            chip.stats.ticks_missed = chip.stats.ticks_missed.saturating_add(missed);
         }
         last_period = Some(period);
         // The tick began at its compare match, when TCNT1 went to 0.
@@ -334,11 +335,11 @@ fn main() -> ! {
                 .write(|w| unsafe { w.bits(running as u8) });
         }
         // All this tick did is done: its whole time, for the next step's telemetry.
-        let ticks = chip.since(chip.tick_start);
+        let elapsed = chip.since(chip.tick_start);
         let s = &mut chip.stats;
-        s.tick_cycles = ticks.saturating_mul(64);
+        s.tick_cycles = elapsed.saturating_mul(64);
         s.tick_max_cycles = s.tick_max_cycles.max(s.tick_cycles);
-        if ticks > TICKS_PER_STEP as u32 {
+        if elapsed > TICKS_PER_STEP as u32 {
             s.tick_overruns = s.tick_overruns.saturating_add(1);
         }
     }
