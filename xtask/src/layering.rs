@@ -384,10 +384,7 @@ mod tests {
             &[
                 ("lib.rs", "pub mod a;\npub mod b;\n"),
                 ("a.rs", "use crate::b::B;\npub struct A;\n"),
-                (
-                    "b.rs",
-                    "pub struct B;\n\nfn f() -> crate::a::A { todo!() }\n",
-                ),
+                ("b.rs", "pub struct B;\n\nfn f(_: crate::a::A) {}\n"),
             ],
         );
         let c = check(&dir).unwrap();

@@ -103,3 +103,25 @@ fn hub_status(rec: &Recording) -> Option<ToPc> {
         _ => None,
     })
 }
+
+/// Recordings made before the `Chip` frame carried the whole tick still read: the fields it
+/// gained default to 0.
+#[test]
+fn an_old_chip_message_still_reads() {
+    let old = r#"{"Chip":{"step_ticks":40,"stack_free":11000,"junction_left":false,"junction_right":true}}"#;
+    let msg: ToPc = serde_json::from_str(old).unwrap();
+    assert_eq!(
+        msg,
+        ToPc::Chip {
+            step_ticks: 40,
+            stack_free: 11000,
+            junction_left: false,
+            junction_right: true,
+            tick_cycles: 0,
+            tick_max_cycles: 0,
+            tick_overruns: 0,
+            ticks_missed: 0,
+            frames_dropped: 0,
+        }
+    );
+}
