@@ -286,19 +286,18 @@ pub fn static_ram(elf: &std::path::Path) -> Result<u32, String> {
 /// for each benchmark id, the cycles of each measured pulse.
 #[derive(Clone, Debug, Default)]
 pub struct BenchCycles {
-    /// `(id, cycles of each pulse)`, in the order the benchmarks ran.
-    pub runs: Vec<(u8, Vec<u64>)>,
     /// Every pulse in the order it came: `(id, cycles)`.
     pub pulses: Vec<(u8, u64)>,
 }
 
 impl BenchCycles {
-    /// The pulses of benchmark `id`.
-    pub fn of(&self, id: u8) -> &[u64] {
-        self.runs
+    /// The cycles of each pulse of benchmark `id`, in order.
+    pub fn of(&self, id: u8) -> Vec<u64> {
+        self.pulses
             .iter()
-            .find(|(i, _)| *i == id)
-            .map_or(&[], |(_, v)| v.as_slice())
+            .filter(|(i, _)| *i == id)
+            .map(|&(_, c)| c)
+            .collect()
     }
 }
 
@@ -341,11 +340,6 @@ pub fn bench(elf: &Path, max_cycles: u64) -> Result<BenchCycles, String> {
             start = now;
         } else {
             out.pulses.push((id, now - start));
-            if let Some((_, v)) = out.runs.iter_mut().find(|(i, _)| *i == id) {
-                v.push(now - start);
-            } else {
-                out.runs.push((id, vec![now - start]));
-            }
         }
     }
     Err(format!(

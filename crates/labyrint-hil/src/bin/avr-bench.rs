@@ -383,8 +383,10 @@ mod tests {
 
     fn cycles(runs: &[(u8, usize)]) -> BenchCycles {
         BenchCycles {
-            runs: runs.iter().map(|&(id, n)| (id, vec![100; n])).collect(),
-            pulses: Vec::new(),
+            pulses: runs
+                .iter()
+                .flat_map(|&(id, n)| std::iter::repeat_n((id, 100), n))
+                .collect(),
         }
     }
 
@@ -412,7 +414,6 @@ mod tests {
     #[test]
     fn a_decision_is_its_parts_together() {
         let r = BenchCycles {
-            runs: Vec::new(),
             pulses: vec![
                 (4, 10),
                 (11, 20),
