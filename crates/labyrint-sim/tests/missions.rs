@@ -147,3 +147,69 @@ fn best_beats_nearest_by_five_percent_on_tsea56_and_micromouse() {
         );
     }
 }
+
+/// One mission driven call by call (a new observation, then `resume` while pending) with a
+/// slice of `pops`: its motions, the calls it took and the most calls one decision took.
+fn sliced_mission(maze: &Maze, strategy: Strategy, pops: u16) -> (Vec<String>, u32, u32) {
+    use labyrint_core::{Mission, Motion};
+    use std::task::Poll;
+    let mut mission = Mission::new(strategy, StopRule::Proven).with_slice(pops);
+    let (mut pos, mut heading) = (maze.start(), maze.heading());
+    let (mut log, mut calls, mut most) = (Vec::new(), 0, 0);
+    for _ in 0..STEP_LIMIT {
+        let mut poll = mission.begin(&labyrint_sim::cell::observe(maze, pos, heading));
+        let mut parts = 1;
+        let motion = loop {
+            if let Poll::Ready(r) = poll {
+                break r;
+            }
+            poll = mission.resume();
+            parts += 1;
+        };
+        calls += parts;
+        most = most.max(parts);
+        log.push(format!("{motion:?}"));
+        match motion {
+            Ok(Motion::Forward) => pos = pos.step(heading).expect("inside the maze"),
+            Ok(Motion::Turn(t)) => heading = heading.turned(t),
+            Ok(Motion::Done) | Err(_) => break,
+            Ok(_) => {}
+        }
+    }
+    (log, calls, most)
+}
+
+/// The chip spreads a decision over control ticks, a slice of flood fill each: whatever the
+/// slice, the decisions are those of whole fills in one call; small slices take more calls,
+/// and the chip's slice does split the dearest decisions.
+#[test]
+fn a_decision_spread_over_slices_is_the_decision_in_one_go() {
+    use labyrint_core::mapping::flood::UNSLICED;
+    use labyrint_core::mapping::mission::SLICE_POPS;
+    let mut chip_split = 0;
+    let picked = mazes("tsea56")
+        .into_iter()
+        .step_by(3)
+        .chain(mazes("micromouse").into_iter().step_by(40))
+        .chain(mazes("generated").into_iter().step_by(5));
+    for (name, maze) in picked {
+        for strategy in [Strategy::Best, Strategy::Nearest] {
+            let (whole, whole_calls, _) = sliced_mission(&maze, strategy, UNSLICED);
+            assert!(whole.last().is_some_and(|m| m == "Ok(Done)"), "{name}");
+            let (chip, _, chip_most) = sliced_mission(&maze, strategy, SLICE_POPS);
+            let (tiny, tiny_calls, _) = sliced_mission(&maze, strategy, 7);
+            for (pops, log) in [(SLICE_POPS, &chip), (7, &tiny)] {
+                let at = (0..log.len().max(whole.len())).find(|&i| log.get(i) != whole.get(i));
+                assert!(
+                    at.is_none(),
+                    "{name} {strategy:?}, slice {pops}: decision {at:?} is {:?}, in one go {:?}",
+                    at.and_then(|i| log.get(i)),
+                    at.and_then(|i| whole.get(i)),
+                );
+            }
+            assert!(tiny_calls > whole_calls, "{name} {strategy:?}");
+            chip_split += (chip_most > 2) as u32;
+        }
+    }
+    assert!(chip_split > 0, "no decision took more than two calls");
+}

@@ -34,9 +34,7 @@ use crate::mapping::cellset::CellSet;
 use crate::mapping::failure::Failure;
 use crate::mapping::flood::{FillMode, Visit};
 use crate::mapping::known::Known;
-use crate::mapping::map::{Knowledge, DIST_MOD};
-use crate::mapping::proof::Proof;
-use crate::mapping::route::quarter_turns;
+use crate::mapping::map::Knowledge;
 use core::task::Poll;
 
 /// An exploration strategy.
@@ -117,6 +115,8 @@ pub struct Follower {
     lam: u32,
 }
 
+mod best;
+
 /// How many candidate cells [`Strategy::Best`] weighs before the goal is seen.
 const CANDIDATES: usize = 8;
 
@@ -132,6 +132,17 @@ struct Candidate {
     first: Heading,
     /// Known distance from the start (0 where not used).
     depth: u16,
+}
+
+impl Candidate {
+    /// An empty slot.
+    const NONE: Candidate = Candidate {
+        cell: Cell::ORIGIN,
+        dist: 0,
+        turns: 0,
+        first: Heading::North,
+        depth: 0,
+    };
 }
 
 /// Tuning of [`Strategy::Best`] (the defaults are what the corpus benchmark chose).
@@ -166,7 +177,8 @@ impl Default for BestParams {
 }
 
 /// A strategy with its state: the wall follower's cycle detector, [`Strategy::Best`]'s
-/// tuning, the target it keeps, and two cell sets for its proof-relevance search.
+/// tuning, the target it keeps, two cell sets for its proof-relevance search, and the
+/// candidates of a decision under way.
 pub struct Explorer {
     strategy: Strategy,
     stop: StopRule,
@@ -177,23 +189,49 @@ pub struct Explorer {
     target: Option<Cell>,
     relevant: CellSet,
     reached: CellSet,
+    /// The candidates of the decision under way (the first `count`), and the distance of the
+    /// nearest one, kept here so that their fills can pause between calls.
+    cands: [Candidate; CANDIDATES],
+    count: u8,
+    nearest: Option<u16>,
     /// Where a decision left pending stands (see [`Resume`]).
     resume: Resume,
 }
 
-/// How far a decision left pending has got. A decision yields where its work is kept in
-/// state that outlives it (the proof in [`Known`], the relevant set here), so that the chip
-/// can spread its fills over control ticks: after the stop rule's proof, if it had to be
-/// computed, and after [`Strategy::Best`]'s relevance search.
+/// How far a decision left pending has got. A decision yields when its flood engine's slice
+/// runs out (see [`crate::mapping::flood`]): in the middle of a sliced fill, which goes on at
+/// the next call, or before a whole fill that is to have a call of its own. Everything a
+/// part leaves for the next is kept (the proof in [`Known`], the relevant set and the
+/// candidates here), so that the chip can spread a decision over control ticks.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 enum Resume {
     /// A fresh decision.
     #[default]
     Fresh,
+    /// The proof is being computed ([`Known::proof_poll`]).
+    Proving,
     /// The stop rule's proof is computed (and not proven).
     Proved,
-    /// [`Strategy::Best`]'s relevance search is done: candidates and the way home are next.
-    Relevant,
+    /// The fill of [`Strategy::Nearest`], or [`Strategy::Best`]'s relevance search, is under
+    /// way.
+    Searching,
+    /// [`Strategy::Best`]'s candidates are being found.
+    Candidates,
+    /// [`Strategy::Best`]'s candidates are being weighed (their depth, or the way home).
+    Weighing,
+    /// [`Strategy::Nearest`] found the cell to go to: the route to it is next.
+    Toward(Cell),
+    /// Nothing is left to explore: the proof says whether that is the end or a failure.
+    Exhausted,
+}
+
+/// The tags of the explorer's sliced fills (see [`crate::mapping::flood::Flood::fill_sliced`]).
+mod tag {
+    pub(super) const NEAREST: u8 = 2;
+    pub(super) const RELEVANT: u8 = 3;
+    pub(super) const CANDIDATES: u8 = 4;
+    pub(super) const DEPTH: u8 = 5;
+    pub(super) const HOME: u8 = 6;
 }
 
 impl Explorer {
@@ -207,6 +245,9 @@ impl Explorer {
             target: None,
             relevant: CellSet::new(),
             reached: CellSet::new(),
+            cands: [Candidate::NONE; CANDIDATES],
+            count: 0,
+            nearest: None,
             resume: Resume::Fresh,
         }
     }
@@ -233,16 +274,33 @@ impl Explorer {
         r
     }
 
+    /// A new decision begins: whatever the last one left pending is forgotten.
+    pub(crate) fn begin_decision(&mut self) {
+        self.resume = Resume::Fresh;
+    }
+
     fn explore_part(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
-        if self.resume == Resume::Fresh && k.goal.is_some() && self.strategy != Strategy::Full {
+        match self.resume {
+            Resume::Exhausted => return self.exhausted(k),
+            Resume::Toward(t) => return Ok(Poll::Ready(Some(k.toward(t)?))),
+            _ => {}
+        }
+        if matches!(self.resume, Resume::Fresh | Resume::Proving)
+            && k.goal.is_some()
+            && self.strategy != Strategy::Full
+        {
             match self.stop {
                 StopRule::Explored => return Ok(Poll::Ready(None)),
                 StopRule::Proven => {
-                    let fills = k.flood.fills();
-                    if k.proof()?.is_some_and(|p| p.proven()) {
+                    let cached = k.proof.is_some();
+                    let Poll::Ready(proof) = k.proof_poll()? else {
+                        self.resume = Resume::Proving;
+                        return Ok(Poll::Pending);
+                    };
+                    if proof.is_some_and(|p| p.proven()) {
                         return Ok(Poll::Ready(None));
                     }
-                    if k.flood.fills() != fills {
+                    if !cached {
                         // The proof was computed now: the rest in the next call.
                         self.resume = Resume::Proved;
                         return Ok(Poll::Pending);
@@ -257,25 +315,30 @@ impl Explorer {
             Strategy::WallRight => {
                 return self.follow_wall(k, Turn::Right).map(Some).map(Poll::Ready)
             }
-            Strategy::Nearest | Strategy::Full => Explorer::nearest(k)?,
-            Strategy::Best => match self.best(k)? {
-                Poll::Ready(h) => h,
-                Poll::Pending => return Ok(Poll::Pending),
-            },
+            Strategy::Nearest | Strategy::Full => self.nearest(k)?,
+            Strategy::Best => self.best(k)?,
         };
         match next {
-            Some(h) => Ok(Poll::Ready(Some(h))),
-            None => self.exhausted(k).map(|()| Poll::Ready(None)),
+            Poll::Pending => Ok(Poll::Pending),
+            Poll::Ready(Some(h)) => Ok(Poll::Ready(Some(h))),
+            Poll::Ready(None) => self.exhausted(k),
         }
     }
 
-    /// Nothing left to explore: over, or failed.
-    fn exhausted(&self, k: &mut Known) -> Result<(), Failure> {
+    /// Nothing left to explore: over (`None`), or failed.
+    fn exhausted(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
         if k.goal.is_none() {
             return Err(Failure::GoalNotFound);
         }
-        if self.stop == StopRule::Explored || k.proof()?.is_some_and(|p| p.proven()) {
-            Ok(())
+        if self.stop == StopRule::Explored {
+            return Ok(Poll::Ready(None));
+        }
+        let Poll::Ready(proof) = k.proof_poll()? else {
+            self.resume = Resume::Exhausted;
+            return Ok(Poll::Pending);
+        };
+        if proof.is_some_and(|p| p.proven()) {
+            Ok(Poll::Ready(None))
         } else {
             Err(Failure::Unprovable)
         }
@@ -283,339 +346,72 @@ impl Explorer {
 
     /// The seed's method: an adjacent unvisited cell (straight on first), else the route to
     /// the nearest one.
-    fn nearest(k: &mut Known) -> Result<Option<Heading>, Failure> {
+    fn nearest(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
         let h = k.heading;
         for d in [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()] {
             if k.unvisited(k.cell.step(d)) {
-                return Ok(Some(d));
+                return Ok(Poll::Ready(Some(d)));
             }
         }
         let visited = &k.visited;
-        let fill = k
-            .flood
-            .fill_until(&mut k.map, k.cell, FillMode::Known, |c, _, _| {
-                !visited.contains(c)
-            })?;
+        let fill = k.flood.fill_sliced(
+            tag::NEAREST,
+            &mut k.map,
+            k.cell,
+            FillMode::Known,
+            |c, _, _| {
+                if visited.contains(c) {
+                    Visit::Pass
+                } else {
+                    Visit::Stop
+                }
+            },
+        )?;
+        let Poll::Ready(fill) = fill else {
+            self.resume = Resume::Searching;
+            return Ok(Poll::Pending);
+        };
         match fill.found {
-            Some((target, _)) => Ok(Some(k.toward(target)?)),
-            None => Ok(None),
+            // The route is a whole fill: in a call of its own unless this one is fresh.
+            Some((target, _)) if !k.flood.fresh_slice() => {
+                self.resume = Resume::Toward(target);
+                Ok(Poll::Pending)
+            }
+            Some((target, _)) => Ok(Poll::Ready(Some(k.toward(target)?))),
+            None => Ok(Poll::Ready(None)),
         }
     }
 
     /// [`Strategy::Best`]: keep going for the chosen target while it still matters, else
     /// choose a new one.
     fn best(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
-        if self.resume == Resume::Relevant {
-            // The target was dropped before the relevance search.
-        } else if let Some(t) = self.target {
-            let matters = if k.goal.is_none() {
-                k.unvisited(t)
-            } else {
-                k.map.is_unexplored(t)
-            };
-            if matters && t != k.cell {
-                if let Some((h, _, _)) = k.route_to(t)? {
-                    return Ok(Poll::Ready(Some(h)));
+        if matches!(self.resume, Resume::Fresh | Resume::Proved) {
+            if let Some(t) = self.target {
+                let matters = if k.goal.is_none() {
+                    k.unvisited(t)
+                } else {
+                    k.map.is_unexplored(t)
+                };
+                if matters && t != k.cell {
+                    if let Some((h, _, _)) = k.route_to(t)? {
+                        return Ok(Poll::Ready(Some(h)));
+                    }
                 }
+                self.target = None;
             }
-            self.target = None;
         }
         let choice = if k.goal.is_none() {
             self.search_step(k)?
         } else {
-            match self.prove_step(k)? {
-                Poll::Ready(c) => c,
-                Poll::Pending => return Ok(Poll::Pending),
-            }
+            self.prove_step(k)?
+        };
+        let Poll::Ready(choice) = choice else {
+            return Ok(Poll::Pending);
         };
         Ok(Poll::Ready(choice.map(|(t, h)| {
             self.target = Some(t);
             h
         })))
-    }
-
-    /// Before the goal is seen: an adjacent unvisited cell, the side opening before straight
-    /// on (right, straight, left, back), so that no side pocket is left behind to be fetched
-    /// later with a long drive back; else, among the nearest unvisited cells, the one cheapest
-    /// in time (cells and turns), with a bonus for lying deep in the maze, far from the start:
-    /// the goal is rarely near the entrance (in the corpus its distance from the start is past
-    /// 70 % of all cells' on average), so shallow pockets are left for last and often never
-    /// needed. Side first gained 8.6 % over straight first on 500 generated course mazes,
-    /// with either hand (right 243.6 s, left 243.2 s, straight 254.4 s mean).
-    fn search_step(&mut self, k: &mut Known) -> Result<Option<(Cell, Heading)>, Failure> {
-        let h = k.heading;
-        for d in [h.turned(Turn::Right), h, h.turned(Turn::Left), h.reversed()] {
-            let n = k.cell.step(d);
-            if k.unvisited(n) {
-                return Ok(Some((n, d)));
-            }
-        }
-        let (mut cands, count) = self.candidates(k, false)?;
-        let cands = &mut cands[..count];
-        // Depth of each candidate: its known distance from the start (the fill stops once
-        // every candidate has one).
-        let mut left = cands.len();
-        k.flood
-            .fill_until(&mut k.map, k.start, FillMode::Known, |c, _, d| {
-                if let Some(slot) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
-                    slot.depth = d;
-                    left -= 1;
-                }
-                left == 0
-            })?;
-        Ok(self.cheapest(cands, self.params.far_permille as i64))
-    }
-
-    /// Up to [`BestParams::candidates`] cells, nearest first, at most
-    /// [`BestParams::slack_cells`] (with `relevant`, [`BestParams::prove_slack_cells`])
-    /// farther than the nearest, reached through known cells:
-    /// unvisited cells, or with `relevant` the unexplored cells of the relevant set. Each with
-    /// its distance, the quarter turns of a shortest route to it and that route's first
-    /// heading, all read from the one fill (depth 0, for the caller's use).
-    fn candidates(
-        &self,
-        k: &mut Known,
-        relevant: bool,
-    ) -> Result<([Candidate; CANDIDATES], usize), Failure> {
-        let (visited, set) = (&k.visited, &self.relevant);
-        let wanted = |c: Cell, unexplored: bool| {
-            if relevant {
-                unexplored && set.contains(c)
-            } else {
-                !visited.contains(c)
-            }
-        };
-        let p = self.params;
-        let none = Candidate {
-            cell: k.cell,
-            dist: 0,
-            turns: 0,
-            first: k.heading,
-            depth: 0,
-        };
-        let mut cands = [none; CANDIDATES];
-        let mut count = 0;
-        let mut nearest = None;
-        let max = (p.candidates as usize).clamp(1, CANDIDATES);
-        k.flood
-            .fill_until(&mut k.map, k.cell, FillMode::Known, |c, unexplored, d| {
-                if !wanted(c, unexplored) {
-                    return false;
-                }
-                // Unexplored cells are offered once per numbered neighbour: count each once.
-                if cands[..count].iter().any(|x| x.cell == c) {
-                    return false;
-                }
-                let dmin = *nearest.get_or_insert(d);
-                let slack = if relevant {
-                    p.prove_slack_cells
-                } else {
-                    p.slack_cells
-                };
-                if d > dmin + slack || count == max {
-                    return true;
-                }
-                cands[count] = Candidate {
-                    cell: c,
-                    dist: d,
-                    ..none
-                };
-                count += 1;
-                false
-            })?;
-        // The numbers are distances from the robot: walk each candidate's route backwards.
-        let mut kept = 0;
-        for i in 0..count {
-            if let Some((first, turns)) = Explorer::back_route(k, cands[i].cell, cands[i].dist) {
-                cands[kept] = Candidate {
-                    first,
-                    turns,
-                    ..cands[i]
-                };
-                kept += 1;
-            }
-        }
-        Ok((cands, kept))
-    }
-
-    /// A shortest known route from the robot to `target`, `dist` away, read backwards from
-    /// `target` down the numbers of a fill from the robot's cell (keeping the heading where it
-    /// can): its first heading and its quarter turns, counting the turn onto it.
-    fn back_route(k: &Known, target: Cell, dist: u16) -> Option<(Heading, u16)> {
-        let (mut cell, mut d) = (target, dist);
-        let mut last: Option<Heading> = None;
-        let mut turns = 0;
-        while d > 0 {
-            d -= 1;
-            let want = (d % DIST_MOD as u16) as u8;
-            let order = match last {
-                Some(h) => [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()],
-                None => Heading::ALL,
-            };
-            let h = order
-                .into_iter()
-                .find(|&h| k.map.number(cell.step(h)) == Some(want))?;
-            if let Some(l) = last {
-                turns += quarter_turns(l, h);
-            }
-            last = Some(h);
-            cell = cell.step(h);
-        }
-        let first = last?.reversed();
-        Some((first, turns + quarter_turns(k.heading, first)))
-    }
-
-    /// The candidate cheapest to reach in time (cells and turns), less `far_permille` of a
-    /// cell for each unit of its depth.
-    fn cheapest(&self, cands: &[Candidate], far_permille: i64) -> Option<(Cell, Heading)> {
-        let turn = self.params.turn_permille as i64;
-        cands
-            .iter()
-            .min_by_key(|c| {
-                c.dist as i64 * 1000 + c.turns as i64 * turn - c.depth as i64 * far_permille
-            })
-            .map(|c| (c.cell, c.first))
-    }
-
-    /// After the goal is seen: the nearest unexplored cell that could still lie on a
-    /// start-goal path shorter than the known one, `d_start(c) + d_goal(c) < known`, both
-    /// distances optimistic. Cells known open, dead ends included, are never visited again.
-    ///
-    /// Memory: the start distances are the map's numbers (modulo 126); the goal distances
-    /// come from a second search that marks a 128-byte set instead of writing numbers. The
-    /// true start distance of a cell `c` at goal distance `k` lies in
-    /// `[optimistic - k, known - k)` if `c` is relevant at all (triangle inequality), a window
-    /// narrower than 126 whenever the proof's gap is, so the residue modulo 126 decides.
-    ///
-    /// The way home: the proof is done only to go home and deliver, so of the nearest
-    /// candidates the one is taken that is cheapest counting [`BestParams::home_permille`] per
-    /// cell of its distance from the start (an optimistic fill from the start that stops once
-    /// every candidate has its distance). Without it `best` gained 3.2 % on `tsea56/`; with
-    /// it, and a wider choice before the goal is seen, 7.1 % (see docs/bench.md).
-    ///
-    /// In two parts: the relevance search, then (`Pending` in between) the candidates and the
-    /// way home.
-    fn prove_step(&mut self, k: &mut Known) -> Result<Poll<Option<(Cell, Heading)>>, Failure> {
-        let Some(goal) = k.goal else {
-            return Ok(Poll::Ready(None));
-        };
-        if self.resume == Resume::Relevant {
-            // The relevance search of the proof in `k` is done; nothing changed the map since.
-            let Some(Proof {
-                pessimistic: Some(known),
-                ..
-            }) = k.proof
-            else {
-                return Ok(Poll::Ready(None));
-            };
-            return self.prove_choice(k, known).map(Poll::Ready);
-        }
-        if k.proof.is_some() && k.proof_fill != k.flood.fills() {
-            // The proof's start distances were overwritten since: compute it again.
-            k.proof = None;
-        }
-        let Some(proof) = k.proof()? else {
-            return Ok(Poll::Ready(None));
-        };
-        let (Some(lo_len), Some(known)) = (proof.optimistic, proof.pessimistic) else {
-            return Ok(Poll::Ready(None));
-        };
-        // The map now holds the proof's start distances, pruned A*-style: a cell that even
-        // the open torus cannot join to the goal in under `known` steps is not relevant, nor
-        // is any cell behind it only.
-        let relevant = &mut self.relevant;
-        *relevant = CellSet::new();
-        let map = &k.map;
-        let modulus = DIST_MOD as u16;
-        // Goal distances, through relevant cells only: every cell on a shortest path from the
-        // goal to a relevant cell is itself within the bound, so pruning the rest loses none.
-        // `lo % 126` changes once a level: kept, so that a cell costs no division (software
-        // on the AVR, some 200 cycles each).
-        let mut level = (u16::MAX, 0u16);
-        k.flood.search(
-            map,
-            &mut self.reached,
-            goal,
-            FillMode::Optimistic,
-            |c, unexplored, k| {
-                let within = match map.number(c) {
-                    Some(v) if k < known => {
-                        let lo = lo_len.saturating_sub(k);
-                        let hi = known - k;
-                        if level.0 != k {
-                            level = (k, lo % modulus);
-                        }
-                        // The smallest x >= lo with x = v (mod 126).
-                        let mut step = v as u16 + modulus - level.1;
-                        if step >= modulus {
-                            step -= modulus;
-                        }
-                        let x = lo + step;
-                        x < hi || hi - lo >= modulus
-                    }
-                    _ => false,
-                };
-                if !within {
-                    return Visit::Prune;
-                }
-                if unexplored {
-                    relevant.insert(c);
-                }
-                Visit::Pass
-            },
-        )?;
-        self.resume = Resume::Relevant;
-        Ok(Poll::Pending)
-    }
-
-    /// The second part of [`Explorer::prove_step`]: of the nearest relevant cells, the one
-    /// cheapest counting the way home; `known` is the proof's pessimistic length.
-    fn prove_choice(
-        &mut self,
-        k: &mut Known,
-        known: u16,
-    ) -> Result<Option<(Cell, Heading)>, Failure> {
-        let (mut cands, count) = self.candidates(k, true)?;
-        let cands = &mut cands[..count];
-        if self.params.home_permille > 0 && cands.len() > 1 {
-            let mut left = cands.len();
-            let relevant = &self.relevant;
-            // Every candidate lies within `reach` of the robot on the torus.
-            let robot = k.cell;
-            let reach = cands
-                .iter()
-                .map(|x| robot.torus_distance(x.cell))
-                .max()
-                .unwrap_or(0);
-            k.flood
-                .fill_with(&mut k.map, k.start, FillMode::Optimistic, |c, _, d| {
-                    if relevant.contains(c) {
-                        if let Some(x) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
-                            x.depth = d;
-                            left -= 1;
-                            if left == 0 {
-                                return Visit::Stop;
-                            }
-                        }
-                    }
-                    // A candidate lies under `known` from the start (`d_start + d_goal <
-                    // known`), so a cell on a shortest way to it has `d` plus its distance to
-                    // the candidate under `known`; that distance is at least its torus
-                    // distance to the robot less `reach`. The rest is pruned, A*-style toward
-                    // the robot: one torus distance a cell.
-                    if d + robot.torus_distance(c).saturating_sub(reach) >= known {
-                        Visit::Prune
-                    } else {
-                        Visit::Pass
-                    }
-                })?;
-            // A candidate the fill did not number (only where the residue window was
-            // ambiguous) is at least `known` away.
-            for x in cands.iter_mut().filter(|x| x.depth == 0) {
-                x.depth = known;
-            }
-        }
-        Ok(self.cheapest(cands, -(self.params.home_permille as i64)))
     }
 
     /// A wall follower: the first open of (hand side, straight, other side, back) relative to

@@ -22,9 +22,15 @@ use crate::mapping::map::{Map, DIST_MOD, OPEN_UNREACHED, UNEXPLORED_BIT};
 mod avr;
 mod levels;
 mod marks;
+mod slice;
+#[cfg(test)]
+mod tests;
 
+use core::task::Poll;
 use levels::{overflow, Levels, Ring};
 use marks::{MapMarks, Marks, SetMarks};
+use slice::{Paused, Sliced};
+pub use slice::{ASM_CELLS_PER_POP, UNSLICED};
 
 /// Capacity of the flood queue, in cells: 511 (a ring of 512 slots, one spare, 1024 bytes).
 ///
@@ -134,6 +140,11 @@ pub struct Flood {
     /// Slots of the ring in use: `QUEUE_SLOTS`, less only in tests.
     slots: u16,
     fills: u16,
+    /// Pops the current slice may still do, and the slice's size (see [`Flood::begin_slice`]).
+    budget: u16,
+    slice: u16,
+    /// The sliced fill that ran out of its slice, if any (see [`Flood::fill_sliced`]).
+    paused: Option<Paused>,
 }
 
 /// Slots of the ring: one more than it may hold, so that full and empty differ.
@@ -225,6 +236,9 @@ impl Flood {
             queue: [0; QUEUE_SLOTS + 2],
             slots: QUEUE_SLOTS as u16,
             fills: 0,
+            budget: UNSLICED,
+            slice: UNSLICED,
+            paused: None,
         }
     }
 
@@ -243,6 +257,9 @@ impl Flood {
             queue: [0; QUEUE_SLOTS + 2],
             slots: cells + 1,
             fills: 0,
+            budget: UNSLICED,
+            slice: UNSLICED,
+            paused: None,
         }
     }
 
@@ -258,7 +275,28 @@ impl Flood {
     ///
     /// [`FloodError::SourceBlocked`] if `source` is known blocked; [`FloodError::QueueFull`]
     /// never in practice (see [`QUEUE_CAPACITY`]).
+    ///
+    /// It charges the slice (see [`Flood::begin_slice`]) a pop for every
+    /// [`ASM_CELLS_PER_POP`] cells it numbered, on every target, so that a mission is sliced
+    /// alike on the PC and the chip.
     pub fn fill(
+        &mut self,
+        map: &mut Map,
+        source: Cell,
+        mode: FillMode,
+        stop: Stop,
+    ) -> Result<Fill, FloodError> {
+        let budget = self.budget;
+        let fill = self.fill_unmetered(map, source, mode, stop);
+        self.budget = budget;
+        if let Ok(f) = &fill {
+            self.charge(f.reached / ASM_CELLS_PER_POP);
+        }
+        fill
+    }
+
+    /// [`Flood::fill`] without its charge.
+    fn fill_unmetered(
         &mut self,
         map: &mut Map,
         source: Cell,
@@ -278,6 +316,7 @@ impl Flood {
                 return Err(FloodError::SourceBlocked(source));
             }
             self.fills = self.fills.wrapping_add(1);
+            self.paused = None;
             let fill = avr::fill(
                 &mut self.queue,
                 self.slots,
@@ -320,6 +359,7 @@ impl Flood {
             }
             Stop::Target(t) if t == source => {
                 self.fills = self.fills.wrapping_add(1);
+                self.paused = None;
                 Ok(Fill {
                     found: Some((source, 0)),
                     ..Self::begin(map, source)?
@@ -388,10 +428,12 @@ impl Flood {
         mode: FillMode,
         visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
+        let marks = &mut MapMarks(map);
         match mode {
-            FillMode::Known => self.run::<_, true>(&mut MapMarks(map), source, visit),
-            FillMode::Optimistic => self.run::<_, false>(&mut MapMarks(map), source, visit),
+            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),
+            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::No),
         }
+        .map(slice::whole)
     }
 
     /// A breadth-first search like [`Flood::fill_with`] that leaves the map's numbers alone:
@@ -410,42 +452,81 @@ impl Flood {
         mode: FillMode,
         visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
-        let mut marks = SetMarks { map, reached };
+        let marks = &mut SetMarks { map, reached };
         match mode {
-            FillMode::Known => self.run::<_, true>(&mut marks, source, visit),
-            FillMode::Optimistic => self.run::<_, false>(&mut marks, source, visit),
+            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),
+            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::No),
         }
+        .map(slice::whole)
     }
 
     /// The fill; `KNOWN_ONLY` is [`FillMode::Known`] (a constant, so that each mode gets its
-    /// own tight loop).
+    /// own tight loop). With `Sliced::Yes(tag)` it pops at most the slice's budget, then keeps
+    /// where it stands and returns `Pending`; the next call with the same tag and source goes
+    /// on from there (see [`Flood::fill_sliced`]).
     fn run<M: Marks, const KNOWN_ONLY: bool>(
         &mut self,
         marks: &mut M,
         source: Cell,
         mut visit: impl FnMut(Cell, bool, u16) -> Visit,
-    ) -> Result<Fill, FloodError> {
-        self.fills = self.fills.wrapping_add(1);
-        let mut out = Self::start(marks, source)?;
+        sliced: Sliced,
+    ) -> Result<Poll<Fill>, FloodError> {
         let slots = self.slots as usize;
-        let q = &mut self.queue;
-        q[0] = source.index() as u16;
+        let resumed = match (sliced, self.paused.take()) {
+            (Sliced::Yes(tag), Some(p)) if p.tag == tag && p.source == source.index() as u16 => {
+                Some(p)
+            }
+            _ => None,
+        };
         // A ring of `slots` slots, one spare: `head == tail` only when empty. The cells of
-        // the level being popped end at `level_end`; the next level's follow.
-        let mut head = 0usize;
-        let mut tail = 1usize;
-        let mut level_end = 1usize;
-        // The distance of the cells pushed now, and its residue modulo 126.
-        let mut dist: u16 = 1;
-        let mut next_mod: u8 = 1;
+        // the level being popped end at `level_end`; the next level's follow. `dist` is the
+        // distance of the cells pushed now, `next_mod` its residue modulo 126.
+        let (mut out, mut head, mut tail, mut level_end, mut dist, mut next_mod) = match resumed
+        {
+            Some(p) => (
+                p.out,
+                p.head as usize,
+                p.tail as usize,
+                p.level_end as usize,
+                p.dist,
+                p.next_mod,
+            ),
+            None => {
+                self.fills = self.fills.wrapping_add(1);
+                let out = Self::start(marks, source)?;
+                self.queue[0] = source.index() as u16;
+                (out, 0usize, 1usize, 1usize, 1u16, 1u8)
+            }
+        };
+        let metered = self.slice != UNSLICED;
+        let q = &mut self.queue;
         // The loop ends by returning, or by breaking with the cell being looked at when the
         // ring ran full (one call of the rare path, not one per neighbour).
         let interrupted: u16 = 'fill: loop {
+            if metered {
+                if self.budget == 0 {
+                    if let Sliced::Yes(tag) = sliced {
+                        self.paused = Some(Paused {
+                            tag,
+                            source: source.index() as u16,
+                            head: head as u16,
+                            tail: tail as u16,
+                            level_end: level_end as u16,
+                            dist,
+                            next_mod,
+                            out,
+                        });
+                        return Ok(Poll::Pending);
+                    }
+                } else {
+                    self.budget -= 1;
+                }
+            }
             if head == level_end {
                 // A level is popped: the queue holds exactly the cells at `dist`.
                 let size = ring_len(head, tail, slots);
                 if size == 0 {
-                    return Ok(out);
+                    return Ok(Poll::Ready(out));
                 }
                 out.reached += size;
                 out.max_dist = dist;
@@ -467,7 +548,7 @@ impl Flood {
                             out.reached += ring_len(level_end, tail, slots) + 1;
                             out.max_dist = dist;
                             out.found = Some((Cell::from_index(n), dist));
-                            return Ok(out);
+                            return Ok(Poll::Ready(out));
                         }
                         Offer::Push => {
                             q[tail] = n;
@@ -495,7 +576,7 @@ impl Flood {
             next_mod,
             pushed: 0,
         };
-        overflow(marks, at, interrupted, state, out, KNOWN_ONLY, &mut visit)
+        overflow(marks, at, interrupted, state, out, KNOWN_ONLY, &mut visit).map(Poll::Ready)
     }
 
     /// The length of the shortest path from `from` to `to` in `mode`, or `None` if there is
@@ -516,86 +597,3 @@ impl Flood {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::mapping::map::Knowledge;
-
-    fn open_all(map: &mut Map) {
-        for i in 0..1024 {
-            map.set(Cell::from_index(i), Knowledge::Open);
-        }
-    }
-
-    #[test]
-    fn full_fill_of_open_torus() {
-        let mut map = Map::new();
-        open_all(&mut map);
-        let mut flood = Flood::new();
-        let fill = flood
-            .fill(&mut map, Cell::new(0, 0), FillMode::Known, Stop::Full)
-            .unwrap();
-        assert_eq!(fill.reached, 1024);
-        assert_eq!(fill.max_dist, 32);
-        assert_eq!(map.number(Cell::new(16, 16)), Some(32));
-        assert_eq!(map.number(Cell::new(31, 31)), Some(2));
-    }
-
-    #[test]
-    fn early_stop_reaches_nearest_unexplored() {
-        let mut map = Map::new();
-        for col in 0..5 {
-            map.set(Cell::new(3, col), Knowledge::Open);
-        }
-        for col in 0..6 {
-            map.set(Cell::new(2, col), Knowledge::Blocked);
-            map.set(Cell::new(4, col), Knowledge::Blocked);
-        }
-        map.set(Cell::new(3, 31), Knowledge::Blocked);
-        let mut flood = Flood::new();
-        let fill = flood
-            .fill(
-                &mut map,
-                Cell::new(3, 0),
-                FillMode::Known,
-                Stop::FirstUnexplored,
-            )
-            .unwrap();
-        assert_eq!(fill.found, Some((Cell::new(3, 5), 5)));
-        assert!(map.is_unexplored(Cell::new(3, 5)));
-    }
-
-    #[test]
-    fn blocked_source_is_an_error() {
-        let mut map = Map::new();
-        map.set(Cell::new(1, 1), Knowledge::Blocked);
-        let err = Flood::new()
-            .fill(&mut map, Cell::new(1, 1), FillMode::Known, Stop::Full)
-            .unwrap_err();
-        assert_eq!(err, FloodError::SourceBlocked(Cell::new(1, 1)));
-    }
-
-    #[test]
-    fn target_unexplored_in_known_mode() {
-        let mut map = Map::new();
-        map.set(Cell::new(0, 0), Knowledge::Open);
-        let mut flood = Flood::new();
-        let d = flood
-            .distance(&mut map, Cell::new(0, 0), Cell::new(0, 1), FillMode::Known)
-            .unwrap();
-        assert_eq!(d, Some(1));
-        let d = flood
-            .distance(&mut map, Cell::new(0, 0), Cell::new(0, 2), FillMode::Known)
-            .unwrap();
-        assert_eq!(d, None);
-        let d = flood
-            .distance(
-                &mut map,
-                Cell::new(0, 0),
-                Cell::new(5, 5),
-                FillMode::Optimistic,
-            )
-            .unwrap();
-        assert_eq!(d, Some(10));
-    }
-}

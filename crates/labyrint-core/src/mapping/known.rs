@@ -15,13 +15,14 @@ use crate::mapping::failure::Failure;
 use crate::mapping::flood::{FillMode, Flood, Stop};
 use crate::mapping::map::{Knowledge, Map};
 use crate::mapping::observe::{close_extent, Extent, Observation};
-use crate::mapping::proof::Proof;
+use crate::mapping::proof::{Proof, ProofWork};
+use core::task::Poll;
 use crate::mapping::route::{quarter_turns, walk};
 
 /// The robot's knowledge of the maze and of where it is.
 ///
-/// Memory: map 1024 B, flood engine 1032 B, the visited set 128 B, and some 40 B of pose,
-/// extent and proof.
+/// Memory: map 1024 B, flood engine 1060 B, the visited set 128 B, and some 50 B of pose,
+/// extent, proof and the proof's work under way.
 pub struct Known {
     pub(crate) map: Map,
     pub(crate) flood: Flood,
@@ -36,6 +37,8 @@ pub struct Known {
     /// [`Flood::fills`] when the proof was computed: while it is unchanged, the map holds the
     /// proof's start distances.
     pub(crate) proof_fill: u16,
+    /// The proof being computed over several calls ([`Known::proof_poll`]).
+    proof_work: ProofWork,
     /// Cells driven so far.
     pub(crate) moves: u32,
 }
@@ -54,6 +57,7 @@ impl Known {
             goal: None,
             proof: None,
             proof_fill: 0,
+            proof_work: ProofWork::default(),
             moves: 0,
         }
     }
@@ -86,6 +90,13 @@ impl Known {
     /// Cells driven so far.
     pub fn moves(&self) -> u32 {
         self.moves
+    }
+
+    /// A new decision begins: work left paused by the last one (if it was never finished)
+    /// is forgotten.
+    pub(crate) fn begin_decision(&mut self) {
+        self.flood.abandon();
+        self.proof_work = ProofWork::default();
     }
 
     /// Writes what the robot sees where it stands into the map (closing the spare torus row
@@ -122,6 +133,8 @@ impl Known {
             return Ok(None);
         };
         if self.proof.is_none() {
+            // In one go: whatever was paused is overwritten.
+            self.proof_work = ProofWork::default();
             self.proof = Some(Proof::check(
                 &mut self.flood,
                 &mut self.map,
@@ -131,6 +144,29 @@ impl Known {
             self.proof_fill = self.flood.fills();
         }
         Ok(self.proof)
+    }
+
+    /// [`Known::proof`] spread over calls within the flood engine's slices: `Pending` while
+    /// it is being computed (the map must not change until it is `Ready`).
+    ///
+    /// # Errors
+    ///
+    /// If a fill fails.
+    pub(crate) fn proof_poll(&mut self) -> Result<Poll<Option<Proof>>, Failure> {
+        let Some(goal) = self.goal else {
+            return Ok(Poll::Ready(None));
+        };
+        if self.proof.is_none() {
+            let work = self
+                .proof_work
+                .poll(&mut self.flood, &mut self.map, self.start, goal)?;
+            let Poll::Ready(p) = work else {
+                return Ok(Poll::Pending);
+            };
+            self.proof = Some(p);
+            self.proof_fill = self.flood.fills();
+        }
+        Ok(Poll::Ready(self.proof))
     }
 
     /// Whether `cell` may still hold something to learn: not visited, not known blocked.

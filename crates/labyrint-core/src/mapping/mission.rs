@@ -20,6 +20,15 @@ use crate::mapping::observe::Observation;
 use crate::mapping::proof::Proof;
 use core::task::Poll;
 
+/// Cells of flood fill a call of [`Mission::begin`] or [`Mission::resume`] may do (cells
+/// popped from the portable loop's queue; the chip's assembly fill counts a quarter of that a
+/// cell): the slice after which a decision yields.
+///
+/// Measured on the chip (`cargo xtask avr-bench`, docs/firmware.md): the dearest pop, the
+/// proof-relevance search's, costs some 450 cycles, so a slice is at most some 100,000
+/// cycles of a tick's 400,000 and its 200,000 budget, beside some 50,000 of the rest.
+pub const SLICE_POPS: u16 = 200;
+
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Task {
@@ -89,9 +98,11 @@ pub enum Motion {
 
 /// The robot's mind at cell level: what it knows, how it explores, and the task.
 ///
-/// Memory: map 1024 B, flood engine 1032 B, three cell sets of 128 B (visited, and two for the
-/// proof-relevance search), and some 100 B of pose, task, proof and strategy state: at most
-/// 2.5 KB on the chip, the map's 1 KB and 1.5 KB for the rest (the `size` test pins it).
+/// Memory: map 1024 B, flood engine 1060 B (its queue, and where a paused fill stands), three
+/// cell sets of 128 B (visited, and two for the proof-relevance search), the candidate slots
+/// of [`Strategy::Best`] (80 B: kept here, not on the stack, so that a decision can pause in
+/// their fills) and some 130 B of pose, task, proof and strategy state: at most 2.625 KB on
+/// the chip, the map's 1 KB and 1.625 KB for the rest (the `size` test pins it).
 pub struct Mission {
     known: Known,
     explorer: Explorer,
@@ -99,6 +110,8 @@ pub struct Mission {
     delivered: bool,
     loaded: bool,
     failure: Option<Failure>,
+    /// Cells of fill a call may do ([`SLICE_POPS`] unless set).
+    slice: u16,
 }
 
 impl Mission {
@@ -111,12 +124,21 @@ impl Mission {
             delivered: false,
             loaded: false,
             failure: None,
+            slice: SLICE_POPS,
         }
     }
 
     /// The same mission with other tuning of [`Strategy::Best`].
     pub fn with_params(mut self, params: BestParams) -> Mission {
         self.explorer.params = params;
+        self
+    }
+
+    /// The same mission with another slice: at most `pops` cells of fill a call (at least
+    /// 1; [`crate::mapping::flood::UNSLICED`] for whole decisions in one call). The decisions
+    /// are the same whatever the slice; only the number of calls they take changes.
+    pub fn with_slice(mut self, pops: u16) -> Mission {
+        self.slice = pops.max(1);
         self
     }
 
@@ -213,25 +235,30 @@ impl Mission {
     }
 
     /// Takes in what the robot sees where it stands and starts the decision: the next motion
-    /// if it is ready, else `Pending`, and [`Mission::resume`] goes on with it. A decision
-    /// yields at most twice, where its work so far is kept (after computing the proof, after
-    /// the relevance search of [`Strategy::Best`]): the chip spreads its flood fills over
-    /// control ticks so that no tick runs past its budget. The map does not change while a
-    /// decision is pending; the result is the same as [`Mission::step`]'s.
+    /// if it is ready, else `Pending`, and [`Mission::resume`] goes on with it. Each call
+    /// does at most [`SLICE_POPS`] cells of flood fill (and one whole fill of the chip's
+    /// fast loop, see [`crate::mapping::flood`]): a decision yields when that slice is used,
+    /// keeping its work so far, so that the chip spreads its fills over control ticks and no
+    /// tick runs past its budget. The map does not change while a decision is pending; the
+    /// result is the same as [`Mission::step`]'s.
     pub fn begin(&mut self, obs: &Observation) -> Poll<Result<Motion, Failure>> {
         if let Some(f) = self.failure {
             return Poll::Ready(Err(f));
         }
+        self.known.begin_decision();
+        self.explorer.begin_decision();
         self.known.observe(obs);
         self.resume()
     }
 
     /// Goes on with the decision [`Mission::begin`] left pending (without one, decides
-    /// afresh from the map as it is).
+    /// afresh from the map as it is), within a new slice (of [`SLICE_POPS`] unless
+    /// [`Mission::with_slice`] set another).
     pub fn resume(&mut self) -> Poll<Result<Motion, Failure>> {
         if let Some(f) = self.failure {
             return Poll::Ready(Err(f));
         }
+        self.known.flood.begin_slice(self.slice);
         match self.decide() {
             Ok(Poll::Pending) => Poll::Pending,
             Ok(Poll::Ready(m)) => Poll::Ready(Ok(m)),
@@ -257,6 +284,10 @@ impl Mission {
                     } else {
                         self.task = Task::PickUp;
                     }
+                }
+                // A route is a whole fill: in a call of its own unless this one is fresh.
+                Task::Return | Task::Deliver if !k.flood.fresh_slice() => {
+                    return Ok(Poll::Pending)
                 }
                 Task::Return => {
                     let h = k.toward(k.start)?;
@@ -462,15 +493,15 @@ mod tests {
 
 #[cfg(test)]
 mod size {
-    /// The planner's whole state is static and small: map 1024 B, flood engine 1032 B (511
-    /// cells and a spare slot, two counter words of the chip's loop, the ring's size and a
-    /// fill counter), three cell sets 384 B, and a few words: within the budget of the map's
-    /// 1 KB plus 1.5 KB.
+    /// The planner's whole state is static and small: map 1024 B, flood engine 1060 B (511
+    /// cells and a spare slot, two counter words of the chip's loop, the ring's size, a fill
+    /// counter, the slice and a paused fill's 24 B), three cell sets 384 B, the candidate
+    /// slots 80 B, and a few words: within the budget of the map's 1 KB plus 1.625 KB.
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
-        assert!(size <= 1024 + 1536, "Mission is {size} bytes");
+        assert!(size <= 1024 + 1664, "Mission is {size} bytes");
         assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
-        assert_eq!(core::mem::size_of::<crate::Flood>(), 1032);
+        assert_eq!(core::mem::size_of::<crate::Flood>(), 1060);
     }
 }

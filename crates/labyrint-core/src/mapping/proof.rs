@@ -9,6 +9,73 @@
 use crate::mapping::cell::Cell;
 use crate::mapping::flood::{FillMode, Flood, FloodError, Visit};
 use crate::mapping::map::Map;
+use core::task::Poll;
+
+/// The tag of the proof's sliced fill (see [`Flood::fill_sliced`]).
+const TAG: u8 = 1;
+
+/// A proof computed over several calls, the chip's control ticks (see
+/// [`crate::mapping::flood`]'s slices): the pessimistic length, then the optimistic fill, which
+/// may pause and go on. [`Proof::check`] is the same done in one go.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ProofWork {
+    /// The pessimistic length, once its fill is done.
+    pessimistic: Option<Option<u16>>,
+    /// The goal's distance in the optimistic fill, once it is numbered.
+    reached: Option<u16>,
+}
+
+impl ProofWork {
+    /// Goes on with the proof of the map (unchanged since the first call): `Pending` while
+    /// the slice runs out first. A call that finds the slice used already leaves the
+    /// pessimistic fill (a whole fill) to the next. Once `Ready`, the work is reset.
+    ///
+    /// # Errors
+    ///
+    /// As [`Flood::fill`].
+    pub fn poll(
+        &mut self,
+        flood: &mut Flood,
+        map: &mut Map,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Poll<Proof>, FloodError> {
+        let pessimistic = match self.pessimistic {
+            Some(p) => p,
+            None if !flood.fresh_slice() => return Ok(Poll::Pending),
+            None => {
+                let p = flood.distance(map, start, goal, FillMode::Known)?;
+                self.pessimistic = Some(p);
+                p
+            }
+        };
+        let bound = pessimistic.unwrap_or(u16::MAX);
+        let reached = &mut self.reached;
+        let fill = flood.fill_sliced(TAG, map, start, FillMode::Optimistic, |c, _, d| {
+            if d + c.torus_distance(goal) >= bound {
+                Visit::Prune
+            } else {
+                if c == goal {
+                    *reached = Some(d);
+                }
+                Visit::Pass
+            }
+        })?;
+        if fill.is_pending() {
+            return Ok(Poll::Pending);
+        }
+        let optimistic = if start == goal {
+            Some(0)
+        } else {
+            self.reached.or(pessimistic)
+        };
+        *self = ProofWork::default();
+        Ok(Poll::Ready(Proof {
+            optimistic,
+            pessimistic,
+        }))
+    }
+}
 
 /// The two bounds on the start-goal distance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -53,27 +120,11 @@ impl Proof {
         start: Cell,
         goal: Cell,
     ) -> Result<Proof, FloodError> {
-        let pessimistic = flood.distance(map, start, goal, FillMode::Known)?;
-        let bound = pessimistic.unwrap_or(u16::MAX);
-        let mut reached = None;
-        flood.fill_with(map, start, FillMode::Optimistic, |c, _, d| {
-            if d + c.torus_distance(goal) >= bound {
-                Visit::Prune
-            } else {
-                if c == goal {
-                    reached = Some(d);
-                }
-                Visit::Pass
+        let mut work = ProofWork::default();
+        flood.unsliced(|flood| loop {
+            if let Poll::Ready(p) = work.poll(flood, map, start, goal)? {
+                return Ok(p);
             }
-        })?;
-        let optimistic = if start == goal {
-            Some(0)
-        } else {
-            reached.or(pessimistic)
-        };
-        Ok(Proof {
-            optimistic,
-            pessimistic,
         })
     }
 
