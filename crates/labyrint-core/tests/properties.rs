@@ -7,6 +7,9 @@ use labyrint_core::{
 use proptest::prelude::*;
 use std::collections::VecDeque;
 
+mod common;
+use common::map_strategy;
+
 /// Reference breadth-first distances on the torus; `passable` decides per cell.
 fn reference_bfs(passable: &dyn Fn(Cell) -> bool, source: Cell) -> Vec<Option<u32>> {
     let mut dist = vec![None; 1024];
@@ -34,37 +37,6 @@ fn reference_fill(map: &Map, optimistic: bool, source: Cell) -> Vec<Option<u32>>
         Knowledge::Blocked => false,
     };
     reference_bfs(&passable, source)
-}
-
-fn knowledge_of(code: u8, wall_pct: u8, unknown_pct: u8) -> Knowledge {
-    if code < wall_pct {
-        Knowledge::Blocked
-    } else if code < wall_pct.saturating_add(unknown_pct) {
-        Knowledge::Unexplored
-    } else {
-        Knowledge::Open
-    }
-}
-
-fn map_strategy() -> impl Strategy<Value = (Map, Cell)> {
-    (
-        prop::collection::vec(0u8..100, 1024),
-        0u8..60,
-        0u8..40,
-        0u16..1024,
-    )
-        .prop_map(|(codes, wall, unknown, src)| {
-            let mut map = Map::new();
-            for (i, &code) in codes.iter().enumerate() {
-                map.set(
-                    Cell::from_index(i as u16),
-                    knowledge_of(code, wall, unknown),
-                );
-            }
-            let source = Cell::from_index(src);
-            map.set(source, Knowledge::Open);
-            (map, source)
-        })
 }
 
 proptest! {

@@ -5,30 +5,8 @@ use labyrint_core::{Cell, CellSet, Fill, FillMode, Flood, Knowledge, Map, Visit}
 use proptest::prelude::*;
 use std::task::Poll;
 
-fn map_strategy() -> impl Strategy<Value = (Map, Cell)> {
-    (
-        prop::collection::vec(0u8..100, 1024),
-        0u8..50,
-        0u8..50,
-        0u16..1024,
-    )
-        .prop_map(|(codes, wall, unknown, src)| {
-            let mut map = Map::new();
-            for (i, &code) in codes.iter().enumerate() {
-                let k = if code < wall {
-                    Knowledge::Blocked
-                } else if code < wall.saturating_add(unknown) {
-                    Knowledge::Unexplored
-                } else {
-                    Knowledge::Open
-                };
-                map.set(Cell::from_index(i as u16), k);
-            }
-            let source = Cell::from_index(src);
-            map.set(source, Knowledge::Open);
-            (map, source)
-        })
-}
+mod common;
+use common::map_strategy;
 
 /// A visit that prunes some cells, stops at `stop` and logs every call.
 fn visit<'a>(
@@ -139,7 +117,9 @@ fn another_fill_or_another_tag_starts_afresh() {
     let source = Cell::new(3, 4);
     let mut reference = open_torus();
     let whole = Flood::new()
-        .fill_with(&mut reference, source, FillMode::Known, |_, _, _| Visit::Pass)
+        .fill_with(&mut reference, source, FillMode::Known, |_, _, _| {
+            Visit::Pass
+        })
         .unwrap();
     for interloper in 0..3 {
         let mut map = open_torus();
@@ -209,7 +189,10 @@ fn whole_fills_charge_the_slice_and_unsliced_work_does_not_pause() {
             Visit::Pass
         })
         .unwrap();
-    assert!(next.is_pending(), "a spent slice pauses a sliced fill at once");
+    assert!(
+        next.is_pending(),
+        "a spent slice pauses a sliced fill at once"
+    );
     let whole = flood.unsliced(|f| {
         f.fill_sliced(1, &mut map, Cell::new(0, 0), FillMode::Known, |_, _, _| {
             Visit::Pass

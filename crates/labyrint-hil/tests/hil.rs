@@ -183,6 +183,19 @@ fn tsea56_015() {
     mission("tsea56/tsea56-015.maze");
 }
 
+/// The worst tick of the corpus before decisions were sliced (635,712 cycles, 3 overruns):
+/// the optimistic fills flood most of the unexplored torus around the maze.
+#[test]
+fn tsea56_037() {
+    mission("tsea56/tsea56-037.maze");
+}
+
+/// The most overruns of the corpus before decisions were sliced (22).
+#[test]
+fn tsea56_005() {
+    mission("tsea56/tsea56-005.maze");
+}
+
 /// The firmware with one tick 500,000 cycles longer (feature `inject-overrun`, tick 300):
 /// the whole-tick checks catch it, as an overrun and a tick far over budget.
 #[test]

@@ -481,8 +481,7 @@ impl Flood {
         // A ring of `slots` slots, one spare: `head == tail` only when empty. The cells of
         // the level being popped end at `level_end`; the next level's follow. `dist` is the
         // distance of the cells pushed now, `next_mod` its residue modulo 126.
-        let (mut out, mut head, mut tail, mut level_end, mut dist, mut next_mod) = match resumed
-        {
+        let (mut out, mut head, mut tail, mut level_end, mut dist, mut next_mod) = match resumed {
             Some(p) => (
                 p.out,
                 p.head as usize,
@@ -596,4 +595,3 @@ impl Flood {
         Ok(fill.found.map(|(_, d)| d))
     }
 }
-

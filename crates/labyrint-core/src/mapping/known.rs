@@ -16,8 +16,8 @@ use crate::mapping::flood::{FillMode, Flood, Stop};
 use crate::mapping::map::{Knowledge, Map};
 use crate::mapping::observe::{close_extent, Extent, Observation};
 use crate::mapping::proof::{Proof, ProofWork};
-use core::task::Poll;
 use crate::mapping::route::{quarter_turns, walk};
+use core::task::Poll;
 
 /// The robot's knowledge of the maze and of where it is.
 ///

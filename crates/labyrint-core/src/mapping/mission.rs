@@ -27,7 +27,7 @@ use core::task::Poll;
 /// Measured on the chip (`cargo xtask avr-bench`, docs/firmware.md): the dearest pop, the
 /// proof-relevance search's, costs some 450 cycles, so a slice is at most some 100,000
 /// cycles of a tick's 400,000 and its 200,000 budget, beside some 50,000 of the rest.
-pub const SLICE_POPS: u16 = 200;
+pub const SLICE_POPS: u16 = 96;
 
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -286,9 +286,7 @@ impl Mission {
                     }
                 }
                 // A route is a whole fill: in a call of its own unless this one is fresh.
-                Task::Return | Task::Deliver if !k.flood.fresh_slice() => {
-                    return Ok(Poll::Pending)
-                }
+                Task::Return | Task::Deliver if !k.flood.fresh_slice() => return Ok(Poll::Pending),
                 Task::Return => {
                     let h = k.toward(k.start)?;
                     return Ok(Poll::Ready(go(k, h)));
