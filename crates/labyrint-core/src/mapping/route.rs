@@ -202,6 +202,16 @@ impl<const N: usize> Route<N> {
     }
 }
 
+/// The residue modulo 126 before `r`.
+#[inline]
+pub(crate) fn prev_residue(r: u8) -> u8 {
+    if r == 0 {
+        DIST_MOD - 1
+    } else {
+        r - 1
+    }
+}
+
 /// Walks from `from` down the numbers of the last fill, `dist` steps, preferring to keep the
 /// heading (then right, left, back), and calls `visit(cell, heading)` with each cell entered
 /// and the heading it is entered with. Stops early, returning that cell, when `visit` returns
@@ -222,9 +232,12 @@ pub fn walk(
         return Err(RouteError::NotReached(from));
     }
     let (mut cell, mut heading, mut d) = (from, heading, dist);
+    // The residue of `d` modulo 126, counted down with it (no division a step: a software
+    // one on the AVR, some 200 cycles).
+    let mut want = (dist % DIST_MOD as u16) as u8;
     while d > 0 {
         d -= 1;
-        let want = (d % DIST_MOD as u16) as u8;
+        want = prev_residue(want);
         let next = [
             heading,
             heading.turned(crate::Turn::Right),

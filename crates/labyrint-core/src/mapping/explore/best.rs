@@ -13,7 +13,7 @@ use crate::mapping::flood::{FillMode, Visit};
 use crate::mapping::known::Known;
 use crate::mapping::map::DIST_MOD;
 use crate::mapping::proof::Proof;
-use crate::mapping::route::quarter_turns;
+use crate::mapping::route::{prev_residue, quarter_turns};
 use core::task::Poll;
 
 impl Explorer {
@@ -141,10 +141,12 @@ impl Explorer {
         if fill.is_pending() {
             return Ok(Poll::Pending);
         }
-        // The numbers are distances from the robot: walk each candidate's route backwards.
+        // The numbers are distances from the robot: walk each candidate's route backwards
+        // (charged to the slice, four steps a pop).
         let mut kept = 0;
         for i in 0..self.count as usize {
             let c = self.cands[i];
+            k.flood.charge(c.dist / 4);
             if let Some((first, turns)) = Explorer::back_route(k, c.cell, c.dist) {
                 self.cands[kept] = Candidate { first, turns, ..c };
                 kept += 1;
@@ -161,9 +163,11 @@ impl Explorer {
         let (mut cell, mut d) = (target, dist);
         let mut last: Option<Heading> = None;
         let mut turns = 0;
+        // The residue of `d`, counted down with it: no division a step.
+        let mut want = (dist % DIST_MOD as u16) as u8;
         while d > 0 {
             d -= 1;
-            let want = (d % DIST_MOD as u16) as u8;
+            want = prev_residue(want);
             let order = match last {
                 Some(h) => [h, h.turned(Turn::Right), h.turned(Turn::Left), h.reversed()],
                 None => Heading::ALL,

@@ -101,8 +101,9 @@ impl Flood {
         self.paused = None;
     }
 
-    /// Charges `pops` to the slice.
-    pub(super) fn charge(&mut self, pops: u16) {
+    /// Charges `pops` to the slice: work done beside the fills (a route read back down the
+    /// numbers, some four steps a pop).
+    pub(crate) fn charge(&mut self, pops: u16) {
         if self.slice != UNSLICED {
             self.budget = self.budget.saturating_sub(pops);
         }
