@@ -448,7 +448,7 @@ fn avr_bench(options: &[String]) -> Result<(), String> {
     let elf = firmware_elf("avr-bench").display().to_string();
     let fw = firmware_elf("labyrint-firmware").display().to_string();
     // The decision benchmark's mazes, in the order the benchmark ELF embeds them.
-    let mazes: Vec<String> = ["tsea56-000", "tsea56-001", "tsea56-002"]
+    let mazes: Vec<String> = ["tsea56-000", "tsea56-001", "tsea56-004"]
         .iter()
         .map(|m| {
             firmware_dir()

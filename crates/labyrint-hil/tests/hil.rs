@@ -183,17 +183,18 @@ fn tsea56_015() {
     mission("tsea56/tsea56-015.maze");
 }
 
-/// The worst tick of the corpus before decisions were sliced (635,712 cycles, 3 overruns):
-/// the optimistic fills flood most of the unexplored torus around the maze.
+/// Before decisions were sliced its worst tick was 598,016 cycles (5 overruns): the
+/// optimistic fills flood most of the unexplored torus around the maze. Sliced, it is the
+/// tightest of the corpus.
 #[test]
-fn tsea56_037() {
-    mission("tsea56/tsea56-037.maze");
+fn tsea56_004() {
+    mission("tsea56/tsea56-004.maze");
 }
 
-/// The most overruns of the corpus before decisions were sliced (22).
+/// Before decisions were sliced: 530,304 cycles and 24 overruns.
 #[test]
-fn tsea56_005() {
-    mission("tsea56/tsea56-005.maze");
+fn tsea56_022() {
+    mission("tsea56/tsea56-022.maze");
 }
 
 /// The firmware with one tick 500,000 cycles longer (feature `inject-overrun`, tick 300):

@@ -1,7 +1,7 @@
-//! The half-explored map the chip benchmarks flood (`firmware/labyrint-firmware/benches/`):
-//! the map of a best-strategy mission on `micromouse/86.maze` after 300 steps, kept in the
-//! repository and checked here to be exactly what the simulator makes. Regenerate it with
-//! `LABYRINT_BLESS=1 cargo test -p labyrint-sim --test bench_map`.
+//! The files the chip benchmarks read (`firmware/labyrint-firmware/benches/`): the half-explored
+//! map it floods, the map of a best-strategy mission on `micromouse/86.maze` after 300 steps,
+//! kept in the repository and checked here to be exactly what the simulator makes (regenerate
+//! it with `LABYRINT_BLESS=1 cargo test -p labyrint-sim --test bench_map`), and its mazes.
 
 use labyrint_core::{StopRule, Strategy};
 use labyrint_maze::parse_file;
@@ -29,4 +29,17 @@ fn half_explored_bench_map_is_current() {
         bytes.as_slice(),
         "regenerate with LABYRINT_BLESS=1"
     );
+}
+
+/// The decision benchmark's mazes are the corpus's, byte for byte (its expected decision
+/// count is computed on the PC from the corpus files).
+#[test]
+fn decision_bench_mazes_are_the_corpus_files() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    for m in ["tsea56-000", "tsea56-001", "tsea56-004"] {
+        let kept = root.join(format!("../../firmware/labyrint-firmware/benches/{m}.maze"));
+        let corpus = root.join(format!("../../../shared/mazes/tsea56/{m}.maze"));
+        let (kept, corpus) = (std::fs::read(&kept).unwrap(), std::fs::read(&corpus).unwrap());
+        assert!(kept == corpus, "benches/{m}.maze differs from the corpus");
+    }
 }
