@@ -24,10 +24,11 @@ use core::task::Poll;
 /// popped from the portable loop's queue; the chip's assembly fill counts a quarter of that a
 /// cell): the slice after which a decision yields.
 ///
-/// Measured on the chip (`cargo xtask avr-bench`, docs/firmware.md): the dearest pop, the
-/// proof-relevance search's, costs some 450 cycles, so a slice is at most some 100,000
-/// cycles of a tick's 400,000 and its 200,000 budget, beside some 50,000 of the rest.
-pub const SLICE_POPS: u16 = 96;
+/// Measured on the chip (`cargo xtask avr-bench --decisions`, docs/firmware.md): a pop with
+/// its callbacks costs 1,000 to 1,300 cycles in the dearest fills, so a slice is at most some
+/// 100,000 cycles of a tick's 400,000 and its 200,000 budget, beside some 70,000 of the rest
+/// of the tick.
+pub const SLICE_POPS: u16 = 80;
 
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

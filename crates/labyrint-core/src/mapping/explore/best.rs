@@ -49,12 +49,17 @@ impl Explorer {
         // every candidate has one).
         let cands = &mut self.cands[..self.count as usize];
         let mut left = cands.iter().filter(|x| x.depth == 0).count();
+        let visited = &k.visited;
         let fill = k.flood.fill_sliced(
             tag::DEPTH,
             &mut k.map,
             k.start,
             FillMode::Known,
             |c, _, d| {
+                // Candidates are unvisited: most cells are not, and cost no scan of the slots.
+                if visited.contains(c) {
+                    return Visit::Pass;
+                }
                 if let Some(slot) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
                     slot.depth = d;
                     left -= 1;
@@ -142,11 +147,11 @@ impl Explorer {
             return Ok(Poll::Pending);
         }
         // The numbers are distances from the robot: walk each candidate's route backwards
-        // (charged to the slice, four steps a pop).
+        // (charged to the slice, two steps a pop).
         let mut kept = 0;
         for i in 0..self.count as usize {
             let c = self.cands[i];
-            k.flood.charge(c.dist / 4);
+            k.flood.charge(c.dist / 2);
             if let Some((first, turns)) = Explorer::back_route(k, c.cell, c.dist) {
                 self.cands[kept] = Candidate { first, turns, ..c };
                 kept += 1;
