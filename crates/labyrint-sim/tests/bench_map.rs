@@ -39,7 +39,10 @@ fn decision_bench_mazes_are_the_corpus_files() {
     for m in ["tsea56-000", "tsea56-001", "tsea56-004"] {
         let kept = root.join(format!("../../firmware/labyrint-firmware/benches/{m}.maze"));
         let corpus = root.join(format!("../../../shared/mazes/tsea56/{m}.maze"));
-        let (kept, corpus) = (std::fs::read(&kept).unwrap(), std::fs::read(&corpus).unwrap());
+        let (kept, corpus) = (
+            std::fs::read(&kept).unwrap(),
+            std::fs::read(&corpus).unwrap(),
+        );
         assert!(kept == corpus, "benches/{m}.maze differs from the corpus");
     }
 }
