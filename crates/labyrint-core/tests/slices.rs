@@ -69,7 +69,7 @@ proptest! {
         prop_assert_eq!(sliced_map.bytes(), whole_map.bytes());
         // A pop a cell numbered before the last level, at most: every slice but the last
         // was spent.
-        prop_assert!(calls as u32 <= whole.reached as u32 / pops as u32 + 2, "{calls} calls");
+        prop_assert!(calls <= whole.reached as u32 / pops as u32 + 2, "{calls} calls");
     }
 
     /// A search (marks in a set, the map read only) in slices: the same marks and result.
