@@ -184,8 +184,8 @@ fn tsea56_015() {
 }
 
 /// Before decisions were sliced its worst tick was 598,016 cycles (5 overruns): the
-/// optimistic fills flood most of the unexplored torus around the maze. Sliced, it is the
-/// tightest of the corpus.
+/// optimistic fills flood most of the unexplored torus around the maze. Sliced, it is among
+/// the tightest of the corpus (164,032 cycles; the worst, `-002`, 166,144).
 #[test]
 fn tsea56_004() {
     mission("tsea56/tsea56-004.maze");

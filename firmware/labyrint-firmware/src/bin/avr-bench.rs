@@ -10,7 +10,7 @@
 //! | 1 | full flood fill of an empty (all open) 32 x 32 map |
 //! | 2 | early-stop flood on a half-explored corpus map (`benches/half-explored.map`) |
 //! | 3 | the proof check (two fills) on that map |
-//! | 4 | the planner's decision at each cell of whole cell-level missions on `tsea56-000`, `-001` and `-004` (`benches/`; `-004` the tightest of the corpus): the part of it that one control tick runs ([`Mission::begin`]) |
+//! | 4 | the planner's decision at each cell of whole cell-level missions on `tsea56-000`, `-001` and `-004` (`benches/`; `-004` the worst tick of the corpus before decisions were sliced, among the tightest after): the part of it that one control tick runs ([`Mission::begin`]) |
 //! | 5 | the control step in a corridor |
 //! | 6 | the control step at a junction (an opening on both sides) |
 //! | 7 | one pulse per random fill on which the chip's fill was checked against the portable one |
