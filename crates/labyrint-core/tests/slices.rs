@@ -138,11 +138,18 @@ fn another_fill_or_another_tag_starts_afresh() {
                     })
                     .unwrap();
             }
-            // A sliced fill of another site.
+            // A sliced fill of another site, from the same source but pruning other cells:
+            // were it taken for the first, the first would go on with its numbers.
             1 => {
                 flood.begin_slice(10);
                 let other = flood
-                    .fill_sliced(2, &mut map, source, FillMode::Known, |_, _, _| Visit::Pass)
+                    .fill_sliced(2, &mut map, source, FillMode::Known, |c, _, _| {
+                        if c.col() % 2 == 1 {
+                            Visit::Prune
+                        } else {
+                            Visit::Pass
+                        }
+                    })
                     .unwrap();
                 assert!(other.is_pending());
             }
