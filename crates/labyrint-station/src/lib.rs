@@ -7,9 +7,12 @@
 //! - [`hub`]: the station's model of the robot and the messages for the pages.
 //! - [`record`]: every session recorded, and read back for replay.
 //! - [`server`]: axum, the page, one WebSocket per page.
+//! - [`guard`]: who may talk to it: its own `Host`, its own `Origin`, a token beyond the
+//!   loopback.
 //!
 //! [`run`] puts them together for `labyrint station` and `labyrint replay`.
 
+pub mod guard;
 pub mod hub;
 pub mod link;
 pub mod record;
@@ -24,14 +27,21 @@ use std::path::PathBuf;
 use std::sync::mpsc::channel;
 use std::time::{Duration, Instant};
 
+/// Told the page's address and the token (if one is required) once the server listens.
+pub type OnListen = Box<dyn FnOnce(std::net::SocketAddr, Option<&str>) + Send>;
+
 /// What `labyrint station` and `labyrint replay` were asked for.
 pub struct Options {
-    /// TCP port on 127.0.0.1 (0: any free one).
-    pub port: u16,
+    /// Where to listen: 127.0.0.1 and a port (0: any free one), or beyond the loopback with
+    /// a `token`.
+    pub listen: std::net::SocketAddr,
+    /// The token every request must show (required beyond the loopback).
+    pub token: Option<String>,
     /// Where to record the session (`None`: not recorded; a replay never is).
     pub record: Option<PathBuf>,
-    /// Called with the page's address once the server listens.
-    pub on_listen: Box<dyn FnOnce(std::net::SocketAddr) + Send>,
+    /// Called with the page's address (and the token's query, if any) once the server
+    /// listens.
+    pub on_listen: OnListen,
 }
 
 /// A link that plays back the telemetry of `recording` at `speed` times its pace; commands
@@ -69,8 +79,11 @@ pub fn replay(recording: Recording, speed: f64) -> Link {
 ///
 /// # Errors
 ///
-/// If the port cannot be bound, the recording cannot be created, or the server fails.
+/// If the address cannot be bound, the recording cannot be created, a non-loopback address
+/// comes without a token, or the server fails.
 pub fn run(link: Link, source: StationMsg, opts: Options) -> Result<(), String> {
+    // Checked before anything is created.
+    guard::Guard::new(opts.listen, opts.token.clone())?;
     let name = match &source {
         StationMsg::Source { name, .. } => name.clone(),
         _ => String::new(),
@@ -84,12 +97,13 @@ pub fn run(link: Link, source: StationMsg, opts: Options) -> Result<(), String> 
         .build()
         .map_err(|e| format!("cannot start the server's runtime: {e}"))?;
     rt.block_on(async move {
-        let listener = tokio::net::TcpListener::bind(("127.0.0.1", opts.port))
+        let listener = tokio::net::TcpListener::bind(opts.listen)
             .await
-            .map_err(|e| format!("127.0.0.1:{}: {e}", opts.port))?;
+            .map_err(|e| format!("{}: {e}", opts.listen))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
-        (opts.on_listen)(addr);
-        server::serve(listener, link, Hub::new(recorder), source)
+        let guard = guard::Guard::new(addr, opts.token.clone())?;
+        (opts.on_listen)(addr, guard.token());
+        server::serve(listener, link, Hub::new(recorder), source, guard)
             .await
             .map_err(|e| format!("server: {e}"))
     })

@@ -1,6 +1,7 @@
 //! The web server: the page, and a WebSocket per page carrying telemetry (JSON, one message
 //! per WebSocket message) to it and commands (JSON [`ToRobot`]) from it.
 
+use crate::guard::{self, Guard};
 use crate::hub::{Hub, PageMsg, StationMsg};
 use crate::link::Link;
 use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
@@ -30,6 +31,8 @@ fn json(m: &PageMsg) -> String {
 
 /// Serves the station on `listener` until the process ends: telemetry from `link` goes
 /// through `hub` (model, recording) to every page; commands from pages go to the robot.
+/// Every request passes `guard` first ([`guard`]: the station's own `Host`, its own
+/// `Origin` on the WebSocket, the token beyond the loopback).
 ///
 /// # Errors
 ///
@@ -39,6 +42,7 @@ pub async fn serve(
     link: Link,
     hub: Hub,
     source: StationMsg,
+    guard: Guard,
 ) -> std::io::Result<()> {
     let (pages, _) = broadcast::channel::<String>(8192);
     let hub = Arc::new(Mutex::new(hub));
@@ -78,7 +82,11 @@ pub async fn serve(
     let router = Router::new()
         .route("/", get(|| async { Html(INDEX_HTML) }))
         .route("/ws", get(ws))
-        .with_state(app);
+        .with_state(app)
+        .layer(axum::middleware::from_fn_with_state(
+            Arc::new(guard),
+            guard::layer,
+        ));
     axum::serve(listener, router).await
 }
 

@@ -1,7 +1,7 @@
 //! The station in a real browser: headless Chromium driven over WebDriver (chromedriver).
 //! The page loads; a mission started from the page updates the map; a gain slider changes
 //! the gain the robot reports; "Stop" ends the mission; a manual drive by key presses moves
-//! the robot. A screenshot
+//! the robot; a page on another origin cannot open the station's WebSocket. A screenshot
 //! of the station during the mission is saved to `target/station-screenshot.png`.
 //!
 //! Needs Debian's `chromium` and `chromium-driver` (`cargo xtask install-deps`); fails, and
@@ -11,6 +11,7 @@ use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
 use labyrint_sim::physics::Config;
+use labyrint_station::guard::Guard;
 use labyrint_station::hub::{Hub, StationMsg};
 use labyrint_station::record::Recorder;
 use labyrint_station::{link, server};
@@ -37,7 +38,7 @@ struct Browsers(PathBuf);
 impl Drop for Browsers {
     fn drop(&mut self) {
         let _ = std::process::Command::new("pkill")
-            .arg("-f")
+            .args(["-f", "--"])
             .arg(format!("--user-data-dir={}", self.0.display()))
             .status();
         let _ = std::fs::remove_dir_all(&self.0);
@@ -70,6 +71,35 @@ async fn wait_for(c: &Client, script: &str, secs: u64, what: &str) {
     panic!("{what}: `{script}` not true after {secs} s");
 }
 
+/// A web server on another port (so another origin) whose page tries to drive the station at
+/// `station`: it opens the station's WebSocket and, if that opens, starts a mission. The page
+/// sets `window.outcome` to `"opened"` or `"refused"`.
+async fn hostile_page(station: std::net::SocketAddr) -> std::net::SocketAddr {
+    use tokio::io::{AsyncReadExt, AsyncWriteExt};
+    let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
+    let addr = listener.local_addr().unwrap();
+    let html = format!(
+        "<!doctype html><title>hostile</title><script>\
+         const ws = new WebSocket('ws://{station}/ws');\
+         ws.onopen = () => {{ ws.send('\"StartMission\"'); window.outcome = 'opened'; }};\
+         ws.onerror = () => {{ if (window.outcome === undefined) window.outcome = 'refused'; }};\
+         </script>"
+    );
+    tokio::spawn(async move {
+        while let Ok((mut s, _)) = listener.accept().await {
+            let mut buf = [0u8; 4096];
+            let _ = s.read(&mut buf).await;
+            let head = format!(
+                "HTTP/1.1 200 OK\r\nContent-Type: text/html\r\nContent-Length: {}\r\nConnection: close\r\n\r\n",
+                html.len()
+            );
+            let _ = s.write_all(head.as_bytes()).await;
+            let _ = s.write_all(html.as_bytes()).await;
+        }
+    });
+    addr
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn station_in_headless_chromium() {
     for tool in [CHROMIUM, CHROMEDRIVER] {
@@ -93,7 +123,8 @@ async fn station_in_headless_chromium() {
         name: "browser test".into(),
         replay: false,
     };
-    tokio::spawn(server::serve(listener, link, hub, source));
+    let guard = Guard::new(addr, None).unwrap();
+    tokio::spawn(server::serve(listener, link, hub, source, guard));
 
     // chromedriver on a free port.
     let port = std::net::TcpListener::bind("127.0.0.1:0")
@@ -256,6 +287,22 @@ async fn station_in_headless_chromium() {
     )
     .await;
     assert_eq!(lost, json!(0), "no frame lost on the way (sequence gaps)");
+
+    // 6. A page on another origin cannot reach the robot: its WebSocket is refused (403).
+    let hostile = hostile_page(addr).await;
+    c.goto(&format!("http://{hostile}/")).await.unwrap();
+    wait_for(
+        &c,
+        "return window.outcome !== undefined",
+        10,
+        "the hostile page's WebSocket settles",
+    )
+    .await;
+    assert_eq!(
+        js(&c, "return window.outcome").await,
+        json!("refused"),
+        "a WebSocket from another origin"
+    );
     c.close().await.unwrap();
     // The session was recorded.
     let rec = labyrint_station::record::Recording::read(&record).unwrap();

@@ -3,9 +3,11 @@
 use crate::common::load;
 use clap::Args;
 use labyrint_sim::physics::Config;
+use labyrint_station::guard::Guard;
 use labyrint_station::hub::StationMsg;
 use labyrint_station::record::Recording;
 use labyrint_station::{link, Options};
+use std::net::{IpAddr, SocketAddr};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{SystemTime, UNIX_EPOCH};
@@ -16,6 +18,11 @@ pub struct StationArgs {
     /// Port on 127.0.0.1 for the page (0: any free one).
     #[arg(long, default_value_t = 8018)]
     port: u16,
+    /// Serve beyond 127.0.0.1: an address (`0.0.0.0`, `192.168.1.5`) or address and port.
+    /// Every request then needs the random token printed at start (in the URL once, then a
+    /// cookie).
+    #[arg(long, value_name = "ADDR")]
+    listen: Option<String>,
     /// The simulated robot's maze (default: the built-in maze).
     #[arg(long, conflicts_with = "serial")]
     maze: Option<PathBuf>,
@@ -53,13 +60,44 @@ pub struct ReplayArgs {
     /// Port on 127.0.0.1 for the page.
     #[arg(long, default_value_t = 8018)]
     port: u16,
+    /// Serve beyond 127.0.0.1 (as for `station --listen`), with a token.
+    #[arg(long, value_name = "ADDR")]
+    listen: Option<String>,
     /// Playback speed (2: twice as fast).
     #[arg(long, default_value_t = 1.0)]
     speed: f64,
 }
 
-fn announce(addr: std::net::SocketAddr) {
-    println!("ground station: http://{addr}/  (Ctrl-C to stop)");
+fn announce(addr: SocketAddr, token: Option<&str>) {
+    match token {
+        Some(t) => println!(
+            "ground station: http://{addr}/?token={t}  (open this URL once; Ctrl-C to stop)"
+        ),
+        None => println!("ground station: http://{addr}/  (Ctrl-C to stop)"),
+    }
+}
+
+/// Where to listen and the token that needs: 127.0.0.1:`port` without one, `--listen ADDR`
+/// (an address, or an address and port) with a fresh random token unless it is a loopback
+/// address.
+fn listen_on(listen: Option<&str>, port: u16) -> Result<(SocketAddr, Option<String>), String> {
+    let Some(a) = listen else {
+        return Ok((SocketAddr::from(([127, 0, 0, 1], port)), None));
+    };
+    let addr = a
+        .parse::<SocketAddr>()
+        .or_else(|_| a.parse::<IpAddr>().map(|ip| SocketAddr::new(ip, port)))
+        .map_err(|_| {
+            format!(
+                "--listen {a:?}: not an IP address or address:port (e.g. 0.0.0.0 or 0.0.0.0:8018)"
+            )
+        })?;
+    let token = if addr.ip().is_loopback() {
+        None
+    } else {
+        Some(Guard::random_token()?)
+    };
+    Ok((addr, token))
 }
 
 /// Runs `labyrint station`.
@@ -67,6 +105,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
     if !(args.speed > 0.0 && args.speed <= 100.0) {
         return Err(format!("--speed {}: must be in (0, 100]", args.speed));
     }
+    let (listen, token) = listen_on(args.listen.as_deref(), args.port)?;
     let (name, link) = match &args.serial {
         Some(path) => (
             format!("serial {path} at {} baud", args.baud),
@@ -109,7 +148,8 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             replay: false,
         },
         Options {
-            port: args.port,
+            listen,
+            token,
             record: Some(record),
             on_listen: Box::new(announce),
         },
@@ -144,13 +184,15 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode, String> {
     if !(args.speed > 0.0 && args.speed <= 100.0) {
         return Err(format!("--speed {}: must be in (0, 100]", args.speed));
     }
+    let (listen, token) = listen_on(args.listen.as_deref(), args.port)?;
     let rec = Recording::read(&args.file)?;
     let name = format!("replay of {} ({})", args.file.display(), rec.header.source);
     labyrint_station::run(
         labyrint_station::replay(rec, args.speed),
         StationMsg::Source { name, replay: true },
         Options {
-            port: args.port,
+            listen,
+            token,
             record: None,
             on_listen: Box::new(announce),
         },
