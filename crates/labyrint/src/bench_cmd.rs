@@ -1,7 +1,9 @@
 //! `labyrint bench`: strategies and stop rules compared over many mazes, in parallel, at
 //! cell level (or, with `--physics`, the mission in the physics simulator).
 
-use crate::common::{cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport};
+use crate::common::{
+    cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
+};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_core::{StopRule, Strategy, TimeModel};
@@ -37,6 +39,9 @@ pub struct BenchArgs {
     /// Motor gain mismatch in the physics simulator.
     #[arg(long, default_value_t = 0.05)]
     mismatch: f64,
+    /// Faults and placement of the physics runs.
+    #[command(flatten)]
+    faults: FaultArgs,
 }
 
 /// Runs `labyrint bench`.
@@ -48,6 +53,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             &args.stop,
             args.seeds,
             args.mismatch,
+            args.faults.faults()?,
             args.json,
         );
     }

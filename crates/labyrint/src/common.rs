@@ -7,6 +7,7 @@ use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
 use labyrint_maze::{parse, parse_file, Maze};
 use labyrint_sim::cell::{lower_bound_ms, Run};
+use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::{Config, PhysicsRun};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -40,6 +41,45 @@ pub fn parse_strategy(s: &str) -> Result<Strategy, String> {
 /// A stop rule by its command-line name (clap value parser).
 pub fn parse_stop(s: &str) -> Result<StopRule, String> {
     StopRule::from_name(s).ok_or_else(|| format!("unknown stop rule {s:?}: use proven or explored"))
+}
+
+/// The fault options of `run` and the physics bench.
+#[derive(clap::Args, Clone, Debug)]
+pub struct FaultArgs {
+    /// Inject a fault: KIND or KIND=course|severe (repeatable). Kinds: placement, ir-garbage,
+    /// ir-off, ir-stuck, ir-wrong, gyro-drift, slip, motor-weak, floor-false, frames, bump
+    /// (docs/reliability.md).
+    #[arg(long = "fault", value_name = "KIND[=LEVEL]", value_parser = Faults::parse_one)]
+    pub faults: Vec<(FaultKind, Level)>,
+    /// The start pose: random in the start square (placement at course level, the default)
+    /// or centre.
+    #[arg(long, default_value = "random", value_parser = ["random", "centre"])]
+    pub placement: String,
+}
+
+impl FaultArgs {
+    /// The faults asked for.
+    ///
+    /// # Errors
+    ///
+    /// If `--placement centre` comes with a placement fault.
+    pub fn faults(&self) -> Result<Faults, String> {
+        let mut f = if self.placement == "centre" {
+            Faults::NONE
+        } else {
+            Faults::DEFAULT
+        };
+        for &(k, l) in &self.faults {
+            if k == FaultKind::Placement && self.placement == "centre" {
+                return Err(format!(
+                    "--fault placement={} contradicts --placement centre",
+                    l.name()
+                ));
+            }
+            f.set(k, Some(l));
+        }
+        Ok(f)
+    }
 }
 
 /// The report line on the delivered route.
@@ -194,6 +234,14 @@ pub struct PhysicsReport {
     pub junctions_missed: u32,
     pub sim_wall_s: f64,
     pub sim_time_s: f64,
+    /// The faults of the run, `KIND=LEVEL`.
+    pub faults: Vec<String>,
+    /// Exploring ended with the stop rule met: the route was claimed a shortest path.
+    pub proven_claimed: bool,
+    /// The claim was false (wrong goal, or not the true shortest length).
+    pub false_proof: bool,
+    /// Ended by the time limit.
+    pub time_limit: bool,
 }
 
 /// The report of a physics run.
@@ -229,6 +277,14 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         junctions_missed: r.junctions_missed,
         sim_wall_s: r.sim_wall_s,
         sim_time_s: r.sim_s,
+        faults: cfg
+            .faults
+            .on()
+            .map(|(k, l)| format!("{}={}", k.name(), l.name()))
+            .collect(),
+        proven_claimed: r.proven_claimed,
+        false_proof: r.false_proof,
+        time_limit: r.timed_out,
     }
 }
 

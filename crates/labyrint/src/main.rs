@@ -9,6 +9,7 @@
 mod bench_cmd;
 mod common;
 mod explore_cmd;
+mod faults_cmd;
 mod hil_cmd;
 mod maze_cmd;
 mod run_cmd;
@@ -41,6 +42,8 @@ enum Command {
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
     Bench(bench_cmd::BenchArgs),
+    /// The fault matrix: every fault at course and severe level, against a clean run.
+    Faults(faults_cmd::FaultsArgs),
     /// The ground station in the browser: live map, sensors, manual driving, tuning.
     Station(station_cmd::StationArgs),
     /// Play a recorded station session back in the station.
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Hil(args) => hil_cmd::hil(args),
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => bench_cmd::bench(args),
+        Command::Faults(args) => faults_cmd::faults(args),
         Command::Station(args) => station_cmd::station(args),
         Command::Replay(args) => station_cmd::replay(args),
     };

@@ -2,10 +2,11 @@
 
 use crate::common::{
     load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
-    write_mission_svg, PhysicsReport,
+    write_mission_svg, FaultArgs, PhysicsReport,
 };
 use clap::Args;
 use labyrint_core::{StopRule, Strategy};
+use labyrint_sim::physics::faults::Faults;
 use labyrint_sim::physics::{self, Config};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -46,11 +47,18 @@ pub struct RunArgs {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    faults: FaultArgs,
 }
 
 /// The settings of a run from the command line.
-pub fn config(args: &RunArgs) -> Config {
+///
+/// # Errors
+///
+/// If the fault options contradict each other.
+pub fn config(args: &RunArgs) -> Result<Config, String> {
     let mut cfg = Config {
+        faults: args.faults.faults()?,
         seed: args.seed,
         mismatch: args.mismatch,
         noise: args.noise,
@@ -68,13 +76,13 @@ pub fn config(args: &RunArgs) -> Config {
     if let Some(v) = args.speed {
         cfg.params.speed_mm_s = v;
     }
-    cfg
+    Ok(cfg)
 }
 
 /// Runs `labyrint run`.
 pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let (name, maze) = load(args.maze.as_deref())?;
-    let cfg = config(&args);
+    let cfg = config(&args)?;
     let r = physics::run(&maze, &cfg);
     let rep = physics_report(&name, &maze, &cfg, &r);
     if let Some(path) = &args.svg {
@@ -93,6 +101,19 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             rep.stop,
             rep.seed,
             cfg.mismatch * 100.0
+        );
+        let faults: Vec<_> = cfg
+            .faults
+            .on()
+            .map(|(k, l)| format!("{} ({})", k.name(), k.describe(l)))
+            .collect();
+        println!(
+            "  faults: {}",
+            if faults.is_empty() {
+                "none (centred start)".into()
+            } else {
+                faults.join("; ")
+            }
         );
         print_mission(&rep, &r.phase_s);
         println!(
@@ -129,6 +150,7 @@ pub fn bench_physics(
     stops: &[StopRule],
     seeds: u64,
     mismatch: f64,
+    faults: Faults,
     json: bool,
 ) -> Result<ExitCode, String> {
     use indicatif::{ProgressBar, ProgressStyle};
@@ -171,6 +193,7 @@ pub fn bench_physics(
                 mismatch,
                 strategy,
                 stop,
+                faults,
                 ..Config::default()
             };
             let rep = physics_report(name, maze, &cfg, &physics::run(maze, &cfg));

@@ -73,7 +73,8 @@ pub trait Hardware {
 
 /// One tick: the PC's commands and the sensor frame in, the buttons read (the PC's count as
 /// pressed too), one robot step, motors and telemetry out. `None` (motors untouched) if no
-/// sensor frame has come.
+/// sensor frame has come; the robot is told ([`Robot::frame_missed`]), so that its yaw
+/// integrates the next frame's rate over both ticks.
 pub fn control_step<H: Hardware, L: PcLink>(
     robot: &mut Robot,
     link: &mut L,
@@ -82,7 +83,11 @@ pub fn control_step<H: Hardware, L: PcLink>(
     while let Some(b) = hw.pc_byte() {
         link.receive(b, robot);
     }
-    let frame = hw.sensor_frame()?;
+    let Some(frame) = hw.sensor_frame() else {
+        // Lost on the link, or late: the next frame's gyro reading stands for both ticks.
+        robot.frame_missed();
+        return None;
+    };
     let (start, loaded) = hw.buttons();
     let (pc_start, pc_loaded) = link.buttons();
     let inputs = Inputs {

@@ -113,6 +113,8 @@ pub struct Mission {
     failure: Option<Failure>,
     /// Cells of fill a call may do ([`SLICE_POPS`] unless set).
     slice: u16,
+    /// Exploring ended with the stop rule met: the route is claimed the shortest.
+    claimed: bool,
 }
 
 impl Mission {
@@ -126,6 +128,7 @@ impl Mission {
             loaded: false,
             failure: None,
             slice: SLICE_POPS,
+            claimed: false,
         }
     }
 
@@ -204,6 +207,13 @@ impl Mission {
         self.failure
     }
 
+    /// Whether exploring ended with the stop rule met, so that the route the robot returns
+    /// and delivers on is claimed a shortest path (proven, or everything reachable
+    /// explored).
+    pub fn claimed(&self) -> bool {
+        self.claimed
+    }
+
     /// Moves (cells driven) so far.
     pub fn moves(&self) -> u32 {
         self.known.moves()
@@ -277,7 +287,10 @@ impl Mission {
                 Task::Explore => match self.explorer.explore(k)? {
                     Poll::Pending => return Ok(Poll::Pending),
                     Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
-                    Poll::Ready(None) => self.task = Task::Return,
+                    Poll::Ready(None) => {
+                        self.claimed = true;
+                        self.task = Task::Return;
+                    }
                 },
                 Task::Return if k.cell == k.start => {
                     if self.delivered {

@@ -28,6 +28,7 @@ pub const MOTOR_TAU_S: f64 = 0.06;
 pub(crate) const DT: f64 = 0.001;
 
 /// The robot's body: pose, wheel speeds, motor gains, wheel travel, contact.
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Body {
     pub(crate) x: f64,
     pub(crate) y: f64,
@@ -43,7 +44,7 @@ pub(crate) struct Body {
 
 impl Body {
     /// A point `(fx, fy)` of the robot's frame (x forward, y left) in world coordinates.
-    pub(crate) fn to_world(&self, fx: f64, fy: f64) -> (f64, f64) {
+    pub(crate) fn world_point(&self, fx: f64, fy: f64) -> (f64, f64) {
         let (c, s) = (self.a.cos(), self.a.sin());
         (self.x + fx * c - fy * s, self.y + fx * s + fy * c)
     }
@@ -64,17 +65,18 @@ fn motor_target(cmd: MotorCommand, gain: f64) -> f64 {
     }
 }
 
-/// One millisecond of the body: motors, kinematics, contacts (counted in `contacts`).
+/// One millisecond of the body: motors (each side's gain times `torque`), kinematics with
+/// `slip`, contacts (counted in `contacts`).
 pub(crate) fn physics_step(
     maze: &Maze,
     b: &mut Body,
     cmds: (MotorCommand, MotorCommand),
-    slip: f64,
+    (slip, torque): (f64, (f64, f64)),
     contacts: &mut u32,
 ) {
     let k = DT / MOTOR_TAU_S;
-    b.vl += (motor_target(cmds.0, b.gain_l) - b.vl) * k;
-    b.vr += (motor_target(cmds.1, b.gain_r) - b.vr) * k;
+    b.vl += (motor_target(cmds.0, b.gain_l * torque.0) - b.vl) * k;
+    b.vr += (motor_target(cmds.1, b.gain_r * torque.1) - b.vr) * k;
     b.travel_l += b.vl * DT;
     b.travel_r += b.vr * DT;
     let ground = 1.0 - slip;
@@ -84,22 +86,7 @@ pub(crate) fn physics_step(
     b.x += v * b.a.cos() * DT;
     b.y += v * b.a.sin() * DT;
     b.a += w * DT;
-    let (hl, hw) = (ROBOT_LENGTH_M / 2.0, ROBOT_WIDTH_M / 2.0);
-    let outline = [
-        (hl, hw),
-        (hl, -hw),
-        (-hl, hw),
-        (-hl, -hw),
-        (hl, 0.0),
-        (-hl, 0.0),
-        (0.0, hw),
-        (0.0, -hw),
-    ];
-    let hit = outline.iter().any(|&(fx, fy)| {
-        let (x, y) = b.to_world(fx, fy);
-        blocked(maze, x, y)
-    });
-    if hit {
+    if body_hits(maze, b) {
         if !b.in_contact {
             *contacts += 1;
         }
@@ -110,4 +97,24 @@ pub(crate) fn physics_step(
     } else {
         b.in_contact = false;
     }
+}
+
+/// Whether the body's outline (corners and the middles of its sides) touches a wall.
+pub(crate) fn body_hits(maze: &Maze, b: &Body) -> bool {
+    let (hl, hw) = (ROBOT_LENGTH_M / 2.0, ROBOT_WIDTH_M / 2.0);
+    [
+        (hl, hw),
+        (hl, -hw),
+        (-hl, hw),
+        (-hl, -hw),
+        (hl, 0.0),
+        (-hl, 0.0),
+        (0.0, hw),
+        (0.0, -hw),
+    ]
+    .iter()
+    .any(|&(fx, fy)| {
+        let (x, y) = b.world_point(fx, fy);
+        blocked(maze, x, y)
+    })
 }

@@ -5,22 +5,25 @@
 //! | [`world`] | the maze as 0.4 m blocks, coordinates, ray casting |
 //! | [`body`] | the robot's outline, motors (dead band, saturation, time constant, mismatch), kinematics, slip, contacts |
 //! | `sensors` | the side and front IR sensors (ray, Sharp-like curve, noise, 10-bit ADC, the core's table), gyro, encoders, floor sensor |
+//! | [`faults`] | fault models at two levels: placement, IR garbage / off / stuck / wrong panels, gyro drift, slip, a weak motor, false floor marks, lost and corrupted frames, knocks |
 //! | `scoring` | ground truth: lateral offset and heading error in straight corridors, true junction edges against detected ones |
 //!
 //! This file couples them: [`World`] is one run's world (body, clock, scoring) that a control
 //! module, in process ([`run`]) or on the simulated chip (`labyrint-hil`), drives through
-//! [`World::inputs`], [`World::report`] and [`World::advance`]. A fault model that changes
-//! what the sensors or the body do finds its place beside `sensors` and `body`.
+//! [`World::inputs`], [`World::report`] and [`World::advance`]. The fault models
+//! ([`faults`]) act through `sensors` and `body`, and on the link in [`run`].
 //!
 //! Deterministic: the same maze, settings and seed give the same run, bit for bit.
 
 pub mod body;
+pub mod faults;
 mod scoring;
 mod sensors;
 pub mod world;
 
 use crate::frame::Frame;
 use body::{physics_step, Body, DT};
+use faults::{FaultState, Faults};
 use labyrint_core::control::hal::{control_step, Hardware};
 use labyrint_core::control::robot::{Inputs, MotorCommand, Params, Robot, State};
 use labyrint_core::control::sensor::{SensorFrame, T_S_MS};
@@ -43,6 +46,8 @@ pub struct Config {
     pub noise: f64,
     /// Wheel slip, 0 none.
     pub slip: f64,
+    /// Faults ([`faults`]); by default the robot is placed at random in the start square.
+    pub faults: Faults,
     /// The control module's settings.
     pub params: Params,
     /// Exploration strategy.
@@ -64,6 +69,7 @@ impl Default for Config {
             mismatch: 0.05,
             noise: 1.0,
             slip: 0.0,
+            faults: Faults::DEFAULT,
             params: Params::default(),
             strategy: Strategy::Best,
             stop: StopRule::Proven,
@@ -112,6 +118,14 @@ pub struct PhysicsRun {
     pub sim_s: f64,
     /// Every distinct change of state the control module made, in first-seen order.
     pub transitions: Vec<(State, State)>,
+    /// The mission ended exploring with its stop rule met: it claimed its route a shortest
+    /// path.
+    pub proven_claimed: bool,
+    /// A claim that is false: the goal the robot believes in is not the maze's, or its
+    /// shortest known start-goal length is not the true shortest path's.
+    pub false_proof: bool,
+    /// The run was ended by the time limit.
+    pub timed_out: bool,
 }
 
 impl PhysicsRun {
@@ -139,12 +153,14 @@ pub struct World<'a> {
     maze: &'a Maze,
     cfg: Config,
     rng: Rng,
+    faults: FaultState,
     body: Body,
     bias: f64,
     t: f64,
     sample: u64,
     pickup_since: Option<f64>,
     last_state: State,
+    last_phase: Phase,
     scoring: Scoring,
     last_cell: (isize, isize),
     delivering: bool,
@@ -161,7 +177,7 @@ impl<'a> World<'a> {
         let mut rng = Rng::new(cfg.seed);
         let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
         let start = maze.start();
-        let body = Body {
+        let mut body = Body {
             x: start.col as f64 * CELL_M + CELL_M / 2.0,
             y: -(start.row as f64 * CELL_M + CELL_M / 2.0),
             a: heading_angle(maze.heading()),
@@ -174,10 +190,13 @@ impl<'a> World<'a> {
             in_contact: false,
         };
         let bias = cfg.noise * 0.02 * rng.gauss();
+        let mut faults = FaultState::new(cfg.faults, cfg.seed, maze);
+        faults.place(&mut body);
         World {
             maze,
             cfg: *cfg,
             rng,
+            faults,
             scoring: Scoring::new(&body),
             body,
             bias,
@@ -185,6 +204,7 @@ impl<'a> World<'a> {
             sample: 0,
             pickup_since: None,
             last_state: State::Idle,
+            last_phase: Phase::Explore,
             last_cell: (start.row as isize, start.col as isize),
             delivering: false,
             started: Instant::now(),
@@ -203,9 +223,10 @@ impl<'a> World<'a> {
         let f = sense(
             self.maze,
             &self.body,
-            &mut self.rng,
-            self.cfg.noise,
+            (&mut self.rng, self.cfg.noise),
             self.bias,
+            self.t,
+            &mut self.faults,
         );
         Inputs {
             frame: f,
@@ -233,6 +254,7 @@ impl<'a> World<'a> {
         if self.t >= START_AT_S && state != State::Done && state != State::Failed {
             let i = Phase::ALL.iter().position(|&p| p == r.phase).unwrap_or(0);
             out.phase_s[i] += T_S_MS as f64 / 1000.0;
+            self.last_phase = r.phase;
             self.delivering = r.phase == Phase::Deliver;
         }
         // Ground truth in straight driving.
@@ -259,6 +281,25 @@ impl<'a> World<'a> {
         }
         if self.t > self.cfg.time_limit_s {
             out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
+            out.timed_out = true;
+            return true;
+        }
+        false
+    }
+
+    /// A tick in which the control module got no frame: only the clocks go on. Returns
+    /// whether the time limit is reached.
+    pub fn report_idle(&mut self) -> bool {
+        if self.t >= START_AT_S && !matches!(self.last_state, State::Done | State::Failed) {
+            let i = Phase::ALL
+                .iter()
+                .position(|&p| p == self.last_phase)
+                .unwrap_or(0);
+            self.out.phase_s[i] += T_S_MS as f64 / 1000.0;
+        }
+        if self.t > self.cfg.time_limit_s {
+            self.out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
+            self.out.timed_out = true;
             return true;
         }
         false
@@ -267,15 +308,18 @@ impl<'a> World<'a> {
     /// The physics until the next sample, with these motor commands.
     pub fn advance(&mut self, cmds: (MotorCommand, MotorCommand)) {
         let steps = (T_S_MS as f64 / 1000.0 / DT).round() as usize;
+        let slip = self.cfg.slip + self.faults.slip(self.t);
+        let torque = self.faults.torque(self.t);
         for _ in 0..steps {
             physics_step(
                 self.maze,
                 &mut self.body,
                 cmds,
-                self.cfg.slip,
+                (slip, torque),
                 &mut self.out.collisions,
             );
         }
+        self.faults.bump(self.t, self.maze, &mut self.body);
         self.t += T_S_MS as f64 / 1000.0;
         self.sample += 1;
     }
@@ -318,10 +362,12 @@ struct SimHardware<'w, 'a> {
 }
 
 impl Hardware for SimHardware<'_, '_> {
+    /// The world's frame as the link delivers it: with the `frames` fault, lost or
+    /// corrupted on the wire (the buttons are wired, not on the link).
     fn sensor_frame(&mut self) -> Option<SensorFrame> {
         let i = self.world.inputs();
         self.buttons = (i.start, i.loaded);
-        Some(i.frame)
+        self.world.faults.link(i.frame)
     }
 
     fn buttons(&mut self) -> (bool, bool) {
@@ -342,16 +388,22 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let mut world = World::new(maze, cfg);
     let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
     let mut link = RemoteLink::new(1);
+    let mut cmds = Default::default();
     loop {
         let mut hw = SimHardware {
             world: &mut world,
             buttons: (false, false),
-            cmds: Default::default(),
+            cmds,
         };
         let Some(o) = control_step(&mut robot, &mut link, &mut hw) else {
-            break;
+            // No frame this tick (lost on the link): the motors keep their commands.
+            if world.report_idle() {
+                break;
+            }
+            world.advance(cmds);
+            continue;
         };
-        let cmds = hw.cmds;
+        cmds = hw.cmds;
         let over = world.report(Report {
             state: robot.state(),
             phase: robot.mission().phase(),
@@ -363,6 +415,25 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         world.advance(cmds);
     }
     let failure = robot.mission().failure().map(|f| f.to_string());
-    let map = robot.mission().map();
-    world.finish(failure, |p| !map.is_unexplored(frame.to_map(p)))
+    let mut mission = robot.into_mission();
+    let (claimed, false_proof) = claim(maze, &frame, &mut mission);
+    let map = mission.map();
+    let mut out = world.finish(failure, |p| !map.is_unexplored(frame.to_map(p)));
+    out.proven_claimed = claimed;
+    out.false_proof = false_proof;
+    out
+}
+
+/// Whether the mission claimed its route a shortest path, and whether that claim is false
+/// against the maze file (the robot's goal is not the maze's goal, or its shortest known
+/// start-goal length is not the true shortest).
+pub fn claim(maze: &Maze, frame: &Frame, mission: &mut Mission) -> (bool, bool) {
+    if !mission.claimed() {
+        return (false, false);
+    }
+    let true_goal = frame.to_map(maze.goal());
+    let right_goal = mission.goal() == Some(true_goal);
+    let length = mission.proof().ok().flatten().and_then(|p| p.pessimistic);
+    let right_length = length.map(u32::from) == maze.shortest_path();
+    (true, !(right_goal && right_length))
 }

@@ -118,7 +118,7 @@ impl Edges {
         // Ground truth: is the cell beside each sensor blocked?
         let walls: [bool; 4] = std::array::from_fn(|i| {
             let (fx, fy, dir) = SIDE_SENSORS[i];
-            let (sx, sy) = body.to_world(fx, fy);
+            let (sx, sy) = body.world_point(fx, fy);
             let a = body.a + dir;
             blocked(maze, sx + 0.2 * a.cos(), sy + 0.2 * a.sin())
         });

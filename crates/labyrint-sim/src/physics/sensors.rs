@@ -1,26 +1,64 @@
 //! The sensors, sampled every `T_s = 20 ms`: the four side IR sensors and the forward one by
 //! ray casting, through a Sharp-like distance-to-voltage curve, Gaussian noise, a 10-bit ADC
 //! and the core's linearisation table; a gyro with bias and noise; wheel encoders; the floor
-//! sensor over the goal's black square.
+//! sensor over the goal's black square. The run's faults (`faults`) act on the ray (panels
+//! that read far, a sensor that is off), on the ADC value (garbage, a frozen sensor), on the
+//! gyro's bias and on the floor (dark marks).
 
 use super::body::{Body, TRACK_M};
-use super::world::{cell_at, ray};
+use super::faults::FaultState;
+use super::world::{cell_at, ray_panel};
 use labyrint_core::control::sensor::{
     front_mm, side_mm, FRONT_C, FRONT_K, SIDE_C, SIDE_K, UM_PER_TICK,
 };
 use labyrint_core::SensorFrame;
 use labyrint_maze::{Maze, Rng};
 
-/// One Sharp-like reading: true distance in m to the sensor module's millimetres.
-fn reading(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64, side: bool) -> u16 {
+/// One Sharp-like reading: true distance in m to the 10-bit ADC value.
+fn adc(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64) -> u16 {
     let d_mm = (d_m * 1000.0).max(min_mm);
     let mv = k as f64 / (d_mm + c as f64);
     let mv = mv * (1.0 + noise * 0.012 * rng.gauss()) + noise * 4.0 * rng.gauss();
-    let adc = (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16;
-    if side {
-        side_mm(adc)
+    (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16
+}
+
+/// Range of the side sensors' rays, m.
+const SIDE_RANGE_M: f64 = 0.6;
+/// Range of the front sensor's ray, m.
+const FRONT_RANGE_M: f64 = 1.2;
+
+/// IR sensor `i` (0..4 side, 4 front) from `(x, y)` along `a`: the ray (a far-reading panel
+/// read farther, a sensor that is off read at its range's end), the ADC with noise, the
+/// faults on the ADC value.
+#[allow(clippy::too_many_arguments)]
+fn ir(
+    maze: &Maze,
+    (x, y, a): (f64, f64, f64),
+    i: usize,
+    t: f64,
+    rng: &mut Rng,
+    noise: f64,
+    faults: &mut FaultState,
+) -> u16 {
+    let side = i < 4;
+    let range = if side { SIDE_RANGE_M } else { FRONT_RANGE_M };
+    let (mut d, panel) = ray_panel(maze, x, y, a, range);
+    if let Some(p) = panel {
+        d = (d * faults.panel_factor(p)).min(range);
+    }
+    if faults.ir_off(i, t) {
+        d = range;
+    }
+    let v = if side {
+        adc(rng, noise, d, SIDE_K, SIDE_C, 40.0)
     } else {
-        front_mm(adc)
+        adc(rng, noise, d, FRONT_K, FRONT_C, 100.0)
+    };
+    let v = faults.adc(i, t, v);
+    if side {
+        side_mm(v)
+    } else {
+        front_mm(v)
     }
 }
 
@@ -32,16 +70,23 @@ pub(crate) const SIDE_SENSORS: [(f64, f64, f64); 4] = [
     (0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h2: right front
 ];
 
-/// This sample's frame: what the sensors read of the maze from the body's pose.
-pub(crate) fn sense(maze: &Maze, body: &Body, rng: &mut Rng, noise: f64, bias: f64) -> SensorFrame {
+/// This sample's frame at time `t`: what the sensors read of the maze from the body's pose,
+/// with the run's faults.
+pub(crate) fn sense(
+    maze: &Maze,
+    body: &Body,
+    (rng, noise): (&mut Rng, f64),
+    bias: f64,
+    t: f64,
+    faults: &mut FaultState,
+) -> SensorFrame {
     let mut side = [0u16; 4];
     for (i, &(fx, fy, dir)) in SIDE_SENSORS.iter().enumerate() {
-        let (sx, sy) = body.to_world(fx, fy);
-        let d = ray(maze, sx, sy, body.a + dir, 0.6);
-        side[i] = reading(rng, noise, d, SIDE_K, SIDE_C, 40.0, true);
+        let (sx, sy) = body.world_point(fx, fy);
+        side[i] = ir(maze, (sx, sy, body.a + dir), i, t, rng, noise, faults);
     }
-    let d = ray(maze, body.x, body.y, body.a, 1.2);
-    let front = reading(rng, noise, d, FRONT_K, FRONT_C, 100.0, false);
+    let front = ir(maze, (body.x, body.y, body.a), 4, t, rng, noise, faults);
+    let bias = bias + faults.gyro_drift(t);
     let rate = (body.vr - body.vl) / TRACK_M + bias + noise * 0.005 * rng.gauss();
     let tick = UM_PER_TICK as f64 / 1e6;
     let goal = maze.goal();
@@ -52,6 +97,7 @@ pub(crate) fn sense(maze: &Maze, body: &Body, rng: &mut Rng, noise: f64, bias: f
         gyro_mrad_s: (rate * 1000.0).round().clamp(-32000.0, 32000.0) as i16,
         enc_left: ((body.travel_l / tick).floor() as i64).rem_euclid(65536) as u16,
         enc_right: ((body.travel_r / tick).floor() as i64).rem_euclid(65536) as u16,
-        on_goal: (r, c) == (goal.row as isize, goal.col as isize),
+        on_goal: (r, c) == (goal.row as isize, goal.col as isize)
+            || faults.dark_mark(body.x, body.y),
     }
 }

@@ -25,12 +25,21 @@ pub(crate) fn blocked(maze: &Maze, x: f64, y: f64) -> bool {
 
 /// Distance from `(x, y)` along direction `a` to the first blocked cell, up to `max` m.
 pub fn ray(maze: &Maze, x: f64, y: f64, a: f64, max: f64) -> f64 {
+    ray_panel(maze, x, y, a, max).0
+}
+
+/// A wall panel: the blocked cell `(row, col)` and its face (0 west, 1 east, 2 north,
+/// 3 south: the side the ray came from).
+pub(crate) type Panel = (isize, isize, u8);
+
+/// [`ray`], and the panel it hit (`None`: nothing within `max`, or starting in a block).
+pub(crate) fn ray_panel(maze: &Maze, x: f64, y: f64, a: f64, max: f64) -> (f64, Option<Panel>) {
     // Grid traversal (Amanatides-Woo) in cell units with rows growing southward.
     let (gx, gy) = (x / CELL_M, -y / CELL_M);
     let (dx, dy) = (a.cos(), -a.sin());
     let (mut col, mut row) = (gx.floor() as isize, gy.floor() as isize);
     if !maze.is_open_at(row, col) {
-        return 0.0;
+        return (0.0, None);
     }
     let step_c: isize = if dx > 0.0 { 1 } else { -1 };
     let step_r: isize = if dy > 0.0 { 1 } else { -1 };
@@ -54,22 +63,22 @@ pub fn ray(maze: &Maze, x: f64, y: f64, a: f64, max: f64) -> f64 {
     };
     let max_cells = max / CELL_M;
     loop {
-        let t = if tc < tr {
+        let (t, face) = if tc < tr {
             col += step_c;
             let t = tc;
             tc += tdc;
-            t
+            (t, if step_c > 0 { 0 } else { 1 })
         } else {
             row += step_r;
             let t = tr;
             tr += tdr;
-            t
+            (t, if step_r > 0 { 2 } else { 3 })
         };
         if t > max_cells {
-            return max;
+            return (max, None);
         }
         if !maze.is_open_at(row, col) {
-            return t * CELL_M;
+            return (t * CELL_M, Some((row, col, face)));
         }
     }
 }

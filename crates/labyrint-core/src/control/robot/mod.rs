@@ -138,6 +138,7 @@ pub struct Robot {
     /// Milliseconds since the link was last heard.
     link_quiet_ms: u16,
     failure: Option<Failure>,
+    frames_missed: u16,
 }
 
 impl Robot {
@@ -163,12 +164,19 @@ impl Robot {
             manual: ManualCommand::Stop,
             link_quiet_ms: 0,
             failure: None,
+            frames_missed: 0,
         }
     }
 
     /// The mission (map, pose, task).
     pub fn mission(&self) -> &Mission {
         &self.mission
+    }
+
+    /// The mission, taken out of a robot that is done with it (for reports that need to
+    /// fill its map).
+    pub fn into_mission(self) -> Mission {
+        self.mission
     }
 
     /// The state.
@@ -220,6 +228,19 @@ impl Robot {
     /// Whether Manual mode has stopped the motors for want of the link.
     pub fn link_lost(&self) -> bool {
         self.mode == Mode::Manual && self.link_quiet_ms >= LINK_TIMEOUT_MS
+    }
+
+    /// A tick passed without a sensor frame (lost or corrupted on the link): the next
+    /// frame's yaw rate is integrated over the ticks missed too, so that the heading is not
+    /// short of a turn's worth of lost frames.
+    pub fn frame_missed(&mut self) {
+        self.track.frame_missed();
+        self.frames_missed = self.frames_missed.wrapping_add(1);
+    }
+
+    /// Ticks without a sensor frame since reset.
+    pub fn frames_missed(&self) -> u16 {
+        self.frames_missed
     }
 
     /// One control step: a frame in, two motor commands and telemetry out.

@@ -24,6 +24,8 @@ pub(super) struct Tracking {
     bias_sum: i32,
     bias_n: i32,
     bias: i32,
+    /// Ticks since the last frame that brought none.
+    missed: u8,
 }
 
 impl Tracking {
@@ -40,10 +42,17 @@ impl Tracking {
         };
         self.s_um += (dl + dr) * UM_PER_TICK as i32 / 2;
         let rate = f.gyro_mrad_s as i32 - self.bias;
-        // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost.
-        self.yaw_urad += rate * T_S_MS as i32;
+        // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost; over the
+        // ticks that brought no frame too (the encoders count on by themselves).
+        let ticks = 1 + core::mem::take(&mut self.missed) as i32;
+        self.yaw_urad += rate * T_S_MS as i32 * ticks;
         self.yaw_mrad = self.yaw_urad / 1000;
         rate
+    }
+
+    /// A tick without a frame.
+    pub(super) fn frame_missed(&mut self) {
+        self.missed = self.missed.saturating_add(1).min(50);
     }
 
     /// At rest before the start: one more sample of the gyro's bias.
