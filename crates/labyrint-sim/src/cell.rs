@@ -40,6 +40,7 @@ pub fn observe(maze: &Maze, pos: Pos, heading: labyrint_core::Heading) -> Observ
         ahead_open,
         ahead_blocked,
         on_goal: pos == maze.goal(),
+        blind: (false, false),
     }
 }
 

@@ -50,6 +50,7 @@ pub extern "C" fn main() -> ! {
             ahead_open: 2,
             ahead_blocked: false,
             on_goal: false,
+            blind: (false, false),
         });
         black_box(mission.step(&obs).ok());
     }

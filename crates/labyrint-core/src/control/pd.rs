@@ -75,6 +75,20 @@ pub fn pd(v: u8, side_mm: [u16; 4], gains: Gains) -> PdTerms {
     }
 }
 
+impl PdTerms {
+    /// The same law with `e_theta` measured otherwise (where a side's pair cannot measure
+    /// the angle: by the other pair, or the gyro against the corridor's heading), `u`
+    /// recomputed.
+    pub fn with_angle(self, e_theta: i32, gains: Gains) -> PdTerms {
+        let raw = (gains.k_p as i32 * self.e_x + gains.k_d as i32 * e_theta) >> 8;
+        PdTerms {
+            e_theta,
+            u: raw.clamp(-self.u_max, self.u_max),
+            ..self
+        }
+    }
+}
+
 /// The two duties `(left, right) = (v - u, v + u)`, never below 0 nor above 255.
 pub fn apply(v: u8, u: i32) -> (u8, u8) {
     let v = v as i32;

@@ -282,5 +282,6 @@ pub fn failure_code(f: Failure) -> u8 {
         Failure::NoRoute(_) => 4,
         Failure::Flood(_) => 5,
         Failure::Route(_) => 6,
+        Failure::Stalled { .. } => 7,
     }
 }

@@ -28,6 +28,15 @@ pub enum Failure {
     Flood(FloodError),
     /// A route could not be read back.
     Route(RouteError),
+    /// The robot stalled (motors driven, wheels still) and backing off and trying again did
+    /// not get it to the next cell.
+    Stalled {
+        /// Where the mission believed the robot was (the cell it was driving to or turning
+        /// in).
+        cell: Cell,
+        /// Tries made.
+        tries: u8,
+    },
 }
 
 impl core::fmt::Display for Failure {
@@ -53,6 +62,12 @@ impl core::fmt::Display for Failure {
             Failure::NoRoute(c) => write!(f, "no known route to map cell ({}, {})", c.row(), c.col()),
             Failure::Flood(e) => write!(f, "{e}"),
             Failure::Route(e) => write!(f, "{e}"),
+            Failure::Stalled { cell, tries } => write!(
+                f,
+                "stalled near map cell ({}, {}): motors driven, wheels still, {tries} tries of backing off failed",
+                cell.row(),
+                cell.col()
+            ),
         }
     }
 }

@@ -367,6 +367,7 @@ mod tests {
                 ahead_open: ahead,
                 ahead_blocked: !self.is_open(cell.steps(h, ahead as u16 + 1)),
                 on_goal: cell == Cell::new(self.goal.0, self.goal.1),
+                blind: (false, false),
             }
         }
 

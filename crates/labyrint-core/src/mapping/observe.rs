@@ -32,6 +32,9 @@ pub struct Observation {
     pub ahead_blocked: bool,
     /// The floor sensor sees the goal marking.
     pub on_goal: bool,
+    /// Sides the robot could not see (both its sensors faulty): (left, right). The map
+    /// learns nothing of a blind side.
+    pub blind: (bool, bool),
 }
 
 impl Observation {
@@ -57,14 +60,18 @@ impl Observation {
                 Knowledge::Open
             }
         };
-        set(
-            cell.step(heading.turned(Turn::Left)),
-            side(self.left_blocked),
-        );
-        set(
-            cell.step(heading.turned(Turn::Right)),
-            side(self.right_blocked),
-        );
+        if !self.blind.0 {
+            set(
+                cell.step(heading.turned(Turn::Left)),
+                side(self.left_blocked),
+            );
+        }
+        if !self.blind.1 {
+            set(
+                cell.step(heading.turned(Turn::Right)),
+                side(self.right_blocked),
+            );
+        }
         let ahead = self.ahead_open.min(FRONT_RANGE_CELLS) as u16;
         for n in 1..=ahead {
             set(cell.steps(heading, n), Knowledge::Open);
@@ -141,6 +148,7 @@ mod tests {
             ahead_open: 1,
             ahead_blocked: true,
             on_goal: false,
+            blind: (false, false),
         };
         let mut n = 0;
         obs.apply(&mut map, c, Heading::North, |_, _| n += 1);

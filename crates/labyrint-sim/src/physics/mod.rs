@@ -217,6 +217,12 @@ impl<'a> World<'a> {
         self.t
     }
 
+    /// The body's true pose: maze cell units (x east, y south) and heading, rad (east 0,
+    /// counter-clockwise).
+    pub fn pose(&self) -> (f64, f64, f64) {
+        (self.body.x / CELL_M, -self.body.y / CELL_M, self.body.a)
+    }
+
     /// This sample's sensor frame and buttons: the start button is pressed from 0.2 s on,
     /// the package-loaded button once the robot has waited the loading time in `pick_up`.
     pub fn inputs(&mut self) -> Inputs {

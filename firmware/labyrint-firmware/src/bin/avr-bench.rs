@@ -120,6 +120,7 @@ impl Grid {
             ahead_open: ahead as u8,
             ahead_blocked: !self.open(r + dr * (ahead + 1), c + dc * (ahead + 1)),
             on_goal: self.at(r, c) == b'G',
+            blind: (false, false),
         }
     }
 }

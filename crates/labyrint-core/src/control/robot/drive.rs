@@ -46,7 +46,8 @@ impl Robot {
         // pending goes on, one part a tick.
         let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
             self.decided = true;
-            let obs = observe(f, DECIDE_BEFORE_MM);
+            self.cell_reached();
+            let obs = observe(f, DECIDE_BEFORE_MM, self.blind);
             self.planning = Some(obs);
             Some(self.mission.begin(&obs))
         } else if self.planning.is_some() {
@@ -97,7 +98,25 @@ impl Robot {
         let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
         self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
         let v = duty_for(&p, self.v_ref_mm_s);
-        let terms = pd(v, f.side_mm, p.gains);
+        let mut terms = pd(v, f.side_mm, p.gains);
+        // A side whose pair lost a sensor (the checks put the partner's reading in its
+        // place) measures distance but no angle: the angle then comes from the other pair if
+        // it sees a wall, else from the gyro against the corridor's heading.
+        let whole = |a: usize, b: usize| !self.faulty[a] && !self.faulty[b];
+        let (lw, rw) = terms.walls;
+        let angle_ok = (!lw || whole(0, 1)) && (!rw || whole(2, 3));
+        if !angle_ok {
+            let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
+            let e_theta = if lw && whole(0, 1) {
+                2 * (v1 - v2)
+            } else if rw && whole(2, 3) {
+                2 * (h1 - h2)
+            } else {
+                2 * D_MM as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
+            };
+            terms = terms.with_angle(e_theta, p.gains);
+        }
+        let walls_angle = angle_ok || (lw && whole(0, 1)) || (rw && whole(2, 3));
         tele.pd = terms;
         let wall_beside = terms.walls.0 || terms.walls.1;
         let u = if wall_beside && self.state != State::StepForward {
@@ -105,7 +124,7 @@ impl Robot {
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
             // through the next junction and the base of the next turn.
             // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
-            if self.quiet >= 3 && terms.e_theta.abs() < 40 {
+            if walls_angle && self.quiet >= 3 && terms.e_theta.abs() < 40 {
                 let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
                 self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
             }
@@ -146,9 +165,9 @@ impl Robot {
     }
 }
 
-/// The cell-level observation from a frame, the robot's centre `offset` mm before the
-/// centre of the cell it reads.
-pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
+/// The cell-level observation from a (checked) frame, the robot's centre `offset` mm before
+/// the centre of the cell it reads; `blind` the sides the sensor checks could not see.
+pub fn observe(f: &SensorFrame, offset_mm: i32, blind: (bool, bool)) -> Observation {
     // The front sensor of each pair (x_v1 left, x_h2 right) decides: at the reading point it
     // is the one nearer the cell's centre (the rear one is 130 mm before it, near the edge).
     let [v1, _, _, h2] = f.side_mm;
@@ -166,6 +185,7 @@ pub fn observe(f: &SensorFrame, offset_mm: i32) -> Observation {
         ahead_open,
         ahead_blocked,
         on_goal: f.on_goal,
+        blind,
     }
 }
 
@@ -180,16 +200,16 @@ mod tests {
             front_mm: 210,
             ..SensorFrame::default()
         };
-        let o = observe(&f, 0);
+        let o = observe(&f, 0, (false, false));
         assert_eq!((o.ahead_open, o.ahead_blocked), (0, true));
         f.front_mm = 600;
-        assert_eq!(observe(&f, 0).ahead_open, 1);
+        assert_eq!(observe(&f, 0, (false, false)).ahead_open, 1);
         f.front_mm = 670;
-        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 1);
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM, (false, false)).ahead_open, 1);
         f.front_mm = 800;
-        assert_eq!(observe(&f, DECIDE_BEFORE_MM).ahead_open, 2);
+        assert_eq!(observe(&f, DECIDE_BEFORE_MM, (false, false)).ahead_open, 2);
         f.side_mm = [300, 300, 100, 100];
-        let o = observe(&f, 0);
+        let o = observe(&f, 0, (false, false));
         assert!(!o.left_blocked && o.right_blocked);
     }
 }

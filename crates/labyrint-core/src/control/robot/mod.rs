@@ -17,9 +17,11 @@
 //! | `turn.rs` | `turn_left`, `turn_right`, `turn_around` |
 //! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
 //! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
+//! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
 
 mod drive;
 pub mod io;
+mod stall;
 mod tasks;
 mod tracking;
 mod turn;
@@ -27,6 +29,7 @@ mod turn;
 pub use drive::observe;
 pub use io::{Inputs, ManualCommand, MotorCommand, Output, Params, Telemetry};
 
+use crate::control::checks::SensorChecks;
 use crate::control::junction::JunctionDetector;
 use crate::control::pd::PdTerms;
 use crate::control::sensor::T_S_MS;
@@ -76,11 +79,13 @@ pub enum State {
     Failed,
     /// Driven by manual commands.
     Manual,
+    /// Backing off after a stall, then trying the motion again.
+    Recover,
 }
 
 impl State {
     /// Every state, in the order of their codes (`state as u8`).
-    pub const ALL: [State; 14] = [
+    pub const ALL: [State; 15] = [
         State::Idle,
         State::Decide,
         State::DriveAndMap,
@@ -95,6 +100,7 @@ impl State {
         State::Done,
         State::Failed,
         State::Manual,
+        State::Recover,
     ];
 
     /// The state with this code, as sent on the status link.
@@ -139,6 +145,14 @@ pub struct Robot {
     link_quiet_ms: u16,
     failure: Option<Failure>,
     frames_missed: u16,
+    /// The sensor checks' memory.
+    checks: SensorChecks,
+    /// Sides whose sensors are both faulty, as the checks last found.
+    blind: (bool, bool),
+    /// The side sensors the checks last found faulty.
+    faulty: [bool; 4],
+    /// The stall check.
+    stall: stall::Stall,
 }
 
 impl Robot {
@@ -165,6 +179,10 @@ impl Robot {
             link_quiet_ms: 0,
             failure: None,
             frames_missed: 0,
+            checks: SensorChecks::default(),
+            blind: (false, false),
+            faulty: [false; 4],
+            stall: stall::Stall::default(),
         }
     }
 
@@ -245,8 +263,12 @@ impl Robot {
 
     /// One control step: a frame in, two motor commands and telemetry out.
     pub fn step(&mut self, inputs: &Inputs) -> Output {
-        let f = &inputs.frame;
-        let rate = self.track.update(f);
+        let (rate, ds_um) = self.track.update(&inputs.frame);
+        // Every IR reading checked before use (outliers, dead and stuck sensors, the goal).
+        let checked = self.checks.check(&inputs.frame, ds_um);
+        self.blind = checked.blind;
+        self.faulty = checked.faulty;
+        let f = &checked.frame;
         self.link_quiet_ms = self.link_quiet_ms.saturating_add(T_S_MS as u16);
         if self.link_lost() {
             // The link watchdog: a robot driven by hand must not drive on blind.
@@ -272,10 +294,26 @@ impl Robot {
                 self.drive(f, &mut tele)
             }
             State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate),
+            State::Recover => self.recover(f),
             State::PickUp => self.pick_up(inputs),
             State::Drop => self.drop_package(),
             State::Done | State::Failed => (stopped(), stopped()),
             State::Manual => self.manual_drive(),
+        };
+        let moving = matches!(
+            self.state,
+            State::DriveAndMap
+                | State::DriveForward
+                | State::StepForward
+                | State::Stop
+                | State::TurnLeft
+                | State::TurnRight
+                | State::TurnAround
+        );
+        let (left, right) = if moving && self.mode == Mode::Autonomous {
+            self.check_stall((left, right), self.track.wheels_um())
+        } else {
+            (left, right)
         };
         tele.state = self.state;
         tele.task = self.mission.task();

@@ -30,7 +30,10 @@ impl Robot {
         let (obs, poll) = match self.planning {
             Some(obs) => (obs, self.mission.resume()),
             None => {
-                let obs = observe(f, 0);
+                // At rest on a centre: the heading from the walls, and the stalls forgiven.
+                self.align_at_rest(f);
+                self.cell_reached();
+                let obs = observe(f, 0, self.blind);
                 self.planning = Some(obs);
                 (obs, self.mission.begin(&obs))
             }

@@ -26,12 +26,16 @@ pub(super) struct Tracking {
     bias: i32,
     /// Ticks since the last frame that brought none.
     missed: u8,
+    /// Forward travel in the last frame, um.
+    last_ds_um: i32,
+    /// Each wheel's travel in the last frame, counted positive, um.
+    last_wheels_um: (i32, i32),
 }
 
 impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
-    /// the gyro's bias, mrad/s.
-    pub(super) fn update(&mut self, f: &SensorFrame) -> i32 {
+    /// the gyro's bias, mrad/s, and the forward travel since the last frame, um.
+    pub(super) fn update(&mut self, f: &SensorFrame) -> (i32, i32) {
         // Odometry: distance along the track from the encoders' mean.
         let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
             Some((l, r)) => (
@@ -40,14 +44,18 @@ impl Tracking {
             ),
             None => (0, 0),
         };
-        self.s_um += (dl + dr) * UM_PER_TICK as i32 / 2;
+        let ds = (dl + dr) * UM_PER_TICK as i32 / 2;
+        self.s_um += ds;
+        self.last_ds_um = ds;
+        let um = UM_PER_TICK as i32;
+        self.last_wheels_um = (dl.abs() * um, dr.abs() * um);
         let rate = f.gyro_mrad_s as i32 - self.bias;
         // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost; over the
         // ticks that brought no frame too (the encoders count on by themselves).
         let ticks = 1 + core::mem::take(&mut self.missed) as i32;
         self.yaw_urad += rate * T_S_MS as i32 * ticks;
         self.yaw_mrad = self.yaw_urad / 1000;
-        rate
+        (rate, ds)
     }
 
     /// A tick without a frame.
@@ -70,13 +78,19 @@ impl Tracking {
         self.yaw_mrad = 0;
     }
 
+    /// Each wheel's travel in the last frame, counted positive, um.
+    pub(super) fn wheels_um(&self) -> (i32, i32) {
+        self.last_wheels_um
+    }
+
     /// Distance past the last cell centre, mm.
     pub(super) fn s_mm(&self) -> i32 {
         self.s_um / 1000
     }
 
     /// A wall edge seen by the front or rear sensor of a pair: it stands on the boundary
-    /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there.
+    /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
+    /// (to where the robot was a sample ago, when the edge was passed, and the travel since).
     pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
         let s = self.s_mm();
         let at = if e.front { s + HALF_D } else { s - HALF_D };
@@ -86,7 +100,9 @@ impl Tracking {
             } else {
                 cell_mm / 2 + HALF_D
             };
-            self.s_um = corrected * 1000;
+            // The checks' median filter passes an edge one sample late: the robot has gone
+            // on by that sample's travel since.
+            self.s_um = corrected * 1000 + self.last_ds_um;
         }
     }
 }

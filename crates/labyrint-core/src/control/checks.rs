@@ -1,0 +1,312 @@
+//! Sensor values checked before use: the robot does not believe a single reading.
+//!
+//! - **Outliers** (a glitch, a random ADC value): every IR reading is the median of its last
+//!   three samples, so a single wild sample never reaches the PD law, the junction detector or
+//!   the map. A real wall edge is a step, which the median passes one sample (6 mm at
+//!   0.3 m/s) late; the position correction at a wall edge allows for that sample.
+//! - **A dead side sensor** (reads nothing in range): over 250 mm of forward travel it reads
+//!   no wall while the other sensor of its pair reads one. Wall edges give such a
+//!   disagreement only over the 120 mm between the pair's sensors, so this is a fault. It
+//!   counts as alive again after three readings of a wall.
+//! - **A stuck side sensor** (frozen at a value): the same reading, a wall, for 25 samples
+//!   over 150 mm of travel while another side sensor's changed. A live sensor's noise alone changes
+//!   its reading every few samples. It counts as alive again as soon as its reading changes.
+//! - **Fallback**: a faulty sensor's reading is replaced by its partner's (its pair then
+//!   measures the distance but no angle, and finds no wall edges); with both sensors of a side
+//!   faulty the side is *blind*: it reads as no wall for the PD law, and the map learns
+//!   nothing of that side ([`Checked::blind`]).
+//! - **The goal**: the floor sensor must see black over 100 mm of forward travel before the
+//!   goal is believed (the goal is a whole 400 mm cell; a dark mark of a few centimetres is
+//!   not).
+
+use crate::control::pd::WALL_MM;
+use crate::control::sensor::{SensorFrame, SIDE_MAX_MM};
+
+/// Forward travel over which a side sensor may read no wall while its partner reads one, um.
+const OFF_AFTER_UM: i32 = 250_000;
+/// Samples of the same reading that make a sensor stuck.
+const STUCK_SAMPLES: u8 = 25;
+/// Travel over which those samples must spread, um.
+const STUCK_TRAVEL_UM: i32 = 150_000;
+/// Forward travel over black before the goal is believed, um.
+pub const GOAL_CONFIRM_UM: i32 = 100_000;
+/// A partner reads "a wall" for the dead-sensor test below this, mm (margin under
+/// [`WALL_MM`]).
+const NEAR_MM: u16 = WALL_MM - 40;
+
+/// The pair partner of each side sensor (`[x_v1, x_v2, x_h1, x_h2]`).
+const PARTNER: [usize; 4] = [1, 0, 3, 2];
+
+/// The frame after the checks, and what they found.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Checked {
+    /// The frame to use: IR readings median-filtered, faulty ones replaced, the goal only
+    /// once confirmed.
+    pub frame: SensorFrame,
+    /// The side sensors found faulty (`[x_v1, x_v2, x_h1, x_h2]`).
+    pub faulty: [bool; 4],
+    /// Sides with both sensors faulty: (left, right).
+    pub blind: (bool, bool),
+}
+
+/// The checks' memory.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SensorChecks {
+    /// The last three raw IR samples, side sensors then the front one.
+    hist: [[u16; 3]; 5],
+    /// Samples seen, up to 3.
+    seen: u8,
+    /// Forward travel with this sensor reading no wall and its partner one, um.
+    off_um: [i32; 4],
+    /// Readings of a wall since the sensor was found dead.
+    revive: [u8; 4],
+    dead: [bool; 4],
+    /// Identical filtered readings in a row, the travel they span, and whether another side
+    /// sensor's reading changed meanwhile.
+    same: [u8; 4],
+    same_um: [i32; 4],
+    others_moved: [bool; 4],
+    last: [u16; 4],
+    stuck: [bool; 4],
+    /// Forward travel over black, um.
+    black_um: i32,
+}
+
+fn median3(a: u16, b: u16, c: u16) -> u16 {
+    a.max(b).min(a.min(b).max(c))
+}
+
+impl SensorChecks {
+    /// Checks one frame; `ds_um` is the forward travel since the last one (encoders).
+    pub fn check(&mut self, raw: &SensorFrame, ds_um: i32) -> Checked {
+        let readings = [
+            raw.side_mm[0],
+            raw.side_mm[1],
+            raw.side_mm[2],
+            raw.side_mm[3],
+            raw.front_mm,
+        ];
+        let mut med = [0u16; 5];
+        for (i, &r) in readings.iter().enumerate() {
+            let h = &mut self.hist[i];
+            if self.seen == 0 {
+                *h = [r; 3];
+            } else {
+                *h = [h[1], h[2], r];
+            }
+            med[i] = median3(h[0], h[1], h[2]);
+        }
+        self.seen = self.seen.saturating_add(1).min(3);
+        let fwd = ds_um.max(0);
+        let side = [med[0], med[1], med[2], med[3]];
+        let changed: [bool; 4] = core::array::from_fn(|i| side[i] != self.last[i]);
+        for i in 0..4 {
+            let p = PARTNER[i];
+            // Dead: no wall here, a wall at the partner, over a long way.
+            if side[i] >= WALL_MM && side[p] < NEAR_MM {
+                self.off_um[i] = self.off_um[i].saturating_add(fwd);
+            } else if side[i] < WALL_MM {
+                self.off_um[i] = 0;
+            }
+            if self.off_um[i] >= OFF_AFTER_UM {
+                self.dead[i] = true;
+                self.revive[i] = 0;
+            }
+            if self.dead[i] && side[i] < WALL_MM {
+                self.revive[i] += 1;
+                if self.revive[i] >= 3 {
+                    self.dead[i] = false;
+                    self.off_um[i] = 0;
+                }
+            } else if self.dead[i] {
+                self.revive[i] = 0;
+            }
+            // Stuck: the same reading of a wall for a long time and way, while another
+            // sensor's reading changed (without noise at all nothing would).
+            if changed[i] || side[i] >= WALL_MM {
+                self.same[i] = 0;
+                self.same_um[i] = 0;
+                self.others_moved[i] = false;
+                self.stuck[i] = false;
+            } else {
+                self.same[i] = self.same[i].saturating_add(1);
+                self.same_um[i] = self.same_um[i].saturating_add(fwd);
+                self.others_moved[i] |= (0..4).any(|j| j != i && changed[j]);
+                if self.same[i] >= STUCK_SAMPLES
+                    && self.same_um[i] >= STUCK_TRAVEL_UM
+                    && self.others_moved[i]
+                {
+                    self.stuck[i] = true;
+                }
+            }
+        }
+        self.last = side;
+        let faulty: [bool; 4] = core::array::from_fn(|i| self.dead[i] || self.stuck[i]);
+        let mut out = side;
+        for i in 0..4 {
+            if faulty[i] {
+                out[i] = if faulty[PARTNER[i]] {
+                    SIDE_MAX_MM
+                } else {
+                    side[PARTNER[i]]
+                };
+            }
+        }
+        // The goal: black over a long enough way.
+        if raw.on_goal {
+            self.black_um = self.black_um.saturating_add(fwd);
+        } else {
+            self.black_um = 0;
+        }
+        let frame = SensorFrame {
+            side_mm: out,
+            front_mm: med[4],
+            on_goal: self.black_um >= GOAL_CONFIRM_UM,
+            ..*raw
+        };
+        Checked {
+            frame,
+            faulty,
+            blind: (faulty[0] && faulty[1], faulty[2] && faulty[3]),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A reading that changes from sample to sample, also after the median of three.
+    fn wiggle(n: u16) -> u16 {
+        100 + n * 7 % 5
+    }
+
+    fn frame(side: [u16; 4], front: u16) -> SensorFrame {
+        SensorFrame {
+            side_mm: side,
+            front_mm: front,
+            ..SensorFrame::default()
+        }
+    }
+
+    #[test]
+    fn a_single_wild_sample_never_gets_through() {
+        let mut c = SensorChecks::default();
+        for _ in 0..3 {
+            c.check(&frame([100, 101, 99, 100], 600), 6000);
+        }
+        let got = c.check(&frame([17, 101, 300, 100], 45), 6000);
+        assert_eq!(got.frame.side_mm, [100, 101, 99, 100]);
+        assert_eq!(got.frame.front_mm, 600);
+        // A step (a wall edge) gets through one sample late.
+        c.check(&frame([100, 101, 99, 100], 600), 6000);
+        let a = c.check(&frame([300, 101, 99, 100], 600), 6000);
+        assert_eq!(a.frame.side_mm[0], 100);
+        let b = c.check(&frame([300, 101, 99, 100], 600), 6000);
+        assert_eq!(b.frame.side_mm[0], 300);
+    }
+
+    #[test]
+    fn a_dead_sensor_is_found_and_replaced_by_its_partner() {
+        let mut c = SensorChecks::default();
+        // x_v1 dead: reads 300 beside a wall; 6 mm a sample.
+        let mut n = 0u16;
+        let got = loop {
+            n += 1;
+            let g = c.check(&frame([300, wiggle(n), 100, 100], 600), 6000);
+            if g.faulty[0] || n > 100 {
+                break g;
+            }
+        };
+        assert!(got.faulty[0], "found dead");
+        assert!((40..=45).contains(&n), "after 250 mm: {n} samples");
+        assert_eq!(got.frame.side_mm[0], got.frame.side_mm[1]);
+        assert!(!got.blind.0);
+        // At a wall edge the pair disagrees over 120 mm only: no fault.
+        let mut c = SensorChecks::default();
+        for k in 0..60 {
+            let v1 = if (10..30).contains(&k) { 300 } else { 100 };
+            assert!(!c.check(&frame([v1, 100, 100, 100], 600), 6000).faulty[0]);
+        }
+        // Alive again after three readings of a wall.
+        let mut c = SensorChecks::default();
+        for _ in 0..50 {
+            c.check(&frame([300, 100, 100, 100], 600), 6000);
+        }
+        assert!(c.check(&frame([300, 100, 100, 100], 600), 6000).faulty[0]);
+        let mut last = Checked::default();
+        for _ in 0..5 {
+            last = c.check(&frame([100, 100, 100, 100], 600), 6000);
+        }
+        assert!(!last.faulty[0]);
+    }
+
+    #[test]
+    fn a_stuck_sensor_is_found_but_a_steady_corridor_is_not_a_fault() {
+        let mut c = SensorChecks::default();
+        let mut found = None;
+        for n in 0..60u16 {
+            let g = c.check(&frame([120, wiggle(n), 100, 100], 600), 8000);
+            if g.faulty[0] {
+                found = Some(n);
+                break;
+            }
+        }
+        assert!(found.is_some_and(|n| n >= 25), "{found:?}");
+        // Both sensors steady (no noise): no evidence, no fault.
+        let mut c = SensorChecks::default();
+        for _ in 0..100 {
+            assert!(!c
+                .check(&frame([100; 4], 600), 8000)
+                .faulty
+                .iter()
+                .any(|&f| f));
+        }
+        // Standing still: no fault either.
+        let mut c = SensorChecks::default();
+        for n in 0..100u16 {
+            assert!(!c.check(&frame([120, wiggle(n), 100, 100], 600), 0).faulty[0]);
+        }
+    }
+
+    #[test]
+    fn both_sensors_of_a_side_faulty_make_it_blind() {
+        // An opening on the left (both read no wall) is no fault.
+        let mut c = SensorChecks::default();
+        for n in 0..80u16 {
+            let g = c.check(&frame([300, 300, wiggle(n), 100], 600), 6000);
+            assert!(!g.faulty[0] && !g.faulty[1]);
+        }
+        // x_v1 dead beside a wall that x_v2 sees; then x_v2 freezes.
+        let mut c = SensorChecks::default();
+        let mut g = Checked::default();
+        for n in 0..120u16 {
+            let v2 = if n < 50 { wiggle(n) } else { 101 };
+            g = c.check(&frame([300, v2, wiggle(n), wiggle(n + 1)], 600), 6000);
+        }
+        assert!(g.faulty[0] && g.faulty[1], "{:?}", g.faulty);
+        assert!(g.blind.0 && !g.blind.1);
+        assert_eq!(g.frame.side_mm[..2], [SIDE_MAX_MM; 2]);
+    }
+
+    #[test]
+    fn the_goal_needs_100_mm_of_black() {
+        let mut c = SensorChecks::default();
+        let black = SensorFrame {
+            on_goal: true,
+            ..frame([100; 4], 600)
+        };
+        // A 50 mm mark at 6 mm a sample: 8 samples of black.
+        for _ in 0..8 {
+            assert!(!c.check(&black, 6000).frame.on_goal);
+        }
+        c.check(&frame([100; 4], 600), 6000);
+        let mut n = 0;
+        while !c.check(&black, 6000).frame.on_goal {
+            n += 1;
+        }
+        assert_eq!(n, 16, "confirmed after 100 mm");
+        // Standing on it keeps it.
+        assert!(c.check(&black, 0).frame.on_goal);
+    }
+}
