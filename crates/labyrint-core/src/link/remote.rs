@@ -283,5 +283,6 @@ pub fn failure_code(f: Failure) -> u8 {
         Failure::Flood(_) => 5,
         Failure::Route(_) => 6,
         Failure::Stalled { .. } => 7,
+        Failure::Inconsistent { .. } => 8,
     }
 }

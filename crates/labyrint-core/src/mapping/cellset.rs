@@ -60,6 +60,15 @@ impl CellSet {
         new
     }
 
+    /// Takes `cell` out; returns whether it was in.
+    #[inline]
+    pub fn remove(&mut self, cell: Cell) -> bool {
+        let i = cell.index();
+        let was = self.contains(cell);
+        self.bits[i >> 3] &= !bit(i);
+        was
+    }
+
     /// How many cells are in the set.
     pub fn len(&self) -> u16 {
         self.bits.iter().map(|b| b.count_ones() as u16).sum()

@@ -28,6 +28,12 @@ pub enum Failure {
     Flood(FloodError),
     /// A route could not be read back.
     Route(RouteError),
+    /// The stop rule held, but observations had contradicted the map: a sensor or the
+    /// robot's pose was wrong at some time, so the route cannot be claimed the shortest.
+    Inconsistent {
+        /// Observations that contradicted what was known.
+        contradictions: u16,
+    },
     /// The robot stalled (motors driven, wheels still) and backing off and trying again did
     /// not get it to the next cell.
     Stalled {
@@ -62,6 +68,10 @@ impl core::fmt::Display for Failure {
             Failure::NoRoute(c) => write!(f, "no known route to map cell ({}, {})", c.row(), c.col()),
             Failure::Flood(e) => write!(f, "{e}"),
             Failure::Route(e) => write!(f, "{e}"),
+            Failure::Inconsistent { contradictions } => write!(
+                f,
+                "the map contradicted itself {contradictions} times: the route cannot be claimed the shortest"
+            ),
             Failure::Stalled { cell, tries } => write!(
                 f,
                 "stalled near map cell ({}, {}): motors driven, wheels still, {tries} tries of backing off failed",

@@ -41,6 +41,11 @@ pub struct Known {
     proof_work: ProofWork,
     /// Cells driven so far.
     pub(crate) moves: u32,
+    /// Observations that contradicted what was known (a known cell seen otherwise, the goal
+    /// seen elsewhere or missed on its cell).
+    pub(crate) contradictions: u16,
+    /// Cells known only from the front sensor's far readings.
+    pub(crate) weak: CellSet,
 }
 
 impl Known {
@@ -59,6 +64,8 @@ impl Known {
             proof_fill: 0,
             proof_work: ProofWork::default(),
             moves: 0,
+            contradictions: 0,
+            weak: CellSet::new(),
         }
     }
 
@@ -87,6 +94,11 @@ impl Known {
         &self.visited
     }
 
+    /// Observations so far that contradicted what was known.
+    pub fn contradictions(&self) -> u16 {
+        self.contradictions
+    }
+
     /// Cells driven so far.
     pub fn moves(&self) -> u32 {
         self.moves
@@ -105,21 +117,39 @@ impl Known {
     pub(crate) fn observe(&mut self, obs: &Observation) {
         let (mut changed, mut closed) = (false, (None, None));
         let extent = &mut self.extent;
-        obs.apply(&mut self.map, self.cell, self.heading, |c, k| {
-            changed = true;
-            if k == Knowledge::Open {
-                let (r, col) = extent.note_open(c);
-                closed = (closed.0.or(r), closed.1.or(col));
-            }
-        });
+        let contradictions = &mut self.contradictions;
+        obs.apply(
+            &mut self.map,
+            &mut self.weak,
+            self.cell,
+            self.heading,
+            |c, _, k, contra| {
+                changed = true;
+                if contra {
+                    // Seen otherwise before, near: a sensor or the pose is wrong, now or then.
+                    *contradictions = contradictions.saturating_add(1);
+                }
+                if k == Knowledge::Open {
+                    let (r, col) = extent.note_open(c);
+                    closed = (closed.0.or(r), closed.1.or(col));
+                }
+            },
+        );
         changed |= close_extent(&mut self.map, closed);
         if changed {
             self.proof = None;
         }
         self.visited.insert(self.cell);
-        if obs.on_goal && self.goal.is_none() {
-            self.goal = Some(self.cell);
-            self.proof = None;
+        match self.goal {
+            None if obs.on_goal => {
+                self.goal = Some(self.cell);
+                self.proof = None;
+            }
+            // The goal seen in another cell, or not seen on the goal cell.
+            Some(g) if obs.on_goal != (g == self.cell) => {
+                self.contradictions = self.contradictions.saturating_add(1);
+            }
+            _ => {}
         }
     }
 

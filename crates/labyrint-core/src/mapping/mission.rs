@@ -287,6 +287,13 @@ impl Mission {
                 Task::Explore => match self.explorer.explore(k)? {
                     Poll::Pending => return Ok(Poll::Pending),
                     Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
+                    // The stop rule holds, but on a map that contradicted itself the route
+                    // cannot be backed: no claim.
+                    Poll::Ready(None) if k.contradictions > 0 => {
+                        return Err(Failure::Inconsistent {
+                            contradictions: k.contradictions,
+                        })
+                    }
                     Poll::Ready(None) => {
                         self.claimed = true;
                         self.task = Task::Return;
@@ -513,7 +520,7 @@ mod size {
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
-        assert!(size <= 1024 + 1664, "Mission is {size} bytes");
+        assert!(size <= 1024 + 1792, "Mission is {size} bytes");
         assert_eq!(core::mem::size_of::<crate::Map>(), 1024);
         assert_eq!(core::mem::size_of::<crate::Flood>(), 1060);
     }

@@ -13,6 +13,7 @@
 //! size of the maze, beyond the rule that a maze's open cells span at most 31 x 31 cells.
 
 use crate::mapping::cell::{Cell, Heading, Turn};
+use crate::mapping::cellset::CellSet;
 use crate::mapping::map::{Knowledge, Map};
 
 /// How many cells ahead the front sensor sees.
@@ -39,20 +40,38 @@ pub struct Observation {
 
 impl Observation {
     /// Writes what was seen from `cell` facing `heading` into `map`. Calls `changed` for
-    /// every cell whose knowledge changed.
+    /// every cell whose knowledge changed, with what it was before, what it is now, and
+    /// whether both came from near readings (so that the change is a contradiction).
+    ///
+    /// Near readings (the cell itself, its sides, the cell ahead and a wall right ahead) are
+    /// strong. The front sensor's reading of the second cell ahead, or of a wall beyond the
+    /// first, is weak (a dark panel there reads 20 % far, enough to take a wall for an
+    /// opening): it only fills cells nothing strong was seen of, and `weak` holds the cells
+    /// known only that way. A strong reading always writes.
     pub fn apply(
         &self,
         map: &mut Map,
+        weak: &mut CellSet,
         cell: Cell,
         heading: Heading,
-        mut changed: impl FnMut(Cell, Knowledge),
+        mut changed: impl FnMut(Cell, Knowledge, Knowledge, bool),
     ) {
-        let mut set = |c: Cell, k: Knowledge| {
+        let mut set = |c: Cell, k: Knowledge, strong: bool| {
+            let before = map.knowledge(c);
+            let was_weak = weak.contains(c);
+            if strong {
+                weak.remove(c);
+            } else if before != Knowledge::Unexplored && !was_weak {
+                return;
+            } else {
+                weak.insert(c);
+            }
             if map.set(c, k) {
-                changed(c, k);
+                let contradiction = strong && before != Knowledge::Unexplored && !was_weak;
+                changed(c, before, k, contradiction);
             }
         };
-        set(cell, Knowledge::Open);
+        set(cell, Knowledge::Open, true);
         let side = |blocked: bool| {
             if blocked {
                 Knowledge::Blocked
@@ -64,20 +83,26 @@ impl Observation {
             set(
                 cell.step(heading.turned(Turn::Left)),
                 side(self.left_blocked),
+                true,
             );
         }
         if !self.blind.1 {
             set(
                 cell.step(heading.turned(Turn::Right)),
                 side(self.right_blocked),
+                true,
             );
         }
         let ahead = self.ahead_open.min(FRONT_RANGE_CELLS) as u16;
         for n in 1..=ahead {
-            set(cell.steps(heading, n), Knowledge::Open);
+            set(cell.steps(heading, n), Knowledge::Open, n == 1);
         }
         if self.ahead_blocked {
-            set(cell.steps(heading, ahead + 1), Knowledge::Blocked);
+            set(
+                cell.steps(heading, ahead + 1),
+                Knowledge::Blocked,
+                ahead == 0,
+            );
         }
     }
 }
@@ -151,7 +176,13 @@ mod tests {
             blind: (false, false),
         };
         let mut n = 0;
-        obs.apply(&mut map, c, Heading::North, |_, _| n += 1);
+        obs.apply(
+            &mut map,
+            &mut CellSet::new(),
+            c,
+            Heading::North,
+            |_, _, _, _| n += 1,
+        );
         assert_eq!(n, 5);
         assert!(map.is_open(c));
         assert_eq!(map.knowledge(Cell::new(10, 9)), Knowledge::Blocked);

@@ -420,7 +420,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         }
         world.advance(cmds);
     }
-    let failure = robot.mission().failure().map(|f| f.to_string());
+    let failure = robot.failure().map(|f| f.to_string());
     let mut mission = robot.into_mission();
     let (claimed, false_proof) = claim(maze, &frame, &mut mission);
     let map = mission.map();

@@ -191,6 +191,11 @@ impl Robot {
         &self.mission
     }
 
+    /// Why the robot failed, if it did: its own reason (a stall) or the mission's.
+    pub fn failure(&self) -> Option<Failure> {
+        self.failure.or(self.mission.failure())
+    }
+
     /// The mission, taken out of a robot that is done with it (for reports that need to
     /// fill its map).
     pub fn into_mission(self) -> Mission {

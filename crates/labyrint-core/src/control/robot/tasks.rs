@@ -5,6 +5,7 @@
 use super::drive::observe;
 use super::io::{backward, forward, stopped};
 use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry};
+use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, T_S_MS};
 use core::task::Poll;
 
@@ -33,7 +34,12 @@ impl Robot {
                 // At rest on a centre: the heading from the walls, and the stalls forgiven.
                 self.align_at_rest(f);
                 self.cell_reached();
-                let obs = observe(f, 0, self.blind);
+                // On a centre both sensors of a side face the same neighbour: where they
+                // disagree one of them is wrong (dead, stuck, not yet found so), and that side
+                // is not written into the map.
+                let [v1, v2, h1, h2] = f.side_mm.map(|x| x < WALL_MM);
+                let blind = (self.blind.0 || v1 != v2, self.blind.1 || h1 != h2);
+                let obs = observe(f, 0, blind);
                 self.planning = Some(obs);
                 (obs, self.mission.begin(&obs))
             }
