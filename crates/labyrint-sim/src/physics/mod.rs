@@ -217,6 +217,11 @@ impl<'a> World<'a> {
         self.t
     }
 
+    /// Wall contacts so far.
+    pub fn contacts(&self) -> u32 {
+        self.out.collisions
+    }
+
     /// The body's true pose: maze cell units (x east, y south) and heading, rad (east 0,
     /// counter-clockwise).
     pub fn pose(&self) -> (f64, f64, f64) {

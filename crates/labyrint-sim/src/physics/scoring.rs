@@ -6,7 +6,7 @@
 
 use super::body::Body;
 use super::sensors::SIDE_SENSORS;
-use super::world::{blocked, cell_at, CELL_M};
+use super::world::{blocked, cell_at, ray, CELL_M};
 use super::PhysicsRun;
 use labyrint_core::State;
 use labyrint_maze::Maze;
@@ -115,12 +115,14 @@ impl Edges {
     }
 
     fn sample(&mut self, maze: &Maze, body: &Body, sample: u64, det: (bool, bool)) {
-        // Ground truth: is the cell beside each sensor blocked?
+        // Ground truth: does each sensor's line of sight meet a wall within the robot's wall
+        // threshold (200 mm)? Along the sensor's own ray, so that a robot at an angle (placed
+        // askew, or knocked) passes an edge where its sensor does, not where a point beside it
+        // would.
         let walls: [bool; 4] = std::array::from_fn(|i| {
             let (fx, fy, dir) = SIDE_SENSORS[i];
             let (sx, sy) = body.world_point(fx, fy);
-            let a = body.a + dir;
-            blocked(maze, sx + 0.2 * a.cos(), sy + 0.2 * a.sin())
+            ray(maze, sx, sy, body.a + dir, 0.3) < 0.2
         });
         if let Some(last) = self.last {
             for (i, side) in [(0usize, 0usize), (1, 0), (2, 1), (3, 1)] {

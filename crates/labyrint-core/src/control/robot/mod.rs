@@ -17,10 +17,12 @@
 //! | `turn.rs` | `turn_left`, `turn_right`, `turn_around` |
 //! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
 //! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
+//! | `recentre.rs` | moving back to the cell's centre before a turn on the spot |
 //! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
 
 mod drive;
 pub mod io;
+mod recentre;
 mod stall;
 mod tasks;
 mod tracking;
@@ -81,11 +83,13 @@ pub enum State {
     Manual,
     /// Backing off after a stall, then trying the motion again.
     Recover,
+    /// Moving back to the cell's centre before a turn on the spot.
+    Recentre,
 }
 
 impl State {
     /// Every state, in the order of their codes (`state as u8`).
-    pub const ALL: [State; 15] = [
+    pub const ALL: [State; 16] = [
         State::Idle,
         State::Decide,
         State::DriveAndMap,
@@ -101,6 +105,7 @@ impl State {
         State::Failed,
         State::Manual,
         State::Recover,
+        State::Recentre,
     ];
 
     /// The state with this code, as sent on the status link.
@@ -153,6 +158,8 @@ pub struct Robot {
     faulty: [bool; 4],
     /// The stall check.
     stall: stall::Stall,
+    /// The re-centring manoeuvre under way.
+    recentring: recentre::Recentre,
 }
 
 impl Robot {
@@ -183,6 +190,7 @@ impl Robot {
             blind: (false, false),
             faulty: [false; 4],
             stall: stall::Stall::default(),
+            recentring: recentre::Recentre::default(),
         }
     }
 
@@ -300,6 +308,7 @@ impl Robot {
             }
             State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate),
             State::Recover => self.recover(f),
+            State::Recentre => self.recentre(f, rate),
             State::PickUp => self.pick_up(inputs),
             State::Drop => self.drop_package(),
             State::Done | State::Failed => (stopped(), stopped()),
@@ -314,6 +323,7 @@ impl Robot {
                 | State::TurnLeft
                 | State::TurnRight
                 | State::TurnAround
+                | State::Recentre
         );
         let (left, right) = if moving && self.mode == Mode::Autonomous {
             self.check_stall((left, right), self.track.wheels_um())

@@ -49,7 +49,10 @@ impl Robot {
             match r {
                 Ok(motion) => {
                     tele.decision = Some((obs, motion));
-                    self.state = self.start_motion(motion);
+                    self.state = match self.recentre_before(f, motion) {
+                        Some(s) => s,
+                        None => self.start_motion(motion),
+                    };
                 }
                 Err(e) => self.fail(e),
             }
