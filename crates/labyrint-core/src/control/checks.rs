@@ -8,8 +8,8 @@
 //!   no wall while the other sensor of its pair reads one. Wall edges give such a
 //!   disagreement only over the 120 mm between the pair's sensors, so this is a fault. It
 //!   counts as alive again after three readings of a wall.
-//! - **A stuck side sensor** (frozen at a value): the same reading, a wall, for 25 samples
-//!   over 150 mm of travel while another side sensor's changed. A live sensor's noise alone changes
+//! - **A stuck side sensor** (frozen at a value): the same reading, a wall, for 15 samples
+//!   over 90 mm of travel while another side sensor's changed. A live sensor's noise alone changes
 //!   its reading every few samples. It counts as alive again as soon as its reading changes.
 //! - **Fallback**: a faulty sensor's reading is replaced by its partner's (its pair then
 //!   measures the distance but no angle, and finds no wall edges); with both sensors of a side

@@ -28,8 +28,8 @@ pub enum Failure {
     Flood(FloodError),
     /// A route could not be read back.
     Route(RouteError),
-    /// The stop rule held, but observations had contradicted the map: a sensor or the
-    /// robot's pose was wrong at some time, so the route cannot be claimed the shortest.
+    /// Observations contradicted the map more often than a glitching sensor explains: the
+    /// robot's pose is wrong, so no route can be claimed the shortest.
     Inconsistent {
         /// Observations that contradicted what was known.
         contradictions: u16,
@@ -70,7 +70,7 @@ impl core::fmt::Display for Failure {
             Failure::Route(e) => write!(f, "{e}"),
             Failure::Inconsistent { contradictions } => write!(
                 f,
-                "the map contradicted itself {contradictions} times: the route cannot be claimed the shortest"
+                "the map contradicted itself {contradictions} times: the robot is lost, no route can be claimed the shortest"
             ),
             Failure::Stalled { cell, tries } => write!(
                 f,

@@ -30,6 +30,11 @@ use core::task::Poll;
 /// of the tick.
 pub const SLICE_POPS: u16 = 80;
 
+/// Contradictions the mission lives with (each sends its cell back to unexplored, see
+/// [`Observation::apply`]); one more and it fails with [`Failure::Inconsistent`]: so many
+/// mean the robot is lost, not that a sensor glitched.
+pub const MAX_CONTRADICTIONS: u16 = 8;
+
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Task {
@@ -282,18 +287,18 @@ impl Mission {
 
     fn decide(&mut self) -> Result<Poll<Motion>, Failure> {
         let k = &mut self.known;
+        // A map that keeps contradicting itself means the robot's pose, not one reading, is
+        // wrong: no route on it can be backed.
+        if k.contradictions > MAX_CONTRADICTIONS {
+            return Err(Failure::Inconsistent {
+                contradictions: k.contradictions,
+            });
+        }
         loop {
             match self.task {
                 Task::Explore => match self.explorer.explore(k)? {
                     Poll::Pending => return Ok(Poll::Pending),
                     Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
-                    // The stop rule holds, but on a map that contradicted itself the route
-                    // cannot be backed: no claim.
-                    Poll::Ready(None) if k.contradictions > 0 => {
-                        return Err(Failure::Inconsistent {
-                            contradictions: k.contradictions,
-                        })
-                    }
                     Poll::Ready(None) => {
                         self.claimed = true;
                         self.task = Task::Return;

@@ -47,7 +47,9 @@ impl Observation {
     /// strong. The front sensor's reading of the second cell ahead, or of a wall beyond the
     /// first, is weak (a dark panel there reads 20 % far, enough to take a wall for an
     /// opening): it only fills cells nothing strong was seen of, and `weak` holds the cells
-    /// known only that way. A strong reading always writes.
+    /// known only that way. A strong reading writes, except where it contradicts strong
+    /// knowledge: one of the two is wrong and which is not known, so the cell becomes
+    /// unexplored again (the proof then counts it unknown and the robot may look again).
     pub fn apply(
         &self,
         map: &mut Map,
@@ -66,8 +68,16 @@ impl Observation {
             } else {
                 weak.insert(c);
             }
+            let contradiction =
+                strong && before != Knowledge::Unexplored && !was_weak && before != k;
+            // A near reading against near knowledge: one of them is wrong, and which is not
+            // known, so the cell is unexplored again (to be looked at again).
+            let k = if contradiction {
+                Knowledge::Unexplored
+            } else {
+                k
+            };
             if map.set(c, k) {
-                let contradiction = strong && before != Knowledge::Unexplored && !was_weak;
                 changed(c, before, k, contradiction);
             }
         };

@@ -57,6 +57,7 @@ impl Robot {
     /// At rest on a centre, about to `motion`: if it is a turn and the robot stands off the
     /// centre, the manoeuvre that re-centres it first (the state to go to), else `None`.
     pub(super) fn recentre_before(&mut self, f: &SensorFrame, motion: Motion) -> Option<State> {
+        let yaw = self.yaw_goal_mrad;
         if !matches!(motion, Motion::Turn(_)) {
             return None;
         }
@@ -78,7 +79,6 @@ impl Robot {
         if side.abs() <= OFF_CENTRE_MM && along.abs() <= OFF_CENTRE_MM {
             return None;
         }
-        let yaw = self.yaw_goal_mrad;
         let mut steps = [None; 4];
         let mut n = 0;
         let mut driven_um = 0;
