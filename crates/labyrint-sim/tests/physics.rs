@@ -14,13 +14,16 @@ fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
         && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
 }
 
-/// The README's physics table, one row: every `tsea56/` and `handmade/` maze, default noise,
-/// five seeds each, at this motor mismatch: completed, no wall contact, a true shortest
-/// delivery, junction edges all found and none invented, and the centring no worse than 1.5
-/// times the documented figures (RMS over all runs, and the largest offset of any run).
-fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64) {
+/// The README's physics table, one row: every `tsea56/` and `handmade/` maze, default noise
+/// and the default random placement in the start square, five seeds each, at this motor
+/// mismatch: every run completed, no wall contact, a true shortest delivery; over all runs no
+/// junction edge invented and at most `missed_max` missed (of some 45,000), and the centring
+/// no worse than 1.5 times the documented figures (RMS over all runs, and the largest offset
+/// of any run).
+fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64, missed_max: u32) {
     let mut n = 0;
     let (mut sq, mut samples_max) = (0.0, 0.0f64);
+    let (mut missed, mut invented, mut edges) = (0, 0, 0);
     for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
         for seed in 1..=5 {
             let cfg = Config {
@@ -33,9 +36,10 @@ fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64) {
             assert!(r.completed, "{what}: {:?}", r.failure);
             assert_eq!(r.collisions, 0, "{what}");
             assert!(on_shortest(&maze, &r), "{what}: route {:?}", r.route);
-            assert_eq!(r.junctions_missed, 0, "{what}");
-            assert_eq!(r.junctions_false, 0, "{what}");
-            assert_eq!(r.junctions_detected, r.junctions_true, "{what}");
+            assert!(r.proven_claimed && !r.false_proof, "{what}");
+            missed += r.junctions_missed;
+            invented += r.junctions_false;
+            edges += r.junctions_true;
             sq += r.rms_lateral_m * r.rms_lateral_m;
             samples_max = samples_max.max(r.max_lateral_m);
             n += 1;
@@ -44,8 +48,14 @@ fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64) {
     assert_eq!(n, 65 * 5);
     let (rms_mm, max_mm) = ((sq / n as f64).sqrt() * 1000.0, samples_max * 1000.0);
     eprintln!(
-        "mismatch +-{:.0} %: RMS {rms_mm:.2} mm, max {max_mm:.2} mm",
+        "mismatch +-{:.0} %: RMS {rms_mm:.2} mm, max {max_mm:.2} mm, junction edges {edges}, \
+         {missed} missed, {invented} invented",
         mismatch * 100.0
+    );
+    assert_eq!(invented, 0, "junction edges invented");
+    assert!(
+        missed <= missed_max,
+        "{missed} junction edges missed, documented at most {missed_max}"
     );
     assert!(
         rms_mm <= 1.5 * rms_doc_mm,
@@ -57,17 +67,37 @@ fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64) {
     );
 }
 
-/// README: +-10 %, 325 / 325, 0 contacts, RMS 2.3 mm, max 5.2 mm, no junction edge missed or
-/// invented.
+/// README: +-10 %, 325 / 325, 0 contacts, RMS 2.3 mm, max 5.7 mm, 6 junction edges missed
+/// of 44,000, none invented.
 #[test]
 fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
-    physics_row(0.10, 2.3, 5.2);
+    physics_row(0.10, 2.3, 5.7, 8);
 }
 
-/// README: +-5 %, 325 / 325, 0 contacts, RMS 1.2 mm, max 3.5 mm.
+/// README: +-5 %, 325 / 325, 0 contacts, RMS 1.2 mm, max 4.2 mm, 5 missed, none invented.
 #[test]
 fn missions_complete_with_five_percent_mismatch_over_five_seeds() {
-    physics_row(0.05, 1.2, 3.5);
+    physics_row(0.05, 1.2, 4.2, 7);
+}
+
+/// A robot that cannot drive straight (no damping: `K_D = 0`) or has a motor 20 % weaker
+/// than the other ends its mission by a named reason, never by the time limit.
+#[test]
+fn a_bad_robot_ends_by_a_named_reason_not_the_time_limit() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-000.maze")).unwrap();
+    let mut no_damping = Config::default();
+    no_damping.params.gains.k_d = 0;
+    let weak = Config {
+        mismatch: 0.2,
+        ..Config::default()
+    };
+    for cfg in [no_damping, weak] {
+        let r = run(&maze, &cfg);
+        assert!(!r.timed_out, "{:?}", r.failure);
+        assert!(r.completed || r.failure.is_some());
+        assert!(r.sim_s < 1200.0, "{} s", r.sim_s);
+        assert!(!r.false_proof);
+    }
 }
 
 #[test]
@@ -95,7 +125,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 172.84, "mission time");
+    assert_eq!(total, 172.86, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }

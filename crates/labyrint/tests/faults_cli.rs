@@ -1,0 +1,132 @@
+//! The reduced fault matrix (`labyrint faults`), its figures held: at course level every
+//! `tsea56/` maze with one seed, at severe level the first 20. The thresholds are the
+//! figures measured and documented in docs/reliability.md; a run ended by the time limit
+//! fails the test at either level, and so does a false proof at course level.
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn tsea56() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/mazes/tsea56");
+    assert!(dir.exists(), "maze corpus missing at {}", dir.display());
+    let mut v: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "maze"))
+        .collect();
+    v.sort();
+    assert_eq!(v.len(), 60);
+    v
+}
+
+/// Runs the matrix; returns the rows by fault name.
+fn matrix(mazes: &[PathBuf], level: &str) -> Vec<Value> {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_labyrint"));
+    cmd.args([
+        "faults", "--seeds", "1", "--level", level, "--json", "--mazes",
+    ]);
+    cmd.args(mazes);
+    let out = cmd.output().expect("run labyrint faults");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Vec<Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("a JSON row"))
+        .collect();
+    assert_eq!(rows.len(), 12, "the clean row and eleven faults");
+    for r in &rows {
+        for k in [
+            "fault",
+            "level",
+            "runs",
+            "completed",
+            "clean",
+            "on_shortest",
+            "contacts",
+            "false_proofs",
+            "time_limit_runs",
+            "mean_overhead_pct",
+        ] {
+            assert!(r.get(k).is_some(), "row without {k}: {r}");
+        }
+    }
+    rows
+}
+
+fn check(rows: &[Value], min_clean: &[(&str, u64)], level: &str) {
+    for r in rows {
+        let fault = r["fault"].as_str().unwrap();
+        let n = |k: &str| r[k].as_u64().unwrap();
+        assert_eq!(
+            n("time_limit_runs"),
+            0,
+            "{fault} {level}: ended by the time limit"
+        );
+        let want = min_clean
+            .iter()
+            .find(|(f, _)| *f == fault)
+            .unwrap_or_else(|| panic!("no threshold for {fault}"))
+            .1;
+        assert!(
+            n("clean") >= want,
+            "{fault} {level}: {} of {} clean, documented {want}: {r}",
+            n("clean"),
+            n("runs")
+        );
+    }
+}
+
+#[test]
+fn course_level_faults_over_every_tsea56_maze() {
+    let rows = matrix(&tsea56(), "course");
+    for r in &rows {
+        assert_eq!(r["runs"], 60);
+        assert_eq!(r["false_proofs"], 0, "a false proof at course level: {r}");
+    }
+    check(
+        &rows,
+        &[
+            ("none", 60),
+            ("placement", 60),
+            ("ir-garbage", 60),
+            ("ir-off", 60),
+            ("ir-stuck", 58),
+            ("ir-wrong", 60),
+            ("gyro-drift", 60),
+            ("slip", 60),
+            ("motor-weak", 60),
+            ("floor-false", 60),
+            ("frames", 60),
+            ("bump", 58),
+        ],
+        "course",
+    );
+}
+
+#[test]
+fn severe_level_faults_over_twenty_tsea56_mazes() {
+    let rows = matrix(&tsea56()[..20], "severe");
+    check(
+        &rows,
+        &[
+            ("none", 20),
+            ("placement", 13),
+            ("ir-garbage", 17),
+            ("ir-off", 1),
+            ("ir-stuck", 8),
+            ("ir-wrong", 15),
+            ("gyro-drift", 20),
+            ("slip", 20),
+            ("motor-weak", 19),
+            ("floor-false", 20),
+            ("frames", 20),
+            ("bump", 14),
+        ],
+        "severe",
+    );
+}
