@@ -15,6 +15,7 @@ use super::io::{backward, forward, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::control::pd::{CENTRED_MM, WALL_MM};
 use crate::control::sensor::SensorFrame;
+use crate::mapping::cell::Turn;
 use crate::mapping::mission::Motion;
 
 /// Off the centre by more than this (sideways, or along the corridor from a wall ahead), a
@@ -87,10 +88,17 @@ impl Robot {
             let len_um = side.abs() * 1_000_000 / SIN_PM;
             let fwd_room = front - 125 - len_um * COS_PM / 1000 / 1000 > 40;
             let behind_open = {
-                let (cell, h) = self.mission.pose();
-                self.mission
-                    .map()
-                    .is_open(cell.step(h.turned(crate::Turn::Around)))
+                // The mission's pose already faces where the turn will: the heading now is
+                // that turned back.
+                let (cell, after) = self.mission.pose();
+                let back = match motion {
+                    Motion::Turn(Turn::Left) => Turn::Right,
+                    Motion::Turn(Turn::Right) => Turn::Left,
+                    Motion::Turn(t) => t,
+                    _ => Turn::Straight,
+                };
+                let now = after.turned(back);
+                self.mission.map().is_open(cell.step(now.turned(Turn::Around)))
             };
             let (turn, len) = if fwd_room || !behind_open {
                 (
@@ -138,7 +146,7 @@ impl Robot {
     pub(super) fn recentre(&mut self, f: &SensorFrame, rate: i32) -> (MotorCommand, MotorCommand) {
         let r = &mut self.recentring;
         let Some(step) = r.steps.get(r.at as usize).copied().flatten() else {
-            let then = r.then.take().unwrap_or(Motion::Turn(crate::Turn::Straight));
+            let then = r.then.take().unwrap_or(Motion::Turn(Turn::Straight));
             self.track.s_um = 0;
             self.state = self.start_motion(then);
             return (stopped(), stopped());
