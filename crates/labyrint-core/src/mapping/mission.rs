@@ -104,11 +104,12 @@ pub enum Motion {
 
 /// The robot's mind at cell level: what it knows, how it explores, and the task.
 ///
-/// Memory: map 1024 B, flood engine 1060 B (its queue, and where a paused fill stands), three
-/// cell sets of 128 B (visited, and two for the proof-relevance search), the candidate slots
-/// of [`Strategy::Best`] (80 B: kept here, not on the stack, so that a decision can pause in
-/// their fills) and some 130 B of pose, task, proof and strategy state: at most 2.625 KB on
-/// the chip, the map's 1 KB and 1.625 KB for the rest (the `size` test pins it).
+/// Memory: map 1024 B, flood engine 1060 B (its queue, and where a paused fill stands), four
+/// cell sets of 128 B (visited, the cells known only from far readings, and two for the
+/// proof-relevance search), the candidate slots of [`Strategy::Best`] (80 B: kept here, not
+/// on the stack, so that a decision can pause in their fills) and some 130 B of pose, task,
+/// proof and strategy state: at most 2.75 KB on the chip, the map's 1 KB and 1.75 KB for the
+/// rest (the `size` test pins it).
 pub struct Mission {
     known: Known,
     explorer: Explorer,
@@ -520,8 +521,8 @@ mod tests {
 mod size {
     /// The planner's whole state is static and small: map 1024 B, flood engine 1060 B (511
     /// cells and a spare slot, two counter words of the chip's loop, the ring's size, a fill
-    /// counter, the slice and a paused fill's 24 B), three cell sets 384 B, the candidate
-    /// slots 80 B, and a few words: within the budget of the map's 1 KB plus 1.625 KB.
+    /// counter, the slice and a paused fill's 24 B), four cell sets 512 B, the candidate
+    /// slots 80 B, and a few words: within the budget of the map's 1 KB plus 1.75 KB.
     #[test]
     fn mission_fits_its_memory_budget() {
         let size = core::mem::size_of::<super::Mission>();
