@@ -18,7 +18,8 @@
 //!   budget is broken or a measurement is missing; `--decisions` lists the cycles of every
 //!   planner decision; `--budget` sets a budget (lower one to see the gate fail).
 //! - `flash --port PORT [--programmer P]`: writes the firmware to a real board with avrdude.
-//! - `fuzz [--runs N]`: the link protocol's decoder under cargo-fuzz (default a million runs).
+//! - `fuzz [--runs N] [--target NAME]`: the cargo-fuzz targets (the link decoder, `Robot::step`,
+//!   the sensor-frame reader, the maze parser), each for N runs (default a million).
 //! - `layering`: fails if any two sibling modules of a crate import each other (see
 //!   [`layering`]); part of `ci`.
 
@@ -70,7 +71,7 @@ fn main() -> ExitCode {
         Some("layering") => layering_check(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] | layering>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] [--target NAME] | layering>"
             );
             return ExitCode::from(2);
         }
@@ -477,13 +478,13 @@ fn avr_bench(options: &[String]) -> Result<(), String> {
     run(&root(), "cargo", &args, &[])
 }
 
-/// The link decoder under cargo-fuzz (libFuzzer) for a fixed number of runs.
+/// The cargo-fuzz (libFuzzer) targets, each for a fixed number of runs.
 fn fuzz(args: &[String]) -> Result<(), String> {
     let runs = match args.iter().position(|a| a == "--runs") {
         Some(i) => args
             .get(i + 1)
             .and_then(|v| v.parse::<u64>().ok())
-            .ok_or("usage: cargo xtask fuzz [--runs N]")?,
+            .ok_or("usage: cargo xtask fuzz [--runs N] [--target NAME]")?,
         None => 1_000_000,
     };
     let has_fuzz = Command::new("cargo")
@@ -493,15 +494,40 @@ fn fuzz(args: &[String]) -> Result<(), String> {
     if !has_fuzz {
         return Err("cargo-fuzz is missing: cargo install cargo-fuzz".into());
     }
+    let only = args
+        .iter()
+        .position(|a| a == "--target")
+        .and_then(|i| args.get(i + 1))
+        .cloned();
     let runs = format!("-runs={runs}");
     // libFuzzer's instrumentation needs unstable flags: the stable toolchain allows them with
-    // RUSTC_BOOTSTRAP.
-    run(
-        &root().join("crates/labyrint-proto"),
-        "cargo",
-        &["fuzz", "run", "decode", "--", &runs, "-max_len=512"],
-        &[("RUSTC_BOOTSTRAP", "1")],
-    )
+    // RUSTC_BOOTSTRAP. `-a`: overflow checks and debug assertions on.
+    let targets = [
+        ("crates/labyrint-proto", "decode", "-max_len=512"),
+        ("fuzz", "robot_step", "-max_len=4096"),
+        ("fuzz", "sensor_frames", "-max_len=4096"),
+        ("fuzz", "maze_parse", "-max_len=4096"),
+    ];
+    let mut ran = 0;
+    for (dir, target, max_len) in targets {
+        if only.as_deref().is_some_and(|o| o != target) {
+            continue;
+        }
+        run(
+            &root().join(dir),
+            "cargo",
+            &["fuzz", "run", "-a", target, "--", &runs, max_len],
+            &[("RUSTC_BOOTSTRAP", "1")],
+        )?;
+        ran += 1;
+    }
+    if ran == 0 {
+        return Err(format!(
+            "no fuzz target {:?}: decode, robot_step, sensor_frames, maze_parse",
+            only.unwrap_or_default()
+        ));
+    }
+    Ok(())
 }
 
 /// Writes the firmware to a real board with avrdude.

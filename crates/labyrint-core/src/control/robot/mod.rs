@@ -369,6 +369,9 @@ impl Robot {
 }
 
 #[cfg(test)]
+mod props;
+
+#[cfg(test)]
 mod tests {
     use super::io::{backward, forward};
     use super::*;

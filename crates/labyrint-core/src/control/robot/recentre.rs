@@ -98,7 +98,9 @@ impl Robot {
                     _ => Turn::Straight,
                 };
                 let now = after.turned(back);
-                self.mission.map().is_open(cell.step(now.turned(Turn::Around)))
+                self.mission
+                    .map()
+                    .is_open(cell.step(now.turned(Turn::Around)))
             };
             let (turn, len) = if fwd_room || !behind_open {
                 (
@@ -161,7 +163,7 @@ impl Robot {
             Step::Spin(target) => {
                 let to_go = target - yaw - rate * 60 / 1000;
                 if to_go.abs() < 15 || r.settle > 0 {
-                    r.settle += 1;
+                    r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else if to_go > 0 {
                     (backward(SPIN_DUTY), forward(SPIN_DUTY))
@@ -172,7 +174,7 @@ impl Robot {
             Step::Straight(len, target) => {
                 let done = self.track.s_um - r.from_um;
                 if (len >= 0 && done >= len) || (len < 0 && done <= len) || r.settle > 0 {
-                    r.settle += 1;
+                    r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
                     let (u, v) = hold(target, MOVE_DUTY);
@@ -189,7 +191,7 @@ impl Robot {
             Step::ToWall(target) => {
                 let gap = f.front_mm as i32 - 200;
                 if gap.abs() <= 5 || r.settle > 0 {
-                    r.settle += 1;
+                    r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
                     let (u, v) = hold(target, MOVE_DUTY);

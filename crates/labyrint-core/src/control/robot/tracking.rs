@@ -45,7 +45,8 @@ impl Tracking {
             None => (0, 0),
         };
         let ds = (dl + dr) * UM_PER_TICK as i32 / 2;
-        self.s_um += ds;
+        // Saturating: a robot pushed about for ever, or a garbage encoder, never overflows.
+        self.s_um = self.s_um.saturating_add(ds);
         self.last_ds_um = ds;
         let um = UM_PER_TICK as i32;
         self.last_wheels_um = (dl.abs() * um, dr.abs() * um);
@@ -53,7 +54,7 @@ impl Tracking {
         // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost; over the
         // ticks that brought no frame too (the encoders count on by themselves).
         let ticks = 1 + core::mem::take(&mut self.missed) as i32;
-        self.yaw_urad += rate * T_S_MS as i32 * ticks;
+        self.yaw_urad = self.yaw_urad.saturating_add(rate * T_S_MS as i32 * ticks);
         self.yaw_mrad = self.yaw_urad / 1000;
         (rate, ds)
     }
@@ -65,6 +66,12 @@ impl Tracking {
 
     /// At rest before the start: one more sample of the gyro's bias.
     pub(super) fn sample_bias(&mut self, gyro_mrad_s: i16) {
+        // A running mean over the last some 1000 samples (20 s), so that a robot left idle
+        // for hours neither overflows the sum nor keeps a bias long gone.
+        if self.bias_n >= 1000 {
+            self.bias_sum -= self.bias_sum / self.bias_n;
+            self.bias_n -= 1;
+        }
         self.bias_sum += gyro_mrad_s as i32;
         self.bias_n += 1;
     }

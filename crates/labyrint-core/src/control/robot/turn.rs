@@ -46,7 +46,7 @@ impl Robot {
             remaining >= 0
         };
         if done || self.settle > 0 {
-            self.settle += 1;
+            self.settle = self.settle.saturating_add(1);
             if self.settle > 8 && rate.abs() < 60 {
                 self.junction.reset();
                 self.state = State::Decide;

@@ -1,0 +1,91 @@
+//! `Robot::step` (through `control_step`, as on the chip) fed any sequence of sensor frames,
+//! lost frames, buttons and PC-link bytes: no panic, no arithmetic overflow (cargo fuzz builds
+//! with overflow checks), and the motors off in every state that stands still.
+#![no_main]
+
+use labyrint_core::control::hal::{control_step, Hardware};
+use labyrint_core::control::robot::{MotorCommand, Params, Robot, State};
+use labyrint_core::link::remote::RemoteLink;
+use labyrint_core::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
+use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
+use libfuzzer_sys::fuzz_target;
+
+struct Hw<'a> {
+    frame: Option<SensorFrame>,
+    buttons: (bool, bool),
+    pc: &'a [u8],
+    motors: Option<(MotorCommand, MotorCommand)>,
+}
+
+impl Hardware for Hw<'_> {
+    fn sensor_frame(&mut self) -> Option<SensorFrame> {
+        self.frame.take()
+    }
+    fn buttons(&mut self) -> (bool, bool) {
+        self.buttons
+    }
+    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
+        self.motors = Some((left, right));
+    }
+    fn pc_byte(&mut self) -> Option<u8> {
+        let (&b, rest) = self.pc.split_first()?;
+        self.pc = rest;
+        Some(b)
+    }
+    fn send_pc(&mut self, _: &[u8]) {}
+}
+
+fuzz_target!(|data: &[u8]| {
+    let strategy = Strategy::ALL[data.first().copied().unwrap_or(0) as usize % Strategy::ALL.len()];
+    let mut robot = Robot::new(Mission::new(strategy, StopRule::Proven), Params::default());
+    let mut link = RemoteLink::new(1);
+    let mut rest = data.get(1..).unwrap_or(&[]);
+    let mut buttons = (false, false);
+    while let Some((&op, tail)) = rest.split_first() {
+        rest = tail;
+        let mut frame = None;
+        let mut pc: &[u8] = &[];
+        match op % 4 {
+            0 => {
+                let n = SENSOR_PAYLOAD.min(rest.len());
+                let mut p = [0u8; SENSOR_PAYLOAD];
+                p[..n].copy_from_slice(&rest[..n]);
+                rest = &rest[n..];
+                frame = Some(sensor_frame(&p));
+            }
+            1 => {}
+            2 => {
+                let n = (op as usize >> 2).min(rest.len());
+                pc = &rest[..n];
+                rest = &rest[n..];
+            }
+            _ => buttons = (op & 0x10 != 0, op & 0x20 != 0),
+        }
+        let mut hw = Hw {
+            frame,
+            buttons,
+            pc,
+            motors: None,
+        };
+        let out = control_step(&mut robot, &mut link, &mut hw);
+        if let (Some(o), Some((l, r))) = (out, hw.motors) {
+            assert_eq!((o.left, o.right), (l, r));
+            if matches!(
+                robot.state(),
+                State::Idle
+                    | State::Decide
+                    | State::Done
+                    | State::Failed
+                    | State::PickUp
+                    | State::Drop
+            ) {
+                assert_eq!(
+                    (l.duty, r.duty),
+                    (0, 0),
+                    "{:?} with the motors on",
+                    robot.state()
+                );
+            }
+        }
+    }
+});
