@@ -56,6 +56,14 @@ pub struct HilRun {
     pub ticks_missed: u32,
     /// Telemetry frames the chip dropped for want of room in its send ring.
     pub frames_dropped: u32,
+    /// The chip's reset cause (MCUSR at boot).
+    pub reset_cause: u8,
+    /// Sensor-link frames that failed their CRC on the chip.
+    pub sensor_corrupt: u32,
+    /// Ticks that came without a sensor-link frame on the chip.
+    pub sensor_lost: u32,
+    /// Sensor-link bytes the session corrupted on the way ([`Session::corrupt_link`]).
+    pub bytes_corrupted: u64,
 }
 
 impl HilRun {
@@ -82,6 +90,12 @@ pub struct Session<'a> {
     overruns: u32,
     missed: u32,
     dropped: u32,
+    reset_cause: u8,
+    sensor_corrupt: u32,
+    sensor_lost: u32,
+    /// Share of sensor-link bytes replaced by a random one, and the stream it draws from.
+    corrupt: Option<(f64, labyrint_maze::Rng)>,
+    bytes_corrupted: u64,
 }
 
 impl<'a> Session<'a> {
@@ -115,7 +129,18 @@ impl<'a> Session<'a> {
             overruns: 0,
             missed: 0,
             dropped: 0,
+            reset_cause: 0,
+            sensor_corrupt: 0,
+            sensor_lost: 0,
+            corrupt: None,
+            bytes_corrupted: 0,
         })
+    }
+
+    /// From now on, each sensor-link byte is replaced by a random byte with probability
+    /// `share` (seeded: the same seed, the same bytes hit).
+    pub fn corrupt_link(&mut self, share: f64, seed: u64) {
+        self.corrupt = Some((share, labyrint_maze::Rng::new(seed ^ 0xC0DE_BAD5)));
     }
 
     /// One sample `T_s`: `pc` into USART0 (commands from the ground station), the world's
@@ -132,7 +157,16 @@ impl<'a> Session<'a> {
         if !pc.is_empty() {
             avr.uart0().write(pc);
         }
-        avr.uart1().write(inputs.frame.to_bytes());
+        let mut bytes = inputs.frame.to_bytes();
+        if let Some((share, rng)) = &mut self.corrupt {
+            for b in &mut bytes {
+                if rng.chance(*share) {
+                    *b = rng.below(256) as u8;
+                    self.bytes_corrupted += 1;
+                }
+            }
+        }
+        avr.uart1().write(bytes);
         // The sample period, less the PWM period measured at its end.
         avr.run_for_us(20_000 - PWM_PERIOD_CYCLES / 20);
         let cmds = measure_pwm(avr);
@@ -157,6 +191,9 @@ impl<'a> Session<'a> {
                         tick_overruns,
                         ticks_missed,
                         frames_dropped,
+                        reset_cause,
+                        sensor_corrupt,
+                        sensor_lost,
                     } => {
                         let cycles = step_ticks as u64 * 64;
                         self.max = self.max.max(cycles);
@@ -174,6 +211,9 @@ impl<'a> Session<'a> {
                         self.overruns = self.overruns.max(tick_overruns as u32);
                         self.missed = self.missed.max(ticks_missed as u32);
                         self.dropped = self.dropped.max(frames_dropped as u32);
+                        self.reset_cause = reset_cause;
+                        self.sensor_corrupt = self.sensor_corrupt.max(sensor_corrupt as u32);
+                        self.sensor_lost = self.sensor_lost.max(sensor_lost as u32);
                     }
                     _ => {}
                 }
@@ -209,6 +249,10 @@ impl<'a> Session<'a> {
             tick_overruns: self.overruns,
             ticks_missed: self.missed,
             frames_dropped: self.dropped,
+            reset_cause: self.reset_cause,
+            sensor_corrupt: self.sensor_corrupt,
+            sensor_lost: self.sensor_lost,
+            bytes_corrupted: self.bytes_corrupted,
         }
     }
 }

@@ -257,3 +257,42 @@ fn a_lost_telemetry_frame_shows_as_a_gap() {
         "{broken:?}"
     );
 }
+
+/// The sensor link with 2 % of its bytes replaced by random ones on the way (a third of the
+/// frames broken): the firmware counts what its CRC refused and the ticks that came without
+/// a frame, sends the counts and its reset cause, and still completes the mission on the PC
+/// simulation's route, within every budget.
+#[test]
+fn a_corrupted_sensor_link() {
+    let name = "handmade/two-routes.maze";
+    let maze = load(name);
+    let cfg = config();
+    let mut s = Session::new(&maze, &cfg, &elf()).unwrap();
+    s.corrupt_link(0.02, 7);
+    let mut sink = Vec::new();
+    while !s.step(&[], true, &mut sink) {
+        sink.clear();
+    }
+    let hil = s.finish();
+    let pc = physics::run(&maze, &cfg);
+    let r = &hil.physics;
+    eprintln!(
+        "corrupted link: {} bytes corrupted, {} frames refused by the CRC, {} ticks without a frame, reset cause {:#04x}, {:.1} s simulated",
+        hil.bytes_corrupted, hil.sensor_corrupt, hil.sensor_lost, hil.reset_cause, r.sim_s
+    );
+    assert!(r.completed, "{:?}", r.failure);
+    assert_eq!(r.collisions, 0);
+    assert_eq!(r.route, pc.route, "the PC simulation's route");
+    assert!(hil.bytes_corrupted > 1000, "{}", hil.bytes_corrupted);
+    assert_eq!(hil.reset_cause, 0x01, "a power-on reset in simavr");
+    // Most broken frames fail their CRC; a broken sync byte loses the frame without one.
+    assert!(
+        hil.sensor_corrupt as u64 >= hil.bytes_corrupted / 4,
+        "{} CRC failures for {} bytes",
+        hil.sensor_corrupt,
+        hil.bytes_corrupted
+    );
+    assert!(hil.sensor_lost >= hil.sensor_corrupt / 2, "{}", hil.sensor_lost);
+    let broken = budgets(&hil, static_ram(&elf()));
+    assert!(broken.is_empty(), "{broken:?}");
+}

@@ -135,6 +135,16 @@ pub enum ToPc {
         /// also a gap in the sequence numbers.
         #[cfg_attr(feature = "serde", serde(default))]
         frames_dropped: u16,
+        /// Why the chip last reset: its MCUSR at boot (bit 0 power-on, 1 external, 2
+        /// brown-out, 3 watchdog, 4 JTAG; 0 where there is no chip).
+        #[cfg_attr(feature = "serde", serde(default))]
+        reset_cause: u8,
+        /// Sensor-link frames since reset that failed their CRC.
+        #[cfg_attr(feature = "serde", serde(default))]
+        sensor_corrupt: u16,
+        /// Ticks since reset that came without a sensor-link frame.
+        #[cfg_attr(feature = "serde", serde(default))]
+        sensor_lost: u16,
     },
 }
 
@@ -307,6 +317,9 @@ impl Wire for ToPc {
                 tick_overruns,
                 ticks_missed,
                 frames_dropped,
+                reset_cause,
+                sensor_corrupt,
+                sensor_lost,
             } => {
                 w.u16(step_ticks);
                 w.u16(stack_free);
@@ -317,6 +330,9 @@ impl Wire for ToPc {
                 w.u16(tick_overruns);
                 w.u16(ticks_missed);
                 w.u16(frames_dropped);
+                w.u8(reset_cause);
+                w.u16(sensor_corrupt);
+                w.u16(sensor_lost);
             }
             ToPc::PhaseTimes {
                 explore_ms,
@@ -392,6 +408,9 @@ impl Wire for ToPc {
                 tick_overruns: r.u16()?,
                 ticks_missed: r.u16()?,
                 frames_dropped: r.u16()?,
+                reset_cause: r.u8()?,
+                sensor_corrupt: r.u16()?,
+                sensor_lost: r.u16()?,
             },
             0x09 => ToPc::PhaseTimes {
                 explore_ms: r.u32()?,

@@ -92,6 +92,9 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
                         tick_overruns: overruns,
                         ticks_missed: missed,
                         frames_dropped: dropped,
+                        reset_cause: (dropped & 0x1F) as u8,
+                        sensor_corrupt: missed,
+                        sensor_lost: overruns,
                     }
                 }
             ),

@@ -122,6 +122,9 @@ fn an_old_chip_message_still_reads() {
             tick_overruns: 0,
             ticks_missed: 0,
             frames_dropped: 0,
+            reset_cause: 0,
+            sensor_corrupt: 0,
+            sensor_lost: 0,
         }
     );
 }

@@ -239,6 +239,10 @@ impl StackWatch {
 fn main() -> ! {
     let painted_top = paint_stack();
     let dp = Peripherals::take().unwrap();
+    // Why the chip reset (bit 0 power-on, 1 external, 2 brown-out, 3 watchdog, 4 JTAG), for
+    // the station; cleared, so that the next reset says its own.
+    let reset_cause = dp.CPU.mcusr().read().bits();
+    dp.CPU.mcusr().write(|w| unsafe { w.bits(0) });
     // Watchdog: 250 ms (WDP2 | WDP0), reset mode.
     avr_device::asm::wdr();
     dp.WDT.wdtcsr().write(|w| unsafe { w.bits(0x18) });
@@ -287,7 +291,10 @@ fn main() -> ! {
         frame: None,
         tick_start: 0,
         stack: StackWatch::new(painted_top),
-        stats: ChipStats::default(),
+        stats: ChipStats {
+            reset_cause,
+            ..ChipStats::default()
+        },
     };
     let mut last_period: Option<u32> = None;
     #[cfg(feature = "inject-overrun")]
@@ -380,8 +387,12 @@ impl Chip {
     /// Takes every byte the USART1 interrupt kept into the frame reader.
     fn drain_sensor_link(&mut self) {
         while let Some(b) = interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().pop()) {
-            if let Some(Ok(p)) = self.reader.push(b) {
-                self.frame = Some(sensor_frame(&p));
+            match self.reader.push(b) {
+                Some(Ok(p)) => self.frame = Some(sensor_frame(&p)),
+                Some(Err(_)) => {
+                    self.stats.sensor_corrupt = self.stats.sensor_corrupt.saturating_add(1)
+                }
+                None => {}
             }
         }
     }
@@ -390,7 +401,11 @@ impl Chip {
 impl Hardware for Chip {
     fn sensor_frame(&mut self) -> Option<SensorFrame> {
         self.drain_sensor_link();
-        self.frame.take()
+        let f = self.frame.take();
+        if f.is_none() {
+            self.stats.sensor_lost = self.stats.sensor_lost.saturating_add(1);
+        }
+        f
     }
 
     fn buttons(&mut self) -> (bool, bool) {

@@ -30,6 +30,13 @@ pub struct ChipStats {
     pub ticks_missed: u16,
     /// Telemetry frames since reset that the chip dropped for want of room to send them.
     pub frames_dropped: u16,
+    /// Why the chip last reset: MCUSR at boot (bit 0 power-on, 1 external, 2 brown-out, 3
+    /// watchdog, 4 JTAG).
+    pub reset_cause: u8,
+    /// Sensor-link frames since reset that failed their CRC.
+    pub sensor_corrupt: u16,
+    /// Ticks since reset that came without a sensor-link frame.
+    pub sensor_lost: u16,
 }
 
 /// The robot's end of the PC link, as one tick uses it.

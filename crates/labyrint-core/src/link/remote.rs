@@ -241,6 +241,9 @@ impl PcLink for RemoteLink {
                 tick_overruns: chip.tick_overruns,
                 ticks_missed: chip.ticks_missed,
                 frames_dropped: chip.frames_dropped,
+                reset_cause: chip.reset_cause,
+                sensor_corrupt: chip.sensor_corrupt,
+                sensor_lost: chip.sensor_lost,
             },
             &mut send,
         );
