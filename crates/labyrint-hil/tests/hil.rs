@@ -292,7 +292,11 @@ fn a_corrupted_sensor_link() {
         hil.sensor_corrupt,
         hil.bytes_corrupted
     );
-    assert!(hil.sensor_lost >= hil.sensor_corrupt / 2, "{}", hil.sensor_lost);
+    assert!(
+        hil.sensor_lost >= hil.sensor_corrupt / 2,
+        "{}",
+        hil.sensor_lost
+    );
     let broken = budgets(&hil, static_ram(&elf()));
     assert!(broken.is_empty(), "{broken:?}");
 }

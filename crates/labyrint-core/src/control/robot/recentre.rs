@@ -6,7 +6,8 @@
 //! 1. sideways, from the side walls: it turns 25 degrees (the corners then reach 143 mm of
 //!    the 147 mm left beside a robot 53 mm off centre), drives until it has moved the offset
 //!    sideways (forward, or backward into a known open cell behind), and turns back;
-//! 2. along the corridor: to 200 mm from a wall ahead, or back by what step 1 drove forward.
+//! 2. along the corridor: to 200 mm from a wall ahead (toward it only before the first cell
+//!    driven: a dark panel reads far), or back by what step 1 drove forward.
 //!
 //! Then the turn goes ahead as asked. Each step is a spin or a straight drive by gyro and
 //! encoders; the stall check watches them as it watches every motion.
@@ -76,7 +77,17 @@ impl Robot {
         };
         let front = f.front_mm as i32;
         let wall_ahead = front < 400;
-        let along = if wall_ahead { 200 - front } else { 0 };
+        // Along the corridor by the wall ahead: away from it when nearer than 200 mm; toward
+        // it only before the first cell driven (placed anywhere in the start square, no other
+        // reference), for a dark panel reads far and would bring the robot into the wall it
+        // turns by.
+        let first = self.mission.moves() == 0;
+        let along = if wall_ahead && (front < 200 || first) {
+            200 - front
+        } else {
+            0
+        };
+        let wall_ahead = wall_ahead && along != 0;
         if side.abs() <= OFF_CENTRE_MM && along.abs() <= OFF_CENTRE_MM {
             return None;
         }
