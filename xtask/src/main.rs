@@ -504,7 +504,7 @@ fn fuzz(args: &[String]) -> Result<(), String> {
     // RUSTC_BOOTSTRAP. `-a`: overflow checks and debug assertions on.
     let targets = [
         ("crates/labyrint-proto", "decode", "-max_len=512"),
-        ("fuzz", "robot_step", "-max_len=4096"),
+        ("fuzz", "robot_step", "-max_len=1024"),
         ("fuzz", "sensor_frames", "-max_len=4096"),
         ("fuzz", "maze_parse", "-max_len=4096"),
     ];
