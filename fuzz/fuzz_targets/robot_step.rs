@@ -3,37 +3,12 @@
 //! with overflow checks), and the motors off in every state that stands still.
 #![no_main]
 
-use labyrint_core::control::hal::{control_step, Hardware};
-use labyrint_core::control::robot::{MotorCommand, Params, Robot, State};
+use labyrint_core::control::hal::{control_step, Scripted};
+use labyrint_core::control::robot::{Params, Robot, State};
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
-use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
+use labyrint_core::{Mission, StopRule, Strategy};
 use libfuzzer_sys::fuzz_target;
-
-struct Hw<'a> {
-    frame: Option<SensorFrame>,
-    buttons: (bool, bool),
-    pc: &'a [u8],
-    motors: Option<(MotorCommand, MotorCommand)>,
-}
-
-impl Hardware for Hw<'_> {
-    fn sensor_frame(&mut self) -> Option<SensorFrame> {
-        self.frame.take()
-    }
-    fn buttons(&mut self) -> (bool, bool) {
-        self.buttons
-    }
-    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
-        self.motors = Some((left, right));
-    }
-    fn pc_byte(&mut self) -> Option<u8> {
-        let (&b, rest) = self.pc.split_first()?;
-        self.pc = rest;
-        Some(b)
-    }
-    fn send_pc(&mut self, _: &[u8]) {}
-}
 
 fuzz_target!(|data: &[u8]| {
     let strategy = Strategy::ALL[data.first().copied().unwrap_or(0) as usize % Strategy::ALL.len()];
@@ -61,7 +36,7 @@ fuzz_target!(|data: &[u8]| {
             }
             _ => buttons = (op & 0x10 != 0, op & 0x20 != 0),
         }
-        let mut hw = Hw {
+        let mut hw = Scripted {
             frame,
             buttons,
             pc,

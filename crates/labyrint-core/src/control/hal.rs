@@ -108,3 +108,37 @@ pub fn control_step<H: Hardware, L: PcLink>(
     link.telemetry(robot, &inputs, &out, chip, |bytes| hw.send_pc(bytes));
     Some(out)
 }
+
+/// A [`Hardware`] that plays back one tick's inputs given in advance and keeps what the
+/// step set: for tests, property tests and fuzzing, which drive `control_step` with made-up
+/// frames, buttons and PC-link bytes.
+#[derive(Clone, Debug, Default)]
+pub struct Scripted<'a> {
+    /// The sensor frame this tick brings (`None`: lost).
+    pub frame: Option<SensorFrame>,
+    /// The buttons: (start, package loaded).
+    pub buttons: (bool, bool),
+    /// PC-link bytes still to come.
+    pub pc: &'a [u8],
+    /// The motors as the step set them, if it did.
+    pub motors: Option<(MotorCommand, MotorCommand)>,
+}
+
+impl Hardware for Scripted<'_> {
+    fn sensor_frame(&mut self) -> Option<SensorFrame> {
+        self.frame.take()
+    }
+    fn buttons(&mut self) -> (bool, bool) {
+        self.buttons
+    }
+    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
+        self.motors = Some((left, right));
+    }
+    fn pc_byte(&mut self) -> Option<u8> {
+        let (&b, rest) = self.pc.split_first()?;
+        self.pc = rest;
+        Some(b)
+    }
+    /// Telemetry goes nowhere.
+    fn send_pc(&mut self, _: &[u8]) {}
+}

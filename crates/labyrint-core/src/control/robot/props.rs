@@ -5,7 +5,7 @@
 //! stands still. Seen to fail with the odometry's saturating add made a plain one.
 
 use super::*;
-use crate::control::hal::{control_step, Hardware};
+use crate::control::hal::{control_step, Scripted};
 use crate::link::remote::RemoteLink;
 use crate::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
 use crate::{SensorFrame, StopRule, Strategy as Explore};
@@ -13,31 +13,6 @@ use proptest::prelude::*;
 
 extern crate std;
 use std::vec::Vec;
-
-struct Hw<'a> {
-    frame: Option<SensorFrame>,
-    buttons: (bool, bool),
-    pc: &'a [u8],
-    motors: Option<(MotorCommand, MotorCommand)>,
-}
-
-impl Hardware for Hw<'_> {
-    fn sensor_frame(&mut self) -> Option<SensorFrame> {
-        self.frame.take()
-    }
-    fn buttons(&mut self) -> (bool, bool) {
-        self.buttons
-    }
-    fn set_motors(&mut self, left: MotorCommand, right: MotorCommand) {
-        self.motors = Some((left, right));
-    }
-    fn pc_byte(&mut self) -> Option<u8> {
-        let (&b, rest) = self.pc.split_first()?;
-        self.pc = rest;
-        Some(b)
-    }
-    fn send_pc(&mut self, _: &[u8]) {}
-}
 
 #[derive(Clone, Debug)]
 enum Op {
@@ -113,11 +88,11 @@ proptest! {
                         enc_right: enc_r,
                         on_goal: false,
                     };
-                    let mut hw = Hw { frame: Some(f), buttons, pc: &[], motors: None };
+                    let mut hw = Scripted { frame: Some(f), buttons, pc: &[], motors: None };
                     control_step(&mut robot, &mut link, &mut hw);
                 }
             }
-            let mut hw = Hw { frame, buttons, pc, motors: None };
+            let mut hw = Scripted { frame, buttons, pc, motors: None };
             let out = control_step(&mut robot, &mut link, &mut hw);
             if let (Some(o), Some((l, r))) = (out, hw.motors) {
                 prop_assert_eq!((o.left, o.right), (l, r));
