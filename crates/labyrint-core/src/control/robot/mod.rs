@@ -369,9 +369,6 @@ impl Robot {
 }
 
 #[cfg(test)]
-mod props;
-
-#[cfg(test)]
 mod tests {
     use super::io::{backward, forward};
     use super::*;

@@ -4,15 +4,12 @@
 //! `profile.release.package.labyrint-core`), and the motors are off in every state that
 //! stands still. Seen to fail with the odometry's saturating add made a plain one.
 
-use super::*;
-use crate::control::hal::{control_step, Scripted};
-use crate::link::remote::RemoteLink;
-use crate::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
-use crate::{SensorFrame, StopRule, Strategy as Explore};
+use labyrint_core::control::hal::{control_step, Scripted};
+use labyrint_core::control::robot::{Params, Robot, State};
+use labyrint_core::link::remote::RemoteLink;
+use labyrint_core::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
+use labyrint_core::{Mission, SensorFrame, StopRule, Strategy as Explore};
 use proptest::prelude::*;
-
-extern crate std;
-use std::vec::Vec;
 
 #[derive(Clone, Debug)]
 enum Op {
