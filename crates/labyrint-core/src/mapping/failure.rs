@@ -28,8 +28,9 @@ pub enum Failure {
     Flood(FloodError),
     /// A route could not be read back.
     Route(RouteError),
-    /// Observations contradicted the map more often than a glitching sensor explains: the
-    /// robot's pose is wrong, so no route can be claimed the shortest.
+    /// Observations contradicted the map more often than a glitching sensor explains, or
+    /// after the claim the known map had no route home or to the goal: the robot's pose or
+    /// its map is wrong, so no route can be claimed the shortest.
     Inconsistent {
         /// Observations that contradicted what was known.
         contradictions: u16,

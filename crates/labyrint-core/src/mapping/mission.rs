@@ -215,7 +215,8 @@ impl Mission {
 
     /// Whether exploring ended with the stop rule met, so that the route the robot returns
     /// and delivers on is claimed a shortest path (proven, or everything reachable
-    /// explored).
+    /// explored). Taken back if the known map then has no route home or to the goal: it
+    /// cannot be the maze ([`Failure::Inconsistent`]).
     pub fn claimed(&self) -> bool {
         self.claimed
     }
@@ -280,6 +281,18 @@ impl Mission {
             Ok(Poll::Pending) => Poll::Pending,
             Ok(Poll::Ready(m)) => Poll::Ready(Ok(m)),
             Err(f) => {
+                // After the claim, no known route back, or to the goal: the map the claim was
+                // made on cannot be the maze (the robot drove here from the start). The claim
+                // is taken back and the failure says why.
+                let f = match f {
+                    Failure::NoRoute(_) | Failure::Route(_) if self.claimed && !self.delivered => {
+                        self.claimed = false;
+                        Failure::Inconsistent {
+                            contradictions: self.known.contradictions,
+                        }
+                    }
+                    f => f,
+                };
                 self.failure = Some(f);
                 Poll::Ready(Err(f))
             }
