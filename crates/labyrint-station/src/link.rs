@@ -94,6 +94,10 @@ where
             let period = step(&rx, &mut tx);
             for b in tx {
                 if let Some(p) = decoder.push(b) {
+                    // The counts first: whoever got the message may read them.
+                    if let Ok(mut s) = shared.lock() {
+                        *s = decoder.stats();
+                    }
                     if tele_tx.send(p.msg).is_err() {
                         return;
                     }
@@ -163,6 +167,10 @@ pub fn serial(path: &str, baud: u32) -> Result<Link, String> {
                 Ok(n) => {
                     for &b in &buf[..n] {
                         if let Some(p) = decoder.push(b) {
+                            // The counts first: whoever got the message may read them.
+                            if let Ok(mut s) = shared.lock() {
+                                *s = decoder.stats();
+                            }
                             if tele_tx.send(p.msg).is_err() {
                                 return;
                             }
