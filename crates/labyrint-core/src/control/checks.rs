@@ -14,7 +14,7 @@
 //! - **Fallback**: a faulty sensor's reading is replaced by its partner's (its pair then
 //!   measures the distance but no angle, and finds no wall edges); with both sensors of a side
 //!   faulty the side is *blind*: it reads as no wall for the PD law, and the map learns
-//!   nothing of that side ([`Checked::blind`]).
+//!   nothing of that side ([`blind`]).
 //! - **The goal**: the floor sensor must see black over 100 mm of forward travel before the
 //!   goal is believed (the goal is a whole 400 mm cell; a dark mark of a few centimetres is
 //!   not).
@@ -45,8 +45,17 @@ pub struct Checked {
     pub frame: SensorFrame,
     /// The side sensors found faulty (`[x_v1, x_v2, x_h1, x_h2]`).
     pub faulty: [bool; 4],
-    /// Sides with both sensors faulty: (left, right).
-    pub blind: (bool, bool),
+}
+
+/// Sides with both sensors faulty, (left, right): the map learns nothing of them.
+pub fn blind(faulty: &[bool; 4]) -> (bool, bool) {
+    (faulty[0] && faulty[1], faulty[2] && faulty[3])
+}
+
+/// Whether side sensors `a` and `b` (a pair) both work and both read a wall in `f`: the pair
+/// then measures the robot's angle and offset to that wall.
+pub fn pair_sees_wall(faulty: &[bool; 4], f: &SensorFrame, a: usize, b: usize) -> bool {
+    !faulty[a] && !faulty[b] && f.side_mm[a] < WALL_MM && f.side_mm[b] < WALL_MM
 }
 
 /// The checks' memory.
@@ -164,11 +173,7 @@ impl SensorChecks {
             on_goal: self.black_um >= GOAL_CONFIRM_UM,
             ..*raw
         };
-        Checked {
-            frame,
-            faulty,
-            blind: (faulty[0] && faulty[1], faulty[2] && faulty[3]),
-        }
+        Checked { frame, faulty }
     }
 }
 
@@ -221,7 +226,7 @@ mod tests {
         assert!(got.faulty[0], "found dead");
         assert!((40..=45).contains(&n), "after 250 mm: {n} samples");
         assert_eq!(got.frame.side_mm[0], got.frame.side_mm[1]);
-        assert!(!got.blind.0);
+        assert!(!blind(&got.faulty).0);
         // At a wall edge the pair disagrees over 120 mm only: no fault.
         let mut c = SensorChecks::default();
         for k in 0..60 {
@@ -285,7 +290,7 @@ mod tests {
             g = c.check(&frame([300, v2, wiggle(n), wiggle(n + 1)], 600), 6000);
         }
         assert!(g.faulty[0] && g.faulty[1], "{:?}", g.faulty);
-        assert!(g.blind.0 && !g.blind.1);
+        assert_eq!(blind(&g.faulty), (true, false));
         assert_eq!(g.frame.side_mm[..2], [SIDE_MAX_MM; 2]);
     }
 

@@ -10,6 +10,7 @@
 
 use super::io::{duty_for, forward, stopped};
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
+use crate::control::checks::blind;
 use crate::control::pd::{apply, pd, WALL_MM};
 use crate::control::sensor::{SensorFrame, D_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
@@ -47,7 +48,7 @@ impl Robot {
         let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
             self.decided = true;
             self.cell_reached();
-            let obs = observe(f, DECIDE_BEFORE_MM, self.blind);
+            let obs = observe(f, DECIDE_BEFORE_MM, blind(&self.faulty));
             self.planning = Some(obs);
             Some(self.mission.begin(&obs))
         } else if self.planning.is_some() {

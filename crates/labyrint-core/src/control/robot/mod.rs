@@ -149,11 +149,8 @@ pub struct Robot {
     /// Milliseconds since the link was last heard.
     link_quiet_ms: u16,
     failure: Option<Failure>,
-    frames_missed: u16,
     /// The sensor checks' memory.
     checks: SensorChecks,
-    /// Sides whose sensors are both faulty, as the checks last found.
-    blind: (bool, bool),
     /// The side sensors the checks last found faulty.
     faulty: [bool; 4],
     /// The stall check.
@@ -185,9 +182,7 @@ impl Robot {
             manual: ManualCommand::Stop,
             link_quiet_ms: 0,
             failure: None,
-            frames_missed: 0,
             checks: SensorChecks::default(),
-            blind: (false, false),
             faulty: [false; 4],
             stall: stall::Stall::default(),
             recentring: recentre::Recentre::default(),
@@ -266,12 +261,6 @@ impl Robot {
     /// short of a turn's worth of lost frames.
     pub fn frame_missed(&mut self) {
         self.track.frame_missed();
-        self.frames_missed = self.frames_missed.wrapping_add(1);
-    }
-
-    /// Ticks without a sensor frame since reset.
-    pub fn frames_missed(&self) -> u16 {
-        self.frames_missed
     }
 
     /// One control step: a frame in, two motor commands and telemetry out.
@@ -279,7 +268,6 @@ impl Robot {
         let (rate, ds_um) = self.track.update(&inputs.frame);
         // Every IR reading checked before use (outliers, dead and stuck sensors, the goal).
         let checked = self.checks.check(&inputs.frame, ds_um);
-        self.blind = checked.blind;
         self.faulty = checked.faulty;
         let f = &checked.frame;
         self.link_quiet_ms = self.link_quiet_ms.saturating_add(T_S_MS as u16);

@@ -14,7 +14,8 @@
 
 use super::io::{backward, forward, stopped};
 use super::{MotorCommand, Robot, State};
-use crate::control::pd::{CENTRED_MM, WALL_MM};
+use crate::control::checks::pair_sees_wall;
+use crate::control::pd::CENTRED_MM;
 use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::Turn;
 use crate::mapping::mission::Motion;
@@ -64,9 +65,7 @@ impl Robot {
             return None;
         }
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
-        let ok = |a: usize, b: usize| {
-            !self.faulty[a] && !self.faulty[b] && f.side_mm[a] < WALL_MM && f.side_mm[b] < WALL_MM
-        };
+        let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
         // Sideways offset, positive toward the left wall.
         let left = ok(0, 1).then(|| CENTRED_MM - (v1 + v2) / 2);
         let right = ok(2, 3).then(|| (h1 + h2) / 2 - CENTRED_MM);

@@ -11,7 +11,7 @@
 
 use super::io::{backward, stopped};
 use super::{MotorCommand, Robot, State};
-use crate::control::pd::WALL_MM;
+use crate::control::checks::pair_sees_wall;
 use crate::control::sensor::{SensorFrame, D_MM};
 use crate::mapping::failure::Failure;
 
@@ -123,9 +123,7 @@ impl Robot {
     /// work and see a wall (`e_theta = -2 d theta` for the pair, doubled for one side alone).
     pub(super) fn align_at_rest(&mut self, f: &SensorFrame) {
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
-        let ok = |a: usize, b: usize| {
-            !self.faulty[a] && !self.faulty[b] && f.side_mm[a] < WALL_MM && f.side_mm[b] < WALL_MM
-        };
+        let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
         let e_theta = match (ok(0, 1), ok(2, 3)) {
             (true, true) => (v1 - v2) + (h1 - h2),
             (true, false) => 2 * (v1 - v2),

@@ -5,6 +5,7 @@
 use super::drive::observe;
 use super::io::{backward, forward, stopped};
 use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry};
+use crate::control::checks::blind;
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, T_S_MS};
 use core::task::Poll;
@@ -38,7 +39,8 @@ impl Robot {
                 // disagree one of them is wrong (dead, stuck, not yet found so), and that side
                 // is not written into the map.
                 let [v1, v2, h1, h2] = f.side_mm.map(|x| x < WALL_MM);
-                let blind = (self.blind.0 || v1 != v2, self.blind.1 || h1 != h2);
+                let (bl, br) = blind(&self.faulty);
+                let blind = (bl || v1 != v2, br || h1 != h2);
                 let obs = observe(f, 0, blind);
                 self.planning = Some(obs);
                 (obs, self.mission.begin(&obs))
