@@ -244,6 +244,14 @@ pub struct PhysicsReport {
     pub time_limit: bool,
 }
 
+/// Whether a physics run completed and delivered on a true shortest path of `maze`.
+pub fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
+    r.completed
+        && r.route.len().saturating_sub(1) as u32 == maze.shortest_path().unwrap_or(0)
+        && r.route.first() == Some(&maze.start())
+        && r.route.last() == Some(&maze.goal())
+}
+
 /// The report of a physics run.
 pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> PhysicsReport {
     let shortest = maze.shortest_path().unwrap_or(0);
@@ -261,10 +269,7 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
             .zip(r.phase_s)
             .map(|(p, s)| (p.name(), s))
             .collect(),
-        on_shortest: r.completed
-            && route_cells as u32 == shortest
-            && r.route.first() == Some(&maze.start())
-            && r.route.last() == Some(&maze.goal()),
+        on_shortest: on_shortest(maze, r),
         route_cells,
         true_shortest_cells: shortest,
         collisions: r.collisions,

@@ -8,10 +8,9 @@
 //! runs ended by the time limit, and the mean time overhead against the clean run of the
 //! same maze and seed (over the runs that completed in both).
 
-use crate::common::{load, load_all, maze_files};
+use crate::common::{load, load_all, maze_files, on_shortest};
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use labyrint_maze::Maze;
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::{self, Config, PhysicsRun};
 use rayon::prelude::*;
@@ -67,13 +66,6 @@ pub struct Row {
     pub mean_overhead_pct: f64,
     /// Why runs failed, and how often.
     pub failures: Vec<String>,
-}
-
-fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
-    r.completed
-        && r.route.len().saturating_sub(1) as u32 == maze.shortest_path().unwrap_or(0)
-        && r.route.first() == Some(&maze.start())
-        && r.route.last() == Some(&maze.goal())
 }
 
 /// Runs `labyrint faults`.

@@ -252,7 +252,7 @@ impl<'a> World<'a> {
     /// over (mission done or failed, or the time limit reached).
     pub fn report(&mut self, r: Report) -> bool {
         let state = r.state;
-        let (maze, body, out) = (self.maze, &self.body, &mut self.out);
+        let out = &mut self.out;
         if state != self.last_state && !out.transitions.contains(&(self.last_state, state)) {
             out.transitions.push((self.last_state, state));
         }
@@ -261,13 +261,10 @@ impl<'a> World<'a> {
         } else {
             self.pickup_since = None;
         }
-        // Phase clock, from the start button.
-        if self.t >= START_AT_S && state != State::Done && state != State::Failed {
-            let i = Phase::ALL.iter().position(|&p| p == r.phase).unwrap_or(0);
-            out.phase_s[i] += T_S_MS as f64 / 1000.0;
-            self.last_phase = r.phase;
+        if self.clock(state, r.phase) {
             self.delivering = r.phase == Phase::Deliver;
         }
+        let (maze, body, out) = (self.maze, &self.body, &mut self.out);
         // Ground truth in straight driving.
         self.scoring
             .sample(maze, body, state, self.last_state, self.sample, r.junction);
@@ -287,33 +284,36 @@ impl<'a> World<'a> {
             }
             self.last_cell = here;
         }
-        if matches!(state, State::Done | State::Failed) {
-            return true;
+        matches!(state, State::Done | State::Failed) || self.time_up()
+    }
+
+    /// The phase clock, from the start button until the mission is over: this sample counts
+    /// to `phase`. Returns whether it ran.
+    fn clock(&mut self, state: State, phase: Phase) -> bool {
+        if self.t < START_AT_S || matches!(state, State::Done | State::Failed) {
+            return false;
         }
-        if self.t > self.cfg.time_limit_s {
-            out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
-            out.timed_out = true;
-            return true;
+        let i = Phase::ALL.iter().position(|&p| p == phase).unwrap_or(0);
+        self.out.phase_s[i] += T_S_MS as f64 / 1000.0;
+        self.last_phase = phase;
+        true
+    }
+
+    /// Whether the time limit is reached; if so the run's failure says so.
+    fn time_up(&mut self) -> bool {
+        if self.t <= self.cfg.time_limit_s {
+            return false;
         }
-        false
+        self.out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
+        self.out.timed_out = true;
+        true
     }
 
     /// A tick in which the control module got no frame: only the clocks go on. Returns
     /// whether the time limit is reached.
     pub fn report_idle(&mut self) -> bool {
-        if self.t >= START_AT_S && !matches!(self.last_state, State::Done | State::Failed) {
-            let i = Phase::ALL
-                .iter()
-                .position(|&p| p == self.last_phase)
-                .unwrap_or(0);
-            self.out.phase_s[i] += T_S_MS as f64 / 1000.0;
-        }
-        if self.t > self.cfg.time_limit_s {
-            self.out.failure = Some(format!("time limit of {} s reached", self.cfg.time_limit_s));
-            self.out.timed_out = true;
-            return true;
-        }
-        false
+        self.clock(self.last_state, self.last_phase);
+        self.time_up()
     }
 
     /// The physics until the next sample, with these motor commands.
