@@ -203,6 +203,58 @@ mod tests {
     }
 
     #[test]
+    fn far_readings_fill_only_the_unknown_and_near_contradictions_unexplore() {
+        let mut map = Map::new();
+        let mut weak = CellSet::new();
+        let c = Cell::new(10, 10);
+        let seen = |ahead_open, ahead_blocked| Observation {
+            left_blocked: true,
+            right_blocked: true,
+            ahead_open,
+            ahead_blocked,
+            on_goal: false,
+            blind: (false, false),
+        };
+        // From (10, 10) facing north: (9, 10) near, (8, 10) far.
+        let mut contra = 0;
+        seen(2, false).apply(&mut map, &mut weak, c, Heading::North, |_, _, _, x| {
+            contra += x as u32
+        });
+        assert!(weak.contains(Cell::new(8, 10)) && !weak.contains(Cell::new(9, 10)));
+        // Seen near from (9, 10): blocked after all. A weak opening gives way, no
+        // contradiction.
+        let c2 = Cell::new(9, 10);
+        seen(0, true).apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
+            contra += x as u32
+        });
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
+        assert_eq!(contra, 0);
+        // A far reading never overwrites near knowledge.
+        seen(2, false).apply(&mut map, &mut weak, c, Heading::North, |_, _, _, _| {});
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
+        // A near reading against near knowledge: a contradiction, the cell unexplored again.
+        seen(1, false).apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
+            contra += x as u32
+        });
+        assert_eq!(contra, 1);
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Unexplored);
+        // Seen again, it is written without a contradiction; a blind side is left alone.
+        let mut blind = seen(1, false);
+        blind.blind = (true, false);
+        blind.left_blocked = false;
+        blind.apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
+            contra += x as u32
+        });
+        assert_eq!(contra, 1);
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Open);
+        assert_eq!(
+            map.knowledge(Cell::new(9, 9)),
+            Knowledge::Blocked,
+            "blind: kept"
+        );
+    }
+
+    #[test]
     fn closing_needs_all_but_one() {
         assert_eq!(closing(!(1 << 7)), Some(7));
         assert_eq!(closing(!(1 << 7) & !(1 << 9)), None);
