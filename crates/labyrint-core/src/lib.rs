@@ -61,7 +61,7 @@ pub use control::robot::{Inputs, Mode, MotorCommand, Output, Params, Robot, Stat
 pub use control::sensor::SensorFrame;
 pub use mapping::cell::{Cell, Heading, Turn};
 pub use mapping::cellset::CellSet;
-pub use mapping::explore::{StopRule, Strategy};
+pub use mapping::explore::{BestParams, StopRule, Strategy};
 pub use mapping::failure::Failure;
 pub use mapping::flood::{Fill, FillMode, Flood, FloodError, Stop, Visit};
 pub use mapping::map::{Knowledge, Map};

@@ -21,13 +21,12 @@ pub fn observe(maze: &Maze, pos: Pos, heading: labyrint_core::Heading) -> Observ
     let mut ahead_open = 0;
     let mut ahead_blocked = false;
     let mut p = pos;
-    for _ in 0..=FRONT_RANGE_CELLS {
+    for _ in 0..FRONT_RANGE_CELLS {
         match p.step(heading).filter(|&n| maze.is_open(n)) {
-            Some(n) if ahead_open < FRONT_RANGE_CELLS => {
+            Some(n) => {
                 ahead_open += 1;
                 p = n;
             }
-            Some(_) => break,
             None => {
                 ahead_blocked = true;
                 break;
@@ -79,8 +78,13 @@ impl Run {
 
 /// Runs a whole mission of `strategy` with `stop` on `maze`.
 pub fn run(maze: &Maze, strategy: Strategy, stop: StopRule, time: &TimeModel) -> Run {
+    run_with(maze, Mission::new(strategy, stop), time)
+}
+
+/// Runs a whole mission on `maze`, from `mission` as given (e.g. with its
+/// [`Mission::with_params`] tuning).
+pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
     let frame = Frame::of(maze);
-    let mut mission = Mission::new(strategy, stop);
     let (mut pos, mut heading) = (maze.start(), maze.heading());
     let mut tallies = [Tally::default(); 5];
     let mut current = Phase::Explore;
@@ -209,13 +213,13 @@ mod tests {
     }
 
     #[test]
-    fn observation_sees_two_cells_ahead() {
+    fn observation_sees_the_cell_ahead() {
         let m = maze("#######\n#>....G\n#######\n");
         let o = observe(&m, m.start(), m.heading());
-        assert_eq!((o.ahead_open, o.ahead_blocked), (2, false));
+        assert_eq!((o.ahead_open, o.ahead_blocked), (1, false));
         assert!(o.left_blocked && o.right_blocked && !o.on_goal);
-        let o = observe(&m, Pos::new(1, 4), m.heading());
-        assert_eq!((o.ahead_open, o.ahead_blocked), (2, true));
+        let o = observe(&m, Pos::new(1, 6), m.heading());
+        assert_eq!((o.ahead_open, o.ahead_blocked), (0, true));
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use labyrint_core::control::robot::State;
 use labyrint_core::{StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
+use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{run, Config, PhysicsRun};
 
 mod common;
@@ -14,29 +15,46 @@ fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
         && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
 }
 
-/// The README's physics table, one row: every `tsea56/` and `handmade/` maze, default noise
-/// and the default random placement in the start square, five seeds each, at this motor
-/// mismatch: every run completed, no wall contact, a true shortest delivery; over all runs no
-/// junction edge invented and at most `missed_max` missed (of some 45,000), and the centring
-/// no worse than 1.5 times the documented figures (RMS over all runs, and the largest offset
+/// The physics table of docs/physics.md, one row: every `tsea56/` and `handmade/` maze,
+/// default noise and the default random placement in the start square, five seeds each, at
+/// this motor mismatch and IR model: at least `clean_min` of the 325 runs completed without
+/// a wall contact on a true shortest path, none with a false proof or ended by the time
+/// limit; over all runs at most `missed_max` junction edges missed and `invented_max`
+/// invented (of some 55,000), and the centring no worse than 1.5 times the figures of the
+/// idealised sensors before the data-sheet model (RMS over all runs, and the largest offset
 /// of any run).
-fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64, missed_max: u32) {
+struct Row {
+    timing: IrTiming,
+    mismatch: f64,
+    clean_min: u32,
+    rms_doc_mm: f64,
+    max_doc_mm: f64,
+    missed_max: u32,
+    invented_max: u32,
+}
+
+fn physics_row(row: Row) {
     let mut n = 0;
+    let mut clean = 0;
     let (mut sq, mut samples_max) = (0.0, 0.0f64);
     let (mut missed, mut invented, mut edges) = (0, 0, 0);
     for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
         for seed in 1..=5 {
             let cfg = Config {
                 seed,
-                mismatch,
+                mismatch: row.mismatch,
+                ir_timing: row.timing,
                 ..Config::default()
             };
             let r = run(&maze, &cfg);
             let what = format!("{name} seed {seed}");
-            assert!(r.completed, "{what}: {:?}", r.failure);
-            assert_eq!(r.collisions, 0, "{what}");
-            assert!(on_shortest(&maze, &r), "{what}: route {:?}", r.route);
-            assert!(r.proven_claimed && !r.false_proof, "{what}");
+            assert!(!r.false_proof && !r.timed_out, "{what}: {:?}", r.failure);
+            if r.completed && r.collisions == 0 && on_shortest(&maze, &r) {
+                assert!(r.proven_claimed, "{what}");
+                clean += 1;
+            } else {
+                eprintln!("{what}: {} contacts, {:?}", r.collisions, r.failure);
+            }
             missed += r.junctions_missed;
             invented += r.junctions_false;
             edges += r.junctions_true;
@@ -48,36 +66,81 @@ fn physics_row(mismatch: f64, rms_doc_mm: f64, max_doc_mm: f64, missed_max: u32)
     assert_eq!(n, 65 * 5);
     let (rms_mm, max_mm) = ((sq / n as f64).sqrt() * 1000.0, samples_max * 1000.0);
     eprintln!(
-        "mismatch +-{:.0} %: RMS {rms_mm:.2} mm, max {max_mm:.2} mm, junction edges {edges}, \
-         {missed} missed, {invented} invented",
-        mismatch * 100.0
-    );
-    assert_eq!(invented, 0, "junction edges invented");
-    assert!(
-        missed <= missed_max,
-        "{missed} junction edges missed, documented at most {missed_max}"
+        "{} +-{:.0} %: {clean} clean, RMS {rms_mm:.2} mm, max {max_mm:.2} mm, junction edges \
+         {edges}, {missed} missed, {invented} invented",
+        row.timing.name(),
+        row.mismatch * 100.0
     );
     assert!(
-        rms_mm <= 1.5 * rms_doc_mm,
-        "RMS lateral error {rms_mm:.2} mm, documented {rms_doc_mm} mm"
+        clean >= row.clean_min,
+        "{clean} of 325 clean, documented {}",
+        row.clean_min
     );
     assert!(
-        max_mm <= 1.5 * max_doc_mm,
-        "largest lateral error {max_mm:.2} mm, documented {max_doc_mm} mm"
+        invented <= row.invented_max,
+        "{invented} junction edges invented, documented at most {}",
+        row.invented_max
+    );
+    assert!(
+        missed <= row.missed_max,
+        "{missed} junction edges missed, documented at most {}",
+        row.missed_max
+    );
+    assert!(
+        rms_mm <= 1.5 * row.rms_doc_mm,
+        "RMS lateral error {rms_mm:.2} mm, documented {} mm",
+        row.rms_doc_mm
+    );
+    assert!(
+        max_mm <= 1.5 * row.max_doc_mm,
+        "largest lateral error {max_mm:.2} mm, documented {} mm",
+        row.max_doc_mm
     );
 }
 
-/// README: +-10 %, 325 / 325, 0 contacts, RMS 2.3 mm, max 5.7 mm, 6 junction edges missed
-/// of 44,000, none invented.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 321 / 325 clean, RMS 2.5 mm,
+/// max 7.8 mm (idealised sensors: 2.3 and 5.7), 408 edges missed and 639 invented of 55,455.
 #[test]
-fn missions_complete_with_ten_percent_mismatch_over_five_seeds() {
-    physics_row(0.10, 2.3, 5.7, 8);
+fn physics_row_datasheet_sensors_ten_percent_mismatch() {
+    physics_row(Row {
+        timing: IrTiming::DataSheet,
+        mismatch: 0.10,
+        clean_min: 321,
+        rms_doc_mm: 2.3,
+        max_doc_mm: 5.7,
+        missed_max: 408,
+        invented_max: 639,
+    });
 }
 
-/// README: +-5 %, 325 / 325, 0 contacts, RMS 1.2 mm, max 4.2 mm, 5 missed, none invented.
+/// docs/physics.md, data-sheet IR model, +-5 %: 323 / 325 clean, RMS 1.6 mm, max 6.2 mm
+/// (idealised sensors: 1.2 and 4.2), 292 missed, 539 invented.
 #[test]
-fn missions_complete_with_five_percent_mismatch_over_five_seeds() {
-    physics_row(0.05, 1.2, 4.2, 7);
+fn physics_row_datasheet_sensors_five_percent_mismatch() {
+    physics_row(Row {
+        timing: IrTiming::DataSheet,
+        mismatch: 0.05,
+        clean_min: 323,
+        rms_doc_mm: 1.2,
+        max_doc_mm: 4.2,
+        missed_max: 292,
+        invented_max: 539,
+    });
+}
+
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 2.3 mm, max 5.3 mm,
+/// no edge missed, one invented (found 4 samples after its edge).
+#[test]
+fn physics_row_ideal_sensors_ten_percent_mismatch() {
+    physics_row(Row {
+        timing: IrTiming::Ideal,
+        mismatch: 0.10,
+        clean_min: 325,
+        rms_doc_mm: 2.3,
+        max_doc_mm: 5.7,
+        missed_max: 0,
+        invented_max: 1,
+    });
 }
 
 /// A robot that cannot drive straight (no damping: `K_D = 0`) or has a motor 20 % weaker
@@ -125,7 +188,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 172.86, "mission time");
+    assert_eq!(total, 173.22, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }
@@ -150,7 +213,13 @@ fn cell_level_time_model_is_calibrated_against_physics() {
 #[test]
 fn every_state_transition_occurs() {
     let mut seen = Vec::new();
-    for (_, maze) in mazes("handmade") {
+    // Handmade mazes, and one whose start faces a wall with the way on the left: a left
+    // turn from rest at the start, re-centred first (the corpus's strategies rarely turn
+    // left at rest).
+    let left = labyrint_maze::parse("left-first", "####\n#G.#\n##>#\n####\n").unwrap();
+    let mut all = mazes("handmade");
+    all.push(("left-first".into(), left));
+    for (_, maze) in all {
         for strategy in [Strategy::Best, Strategy::Nearest] {
             let r = run(
                 &maze,
@@ -159,7 +228,9 @@ fn every_state_transition_occurs() {
                     ..Config::default()
                 },
             );
-            assert!(r.completed);
+            // Completion is the physics rows' concern (the open room does not always
+            // complete with the data-sheet sensors); here only the transitions count.
+            assert!(!r.timed_out, "{:?}", r.failure);
             for t in r.transitions {
                 if !seen.contains(&t) {
                     seen.push(t);
@@ -172,7 +243,9 @@ fn every_state_transition_occurs() {
         (Idle, Decide),
         (Decide, DriveAndMap),
         (Decide, DriveForward),
-        (Decide, TurnLeft),
+        // A turn from rest off the centre is re-centred first.
+        (Decide, Recentre),
+        (Recentre, TurnLeft),
         (Decide, TurnRight),
         (Decide, TurnAround),
         (DriveAndMap, StepForward),

@@ -53,7 +53,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             &args.stop,
             args.seeds,
             args.mismatch,
-            args.faults.faults()?,
+            (args.faults.faults()?, args.faults.ir_timing()),
             args.json,
         );
     }

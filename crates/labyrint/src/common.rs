@@ -8,6 +8,7 @@ use labyrint_maze::render::Svg;
 use labyrint_maze::{parse, parse_file, Maze};
 use labyrint_sim::cell::{lower_bound_ms, Run};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
+use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{Config, PhysicsRun};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -55,9 +56,18 @@ pub struct FaultArgs {
     /// or centre.
     #[arg(long, default_value = "random", value_parser = ["random", "centre"])]
     pub placement: String,
+    /// The IR units' model: datasheet (free-running units measuring every 38.3 +- 9.6 ms, held
+    /// outputs, a beam with a width: the default) or ideal (an exact reading every sample).
+    #[arg(long, default_value = "datasheet", value_parser = ["datasheet", "ideal"])]
+    pub ir_timing: String,
 }
 
 impl FaultArgs {
+    /// The IR units' model asked for.
+    pub fn ir_timing(&self) -> IrTiming {
+        IrTiming::from_name(&self.ir_timing).unwrap_or_default()
+    }
+
     /// The faults asked for.
     ///
     /// # Errors

@@ -7,6 +7,7 @@ use crate::common::{
 use clap::Args;
 use labyrint_core::{StopRule, Strategy};
 use labyrint_sim::physics::faults::Faults;
+use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{self, Config};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -59,6 +60,7 @@ pub struct RunArgs {
 pub fn config(args: &RunArgs) -> Result<Config, String> {
     let mut cfg = Config {
         faults: args.faults.faults()?,
+        ir_timing: args.faults.ir_timing(),
         seed: args.seed,
         mismatch: args.mismatch,
         noise: args.noise,
@@ -150,7 +152,7 @@ pub fn bench_physics(
     stops: &[StopRule],
     seeds: u64,
     mismatch: f64,
-    faults: Faults,
+    (faults, ir_timing): (Faults, IrTiming),
     json: bool,
 ) -> Result<ExitCode, String> {
     use indicatif::{ProgressBar, ProgressStyle};
@@ -194,6 +196,7 @@ pub fn bench_physics(
                 strategy,
                 stop,
                 faults,
+                ir_timing,
                 ..Config::default()
             };
             let rep = physics_report(name, maze, &cfg, &physics::run(maze, &cfg));

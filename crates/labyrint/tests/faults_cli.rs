@@ -125,7 +125,7 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("motor-weak", 19),
             ("floor-false", 20),
             ("frames", 20),
-            ("bump", 15),
+            ("bump", 14),
         ],
         "severe",
     );

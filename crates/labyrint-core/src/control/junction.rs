@@ -29,10 +29,19 @@ pub struct Edge {
     pub wall_begins: bool,
 }
 
-/// The junction detector's memory: the last differences and readings.
+/// The junction detector's memory: the last two samples' readings.
+///
+/// Beyond the seed: the Sharp units measure every 38 ms and hold their output, and a beam
+/// with a width sees a wall edge over several millimetres, so a jump may come split over two
+/// samples. `Dx` is taken over the last sample and over the last two, whichever is larger
+/// (the jump within `2 T_s`, counted per `T_s`); an edge found on a side is not found again
+/// there in the next sample.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct JunctionDetector {
     prev: Option<[u16; 4]>,
+    prev2: Option<[u16; 4]>,
+    /// Samples each side (left, right) is still held off after an edge.
+    hold: (u8, u8),
     /// `Dx_v`, `Dx_h` of the last sample, mm/s.
     pub rates: (u32, u32),
 }
@@ -40,8 +49,7 @@ pub struct JunctionDetector {
 impl JunctionDetector {
     /// Forgets the last sample (after a turn the differences jump without a junction).
     pub fn reset(&mut self) {
-        self.prev = None;
-        self.rates = (0, 0);
+        *self = JunctionDetector::default();
     }
 
     /// Takes one sample `[x_v1, x_v2, x_h1, x_h2]`; returns the edges passed on each side
@@ -54,14 +62,29 @@ impl JunctionDetector {
         let Some(prev) = self.prev.replace(side_mm) else {
             return (None, None);
         };
+        let before = self.prev2.replace(prev).unwrap_or(prev);
         let s = side_mm.map(|x| x as i32);
-        let p = prev.map(|x| x as i32);
-        let dx_v = s[0] - s[1];
-        let dx_h = s[2] - s[3];
-        let rate = |now: i32, before: i32| (now - before).unsigned_abs() * 1000 / T_S_MS;
-        self.rates = (rate(dx_v, p[0] - p[1]), rate(dx_h, p[2] - p[3]));
+        // Of the last sample and the last two, the one that moved the pair's difference more.
+        let pair = |a: usize, b: usize| {
+            let dx = s[a] - s[b];
+            let one = prev.map(|x| x as i32);
+            let two = before.map(|x| x as i32);
+            let (d1, d2) = (
+                (dx - (one[a] - one[b])).abs(),
+                (dx - (two[a] - two[b])).abs(),
+            );
+            if d2 > d1 {
+                (d2, two)
+            } else {
+                (d1, one)
+            }
+        };
+        let rate = |d: i32| d.unsigned_abs() * 1000 / T_S_MS;
+        let (left_d, left_p) = pair(0, 1);
+        let (right_d, right_p) = pair(2, 3);
+        self.rates = (rate(left_d), rate(right_d));
         // Which sensor of the pair moved more, and which way.
-        let edge = |left: bool, a: usize, b: usize, front_index: usize| {
+        let edge = |p: [i32; 4], left: bool, a: usize, b: usize, front_index: usize| {
             let (da, db) = (s[a] - p[a], s[b] - p[b]);
             let (jump, idx) = if da.abs() >= db.abs() {
                 (da, a)
@@ -74,9 +97,20 @@ impl JunctionDetector {
                 wall_begins: jump < 0,
             }
         };
-        let left = (self.rates.0 > threshold_mm_s).then(|| edge(true, 0, 1, 0));
+        let fire = |rate: u32, hold: &mut u8| {
+            if *hold > 0 {
+                *hold -= 1;
+                false
+            } else if rate > threshold_mm_s {
+                *hold = 1;
+                true
+            } else {
+                false
+            }
+        };
+        let left = fire(self.rates.0, &mut self.hold.0).then(|| edge(left_p, true, 0, 1, 0));
         // Right side: x_h1 is the rear sensor, x_h2 the front one (see `sensor`).
-        let right = (self.rates.1 > threshold_mm_s).then(|| edge(false, 2, 3, 3));
+        let right = fire(self.rates.1, &mut self.hold.1).then(|| edge(right_p, false, 2, 3, 3));
         (left, right)
     }
 }
@@ -84,6 +118,19 @@ impl JunctionDetector {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_jump_split_over_two_samples_is_one_edge() {
+        let mut j = JunctionDetector::default();
+        let t = DEFAULT_THRESHOLD_MM_S;
+        j.update([100; 4], t);
+        j.update([100; 4], t);
+        // 40 mm and 40 mm: neither sample alone passes 50 mm, the two together do.
+        assert_eq!(j.update([140, 100, 100, 100], t), (None, None));
+        let (l, _) = j.update([180, 100, 100, 100], t);
+        assert!(l.is_some_and(|e| e.front && !e.wall_begins));
+        assert_eq!(j.update([185, 100, 100, 100], t), (None, None), "held off");
+    }
 
     #[test]
     fn an_opening_on_the_left_is_two_edges() {
@@ -102,7 +149,11 @@ mod tests {
                 wall_begins: false
             })
         );
-        assert_eq!(j.rates.0, 199 * 50);
+        // Over the last two samples the difference moved by 200 mm.
+        assert_eq!(j.rates.0, 200 * 50);
+        // The same edge is not found again in the next sample.
+        assert_eq!(j.update([300, 100, 100, 100], t), (None, None));
+        assert_eq!(j.update([300, 100, 100, 100], t), (None, None));
         // Then the rear one.
         let (l, _) = j.update([300, 300, 100, 100], t);
         assert_eq!(

@@ -17,6 +17,10 @@
 
 /// Sample period `T_s`, ms.
 pub const T_S_MS: u32 = 20;
+/// Measurement period of the Sharp IR units, ms (GP2D120 and GP2Y0A21 data sheets: 38.3 +-
+/// 9.6 ms). Each unit is free-running and holds its last measurement, so a change in a
+/// reading is on average half a period old when a frame brings it.
+pub const IR_PERIOD_MS: u32 = 38;
 /// Spacing `d` of the two side sensors on each side, mm.
 pub const D_MM: u32 = 120;
 /// Distance from the robot's centre line to a side sensor's face, mm (robot 200 mm wide).

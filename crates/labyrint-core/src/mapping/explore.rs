@@ -168,9 +168,9 @@ impl Default for BestParams {
         BestParams {
             slack_cells: 16,
             candidates: 8,
-            far_permille: 900,
+            far_permille: 800,
             turn_permille: 700,
-            home_permille: 500,
+            home_permille: 600,
             prove_slack_cells: 4,
         }
     }

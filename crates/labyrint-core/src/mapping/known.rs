@@ -44,8 +44,6 @@ pub struct Known {
     /// Observations that contradicted what was known (a known cell seen otherwise, the goal
     /// seen elsewhere or missed on its cell).
     pub(crate) contradictions: u16,
-    /// Cells known only from the front sensor's far readings.
-    pub(crate) weak: CellSet,
 }
 
 impl Known {
@@ -65,7 +63,6 @@ impl Known {
             proof_work: ProofWork::default(),
             moves: 0,
             contradictions: 0,
-            weak: CellSet::new(),
         }
     }
 
@@ -118,23 +115,17 @@ impl Known {
         let (mut changed, mut closed) = (false, (None, None));
         let extent = &mut self.extent;
         let contradictions = &mut self.contradictions;
-        obs.apply(
-            &mut self.map,
-            &mut self.weak,
-            self.cell,
-            self.heading,
-            |c, _, k, contra| {
-                changed = true;
-                if contra {
-                    // Seen otherwise before, near: a sensor or the pose is wrong, now or then.
-                    *contradictions = contradictions.saturating_add(1);
-                }
-                if k == Knowledge::Open {
-                    let (r, col) = extent.note_open(c);
-                    closed = (closed.0.or(r), closed.1.or(col));
-                }
-            },
-        );
+        obs.apply(&mut self.map, self.cell, self.heading, |c, _, k, contra| {
+            changed = true;
+            if contra {
+                // Seen otherwise before, near: a sensor or the pose is wrong, now or then.
+                *contradictions = contradictions.saturating_add(1);
+            }
+            if k == Knowledge::Open {
+                let (r, col) = extent.note_open(c);
+                closed = (closed.0.or(r), closed.1.or(col));
+            }
+        });
         changed |= close_extent(&mut self.map, closed);
         if changed {
             self.proof = None;

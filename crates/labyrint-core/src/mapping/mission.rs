@@ -391,7 +391,8 @@ mod tests {
                 left_blocked: !self.is_open(cell.step(h.turned(Turn::Left))),
                 right_blocked: !self.is_open(cell.step(h.turned(Turn::Right))),
                 ahead_open: ahead,
-                ahead_blocked: !self.is_open(cell.steps(h, ahead as u16 + 1)),
+                ahead_blocked: ahead < FRONT_RANGE_CELLS
+                    && !self.is_open(cell.steps(h, ahead as u16 + 1)),
                 on_goal: cell == Cell::new(self.goal.0, self.goal.1),
                 blind: (false, false),
             }
@@ -418,6 +419,7 @@ mod tests {
     }
 
     extern crate std;
+    use std::vec;
     use std::vec::Vec;
 
     /// Start (16, 16) facing north, a corridor north to the goal at (13, 16).
@@ -433,18 +435,20 @@ mod tests {
             assert_eq!(result, Ok(()), "{s:?}");
             let mut tasks: Vec<Task> = log.iter().map(|(t, _)| *t).collect();
             tasks.dedup();
-            assert_eq!(
-                tasks,
-                [
-                    Task::Explore,
-                    Task::Return,
-                    Task::PickUp,
-                    Task::Deliver,
-                    Task::Return,
-                    Task::Done
-                ],
-                "{s:?}"
-            );
+            let mut expected = vec![
+                Task::Explore,
+                Task::Return,
+                Task::PickUp,
+                Task::Deliver,
+                Task::Return,
+                Task::Done,
+            ];
+            if s == Strategy::Full {
+                // Full looks at the cell behind the start last (the robot set off facing
+                // away from it): exploring ends at the start, there is nothing to return.
+                expected.remove(1);
+            }
+            assert_eq!(tasks, expected, "{s:?}");
             let loads = log.iter().filter(|(_, m)| *m == Motion::Load).count();
             let drops = log.iter().filter(|(_, m)| *m == Motion::Drop).count();
             assert_eq!((loads, drops), (1, 1));

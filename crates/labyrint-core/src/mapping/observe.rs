@@ -3,21 +3,24 @@
 //! Standing in a cell, the robot sees:
 //! - with its side sensors, whether the cell to its left and the cell to its right are
 //!   blocked (the walls are 20 cm from the cell centre);
-//! - with its front sensor, down the corridor ahead up to [`FRONT_RANGE_CELLS`] cells: a
-//!   Sharp GP2Y0A21-class sensor sees 10 to 80 cm, and mounted at the robot's centre it
-//!   sees a wall 20 cm away (the next cell blocked) or 60 cm away (the cell after blocked),
-//!   but not one 100 cm away;
+//! - with its front sensor, whether the cell ahead is blocked. A Sharp GP2Y0A21-class sensor
+//!   sees 10 to 80 cm, so mounted at the robot's centre it also sees a wall 60 cm away (the
+//!   cell after the next blocked); the map does not take that reading. A dark or shiny panel
+//!   reads 20 to 35 % far, enough at 60 cm to take a wall for an opening, and a map built on
+//!   such readings proved a path that was not the shortest (docs/reliability.md). Every cell
+//!   the map knows was seen near (within 20 cm of a wall), so the proof rests on near
+//!   readings only; the cell after the next is seen near one cell later. The far reading is
+//!   worth 0.7 % of mission time on `tsea56/` (docs/bench.md);
 //! - with its floor sensor, whether it stands on the goal.
 //!
 //! Nothing else: not the start position in maze coordinates, not the goal's position, not the
 //! size of the maze, beyond the rule that a maze's open cells span at most 31 x 31 cells.
 
 use crate::mapping::cell::{Cell, Heading, Turn};
-use crate::mapping::cellset::CellSet;
 use crate::mapping::map::{Knowledge, Map};
 
-/// How many cells ahead the front sensor sees.
-pub const FRONT_RANGE_CELLS: u8 = 2;
+/// How many cells ahead the front sensor's readings are mapped (see the module docs).
+pub const FRONT_RANGE_CELLS: u8 = 1;
 
 /// One observation in a cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -29,7 +32,7 @@ pub struct Observation {
     /// Open cells seen straight ahead, `0..=FRONT_RANGE_CELLS`.
     pub ahead_open: u8,
     /// A blocked cell was seen right after the `ahead_open` open cells (false when the
-    /// corridor goes on beyond the sensor's range).
+    /// corridor goes on beyond the mapped range; a blocked cell beyond it is not mapped).
     pub ahead_blocked: bool,
     /// The floor sensor sees the goal marking.
     pub on_goal: bool,
@@ -41,37 +44,21 @@ pub struct Observation {
 impl Observation {
     /// Writes what was seen from `cell` facing `heading` into `map`. Calls `changed` for
     /// every cell whose knowledge changed, with what it was before, what it is now, and
-    /// whether both came from near readings (so that the change is a contradiction).
+    /// whether the change is a contradiction.
     ///
-    /// Near readings (the cell itself, its sides, the cell ahead and a wall right ahead) are
-    /// strong. The front sensor's reading of the second cell ahead, or of a wall beyond the
-    /// first, is weak (a dark panel there reads 20 % far, enough to take a wall for an
-    /// opening): it only fills cells nothing strong was seen of, and `weak` holds the cells
-    /// known only that way. A strong reading writes, except where it contradicts strong
-    /// knowledge: one of the two is wrong and which is not known, so the cell becomes
-    /// unexplored again (the proof then counts it unknown and the robot may look again).
+    /// A reading writes, except where it contradicts what was seen before: one of the two is
+    /// wrong and which is not known, so the cell becomes unexplored again (the proof then
+    /// counts it unknown and the robot may look again; seen again, it is written).
     pub fn apply(
         &self,
         map: &mut Map,
-        weak: &mut CellSet,
         cell: Cell,
         heading: Heading,
         mut changed: impl FnMut(Cell, Knowledge, Knowledge, bool),
     ) {
-        let mut set = |c: Cell, k: Knowledge, strong: bool| {
+        let mut set = |c: Cell, k: Knowledge| {
             let before = map.knowledge(c);
-            let was_weak = weak.contains(c);
-            if strong {
-                weak.remove(c);
-            } else if before != Knowledge::Unexplored && !was_weak {
-                return;
-            } else {
-                weak.insert(c);
-            }
-            let contradiction =
-                strong && before != Knowledge::Unexplored && !was_weak && before != k;
-            // A near reading against near knowledge: one of them is wrong, and which is not
-            // known, so the cell is unexplored again (to be looked at again).
+            let contradiction = before != Knowledge::Unexplored && before != k;
             let k = if contradiction {
                 Knowledge::Unexplored
             } else {
@@ -81,7 +68,7 @@ impl Observation {
                 changed(c, before, k, contradiction);
             }
         };
-        set(cell, Knowledge::Open, true);
+        set(cell, Knowledge::Open);
         let side = |blocked: bool| {
             if blocked {
                 Knowledge::Blocked
@@ -93,26 +80,20 @@ impl Observation {
             set(
                 cell.step(heading.turned(Turn::Left)),
                 side(self.left_blocked),
-                true,
             );
         }
         if !self.blind.1 {
             set(
                 cell.step(heading.turned(Turn::Right)),
                 side(self.right_blocked),
-                true,
             );
         }
         let ahead = self.ahead_open.min(FRONT_RANGE_CELLS) as u16;
         for n in 1..=ahead {
-            set(cell.steps(heading, n), Knowledge::Open, n == 1);
+            set(cell.steps(heading, n), Knowledge::Open);
         }
-        if self.ahead_blocked {
-            set(
-                cell.steps(heading, ahead + 1),
-                Knowledge::Blocked,
-                ahead == 0,
-            );
+        if self.ahead_blocked && ahead < FRONT_RANGE_CELLS as u16 {
+            set(cell.steps(heading, ahead + 1), Knowledge::Blocked);
         }
     }
 }
@@ -174,39 +155,38 @@ mod tests {
     use super::*;
 
     #[test]
-    fn observation_marks_sides_and_corridor() {
+    fn observation_marks_sides_and_the_cell_ahead() {
         let mut map = Map::new();
         let c = Cell::new(10, 10);
         let obs = Observation {
             left_blocked: true,
             right_blocked: false,
             ahead_open: 1,
-            ahead_blocked: true,
+            ahead_blocked: false,
             on_goal: false,
             blind: (false, false),
         };
         let mut n = 0;
-        obs.apply(
-            &mut map,
-            &mut CellSet::new(),
-            c,
-            Heading::North,
-            |_, _, _, _| n += 1,
-        );
-        assert_eq!(n, 5);
+        obs.apply(&mut map, c, Heading::North, |_, _, _, _| n += 1);
+        assert_eq!(n, 4);
         assert!(map.is_open(c));
         assert_eq!(map.knowledge(Cell::new(10, 9)), Knowledge::Blocked);
         assert_eq!(map.knowledge(Cell::new(10, 11)), Knowledge::Open);
         assert_eq!(map.knowledge(Cell::new(9, 10)), Knowledge::Open);
-        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
-        assert_eq!(map.knowledge(Cell::new(7, 10)), Knowledge::Unexplored);
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Unexplored);
+        // More than the mapped range is not taken.
+        let far = Observation {
+            ahead_open: 5,
+            ahead_blocked: true,
+            ..obs
+        };
+        far.apply(&mut map, c, Heading::North, |_, _, _, _| {});
+        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Unexplored);
     }
 
     #[test]
-    fn far_readings_fill_only_the_unknown_and_near_contradictions_unexplore() {
+    fn a_contradiction_unexplores_and_a_blind_side_is_left_alone() {
         let mut map = Map::new();
-        let mut weak = CellSet::new();
-        let c = Cell::new(10, 10);
         let seen = |ahead_open, ahead_blocked| Observation {
             left_blocked: true,
             right_blocked: true,
@@ -215,36 +195,19 @@ mod tests {
             on_goal: false,
             blind: (false, false),
         };
-        // From (10, 10) facing north: (9, 10) near, (8, 10) far.
+        let c = Cell::new(9, 10);
         let mut contra = 0;
-        seen(2, false).apply(&mut map, &mut weak, c, Heading::North, |_, _, _, x| {
-            contra += x as u32
-        });
-        assert!(weak.contains(Cell::new(8, 10)) && !weak.contains(Cell::new(9, 10)));
-        // Seen near from (9, 10): blocked after all. A weak opening gives way, no
-        // contradiction.
-        let c2 = Cell::new(9, 10);
-        seen(0, true).apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
-            contra += x as u32
-        });
+        let mut count = |x: bool| contra += x as u32;
+        seen(0, true).apply(&mut map, c, Heading::North, |_, _, _, x| count(x));
         assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
-        assert_eq!(contra, 0);
-        // A far reading never overwrites near knowledge.
-        seen(2, false).apply(&mut map, &mut weak, c, Heading::North, |_, _, _, _| {});
-        assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
-        // A near reading against near knowledge: a contradiction, the cell unexplored again.
-        seen(1, false).apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
-            contra += x as u32
-        });
-        assert_eq!(contra, 1);
+        // Seen again otherwise: a contradiction, the cell unexplored again.
+        seen(1, false).apply(&mut map, c, Heading::North, |_, _, _, x| count(x));
         assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Unexplored);
         // Seen again, it is written without a contradiction; a blind side is left alone.
         let mut blind = seen(1, false);
         blind.blind = (true, false);
         blind.left_blocked = false;
-        blind.apply(&mut map, &mut weak, c2, Heading::North, |_, _, _, x| {
-            contra += x as u32
-        });
+        blind.apply(&mut map, c, Heading::North, |_, _, _, x| count(x));
         assert_eq!(contra, 1);
         assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Open);
         assert_eq!(

@@ -4,6 +4,7 @@
 //! | --- | --- |
 //! | [`world`] | the maze as 0.4 m blocks, coordinates, ray casting |
 //! | [`body`] | the robot's outline, motors (dead band, saturation, time constant, mismatch), kinematics, slip, contacts |
+//! | [`ir`] | the Sharp IR units' data-sheet timing (free-running, 38.3 +- 9.6 ms, held outputs) and beam width |
 //! | `sensors` | the side and front IR sensors (ray, Sharp-like curve, noise, 10-bit ADC, the core's table), gyro, encoders, floor sensor |
 //! | [`faults`] | fault models at two levels: placement, IR garbage / off / stuck / wrong panels, gyro drift, slip, a weak motor, false floor marks, lost and corrupted frames, knocks |
 //! | `scoring` | ground truth: lateral offset and heading error in straight corridors, true junction edges against detected ones |
@@ -17,6 +18,7 @@
 
 pub mod body;
 pub mod faults;
+pub mod ir;
 mod scoring;
 mod sensors;
 pub mod world;
@@ -24,6 +26,7 @@ pub mod world;
 use crate::frame::Frame;
 use body::{physics_step, Body, DT};
 use faults::{FaultState, Faults};
+use ir::{IrTiming, IrUnits};
 use labyrint_core::control::hal::{control_step, Hardware};
 use labyrint_core::control::robot::{Inputs, MotorCommand, Params, Robot, State};
 use labyrint_core::control::sensor::{SensorFrame, T_S_MS};
@@ -31,7 +34,7 @@ use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::{Mission, Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::{Maze, Pos, Rng};
 use scoring::Scoring;
-use sensors::sense;
+use sensors::{measure_units, sense};
 use std::time::Instant;
 use world::{cell_at, heading_angle, CELL_M};
 
@@ -60,6 +63,8 @@ pub struct Config {
     pub time_limit_s: f64,
     /// Record the trajectory (for pictures).
     pub record: bool,
+    /// The IR units' timing and beam ([`ir`]): the data sheets' by default.
+    pub ir_timing: IrTiming,
 }
 
 impl Default for Config {
@@ -76,6 +81,7 @@ impl Default for Config {
             load_s: TimeModel::DEFAULT.load_ms as f64 / 1000.0,
             time_limit_s: 3600.0,
             record: false,
+            ir_timing: IrTiming::DataSheet,
         }
     }
 }
@@ -154,6 +160,7 @@ pub struct World<'a> {
     cfg: Config,
     rng: Rng,
     faults: FaultState,
+    ir: IrUnits,
     body: Body,
     bias: f64,
     t: f64,
@@ -197,7 +204,8 @@ impl<'a> World<'a> {
             cfg: *cfg,
             rng,
             faults,
-            scoring: Scoring::new(&body),
+            ir: IrUnits::new(cfg.ir_timing, cfg.seed),
+            scoring: Scoring::new(&body, cfg.ir_timing.lag_samples()),
             body,
             bias,
             t: 0.0,
@@ -237,7 +245,7 @@ impl<'a> World<'a> {
             (&mut self.rng, self.cfg.noise),
             self.bias,
             self.t,
-            &mut self.faults,
+            (&mut self.ir, &mut self.faults),
         );
         Inputs {
             frame: f,
@@ -321,13 +329,22 @@ impl<'a> World<'a> {
         let steps = (T_S_MS as f64 / 1000.0 / DT).round() as usize;
         let slip = self.cfg.slip + self.faults.slip(self.t);
         let torque = self.faults.torque(self.t);
-        for _ in 0..steps {
+        for k in 0..steps {
             physics_step(
                 self.maze,
                 &mut self.body,
                 cmds,
                 (slip, torque),
                 &mut self.out.collisions,
+            );
+            let t = self.t + (k + 1) as f64 * DT;
+            measure_units(
+                self.maze,
+                &self.body,
+                t,
+                &mut self.ir,
+                &mut self.rng,
+                &self.faults,
             );
         }
         self.faults.bump(self.t, self.maze, &mut self.body);

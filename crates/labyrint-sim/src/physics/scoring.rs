@@ -32,10 +32,16 @@ fn driving(s: State) -> bool {
 }
 
 impl Scoring {
-    /// A run starting with the body here.
-    pub(crate) fn new(body: &Body) -> Scoring {
+    /// A run starting with the body here; a detection may come up to `lag` samples after
+    /// its edge beyond the 3 every detection is allowed (the IR units' own lag, see
+    /// [`Edges::score`]).
+    pub(crate) fn new(body: &Body, lag: u64) -> Scoring {
         Scoring {
             straight_since: (body.x, body.y),
+            edges: Edges {
+                lag,
+                ..Edges::default()
+            },
             ..Scoring::default()
         }
     }
@@ -106,6 +112,8 @@ struct Edges {
     truth: [Vec<u64>; 2],
     /// Samples at which the detector fired, per side.
     detected: [Vec<u64>; 2],
+    /// Samples a detection may lag its edge beyond 3: the IR units' measurement delay.
+    lag: u64,
 }
 
 impl Edges {
@@ -142,9 +150,13 @@ impl Edges {
     }
 
     /// (true, detected, false, missed): a detection within 3 samples of a true edge on the
-    /// same side matches it.
+    /// same side matches it, or up to `lag` samples more after it. The truth is the sample
+    /// at which a sensor's axis passed the edge; a free-running IR unit measures up to one
+    /// period (47.9 ms, 3 samples) later, and the checks' median passes the change a sample
+    /// after the frame that brought it.
     fn score(&self) -> (u32, u32, u32, u32) {
-        let near = |a: u64, b: u64| a.abs_diff(b) <= 3;
+        let lag = self.lag;
+        let near = |d: u64, t: u64| d.abs_diff(t) <= 3 || (d > t && d - t <= 3 + lag);
         let mut fa = 0;
         let mut mi = 0;
         for side in 0..2 {

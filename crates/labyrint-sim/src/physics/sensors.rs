@@ -1,24 +1,27 @@
-//! The sensors, sampled every `T_s = 20 ms`: the four side IR sensors and the forward one by
-//! ray casting, through a Sharp-like distance-to-voltage curve, Gaussian noise, a 10-bit ADC
-//! and the core's linearisation table; a gyro with bias and noise; wheel encoders; the floor
+//! The sensors, sampled every `T_s = 20 ms`: the four side IR units and the forward one, each
+//! holding its last measurement (see [`super::ir`]: data-sheet timing, a beam with a width),
+//! through a Sharp-like distance-to-voltage curve (within the GP2D120's band: 0.36 V at 30 cm,
+//! 2.5 V at 4 cm), Gaussian noise, a 10-bit ADC and the core's linearisation table; a gyro with bias and noise; wheel encoders; the floor
 //! sensor over the goal's black square. The run's faults (`faults`) act on the ray (panels
 //! that read far, a sensor that is off), on the ADC value (garbage, a frozen sensor), on the
 //! gyro's bias and on the floor (dark marks).
 
 use super::body::{Body, TRACK_M};
 use super::faults::FaultState;
-use super::world::{cell_at, ray_panel};
+use super::ir::{measure, IrUnits};
+use super::world::cell_at;
 use labyrint_core::control::sensor::{
     front_mm, side_mm, FRONT_C, FRONT_K, SIDE_C, SIDE_K, UM_PER_TICK,
 };
 use labyrint_core::SensorFrame;
 use labyrint_maze::{Maze, Rng};
 
-/// One Sharp-like reading: true distance in m to the 10-bit ADC value.
-fn adc(rng: &mut Rng, noise: f64, d_m: f64, k: u32, c: u32, min_mm: f64) -> u16 {
+/// One Sharp-like output: the distance in m a unit measured (with `gain`, its measurement's
+/// standard normal noise draw) to the 10-bit ADC value, with the ADC's own noise.
+fn adc(rng: &mut Rng, noise: f64, (d_m, gain): (f64, f64), k: u32, c: u32, min_mm: f64) -> u16 {
     let d_mm = (d_m * 1000.0).max(min_mm);
     let mv = k as f64 / (d_mm + c as f64);
-    let mv = mv * (1.0 + noise * 0.012 * rng.gauss()) + noise * 4.0 * rng.gauss();
+    let mv = mv * (1.0 + noise * 0.012 * gain) + noise * 4.0 * rng.gauss();
     (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16
 }
 
@@ -27,32 +30,64 @@ const SIDE_RANGE_M: f64 = 0.6;
 /// Range of the front sensor's ray, m.
 const FRONT_RANGE_M: f64 = 1.2;
 
-/// IR sensor `i` (0..4 side, 4 front) from `(x, y)` along `a`: the ray (a far-reading panel
-/// read farther, a sensor that is off read at its range's end), the ADC with noise, the
-/// faults on the ADC value.
+/// Where IR unit `i` (0..4 side, 4 front) looks from, world frame, and its range: `(x, y,
+/// angle)`, m.
+fn ray_of(body: &Body, i: usize) -> ((f64, f64, f64), f64) {
+    match SIDE_SENSORS.get(i) {
+        Some(&(fx, fy, dir)) => {
+            let (sx, sy) = body.world_point(fx, fy);
+            ((sx, sy, body.a + dir), SIDE_RANGE_M)
+        }
+        None => ((body.x, body.y, body.a), FRONT_RANGE_M),
+    }
+}
+
+/// The units whose measurement ends by `t` measure the maze from the body as it is (called
+/// at every physics step).
+pub(crate) fn measure_units(
+    maze: &Maze,
+    body: &Body,
+    t: f64,
+    units: &mut IrUnits,
+    rng: &mut Rng,
+    faults: &FaultState,
+) {
+    let timing = units.timing();
+    units.update(
+        t,
+        |i| {
+            let (ray, range) = ray_of(body, i);
+            measure(maze, ray, i, t, range, timing, faults)
+        },
+        || rng.gauss(),
+    );
+}
+
+/// IR unit `i`'s reading at sample time `t`: its held output through the ADC with noise,
+/// the faults on the ADC value, the core's table.
 #[allow(clippy::too_many_arguments)]
 fn ir(
     maze: &Maze,
-    (x, y, a): (f64, f64, f64),
+    body: &Body,
     i: usize,
     t: f64,
-    rng: &mut Rng,
-    noise: f64,
+    (rng, noise): (&mut Rng, f64),
+    units: &mut IrUnits,
     faults: &mut FaultState,
 ) -> u16 {
+    let timing = units.timing();
+    let (ray, range) = ray_of(body, i);
+    let fs: &FaultState = faults;
+    let out = units.output(
+        i,
+        || measure(maze, ray, i, t, range, timing, fs),
+        || rng.gauss(),
+    );
     let side = i < 4;
-    let range = if side { SIDE_RANGE_M } else { FRONT_RANGE_M };
-    let (mut d, panel) = ray_panel(maze, x, y, a, range);
-    if let Some(p) = panel {
-        d = (d * faults.panel_factor(p)).min(range);
-    }
-    if faults.ir_off(i, t) {
-        d = range;
-    }
     let v = if side {
-        adc(rng, noise, d, SIDE_K, SIDE_C, 40.0)
+        adc(rng, noise, out, SIDE_K, SIDE_C, 40.0)
     } else {
-        adc(rng, noise, d, FRONT_K, FRONT_C, 100.0)
+        adc(rng, noise, out, FRONT_K, FRONT_C, 100.0)
     };
     let v = faults.adc(i, t, v);
     if side {
@@ -70,22 +105,21 @@ pub(crate) const SIDE_SENSORS: [(f64, f64, f64); 4] = [
     (0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h2: right front
 ];
 
-/// This sample's frame at time `t`: what the sensors read of the maze from the body's pose,
-/// with the run's faults.
+/// This sample's frame at time `t`: what the IR units hold (see [`super::ir`]), the gyro,
+/// encoders and floor sensor of the body's pose, with the run's faults.
 pub(crate) fn sense(
     maze: &Maze,
     body: &Body,
     (rng, noise): (&mut Rng, f64),
     bias: f64,
     t: f64,
-    faults: &mut FaultState,
+    (units, faults): (&mut IrUnits, &mut FaultState),
 ) -> SensorFrame {
     let mut side = [0u16; 4];
-    for (i, &(fx, fy, dir)) in SIDE_SENSORS.iter().enumerate() {
-        let (sx, sy) = body.world_point(fx, fy);
-        side[i] = ir(maze, (sx, sy, body.a + dir), i, t, rng, noise, faults);
+    for (i, s) in side.iter_mut().enumerate() {
+        *s = ir(maze, body, i, t, (rng, noise), units, faults);
     }
-    let front = ir(maze, (body.x, body.y, body.a), 4, t, rng, noise, faults);
+    let front = ir(maze, body, 4, t, (rng, noise), units, faults);
     let bias = bias + faults.gyro_drift(t);
     let rate = (body.vr - body.vl) / TRACK_M + bias + noise * 0.005 * rng.gauss();
     let tick = UM_PER_TICK as f64 / 1e6;

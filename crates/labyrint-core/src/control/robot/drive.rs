@@ -12,11 +12,16 @@ use super::io::{duty_for, forward, stopped};
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
 use crate::control::checks::blind;
 use crate::control::pd::{apply, pd, WALL_MM};
-use crate::control::sensor::{SensorFrame, D_MM, T_S_MS};
+use crate::control::sensor::{SensorFrame, D_MM, SIDE_MAX_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
 use crate::mapping::time::{isqrt, CELL_MM};
 use core::task::Poll;
+
+/// How far a pair's difference `x_1 - x_2` may stray from what the gyro's heading against
+/// the corridor gives (`d * theta`), mm: 20 mm is 0.17 rad, three times the largest heading
+/// error measured in corridors.
+pub const PAIR_TOLERANCE_MM: i32 = 20;
 
 impl Robot {
     pub(super) fn drive_state(&self) -> State {
@@ -99,7 +104,7 @@ impl Robot {
         let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
         self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
         let v = duty_for(&p, self.v_ref_mm_s);
-        let mut terms = pd(v, f.side_mm, p.gains);
+        let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains);
         // A side whose pair lost a sensor (the checks put the partner's reading in its
         // place) measures distance but no angle: the angle then comes from the other pair if
         // it sees a wall, else from the gyro against the corridor's heading.
@@ -153,6 +158,25 @@ impl Robot {
         (forward(l), forward(r))
     }
 
+    /// The side readings the PD law may use: a pair whose angle the gyro does not bear out
+    /// (by more than [`PAIR_TOLERANCE_MM`] against the corridor's heading) is not looking at
+    /// one straight wall but at a wall edge half in its beam or a wall's end face; its side
+    /// counts as no wall this sample, so the other side or the gyro steers. A pair with a
+    /// faulty sensor has no angle to compare (the checks copied the partner's reading).
+    fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
+        let expect = D_MM as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000;
+        let mut out = side_mm;
+        for (a, b) in [(0, 1), (2, 3)] {
+            let (x1, x2) = (side_mm[a], side_mm[b]);
+            let walled = x1 < WALL_MM && x2 < WALL_MM && !self.faulty[a] && !self.faulty[b];
+            if walled && ((x1 as i32 - x2 as i32) - expect).abs() > PAIR_TOLERANCE_MM {
+                out[a] = SIDE_MAX_MM;
+                out[b] = SIDE_MAX_MM;
+            }
+        }
+        out
+    }
+
     /// On the centre: carry out the pending motion.
     fn arrive(&mut self) -> (MotorCommand, MotorCommand) {
         self.v_ref_mm_s = 0;
@@ -173,12 +197,11 @@ pub fn observe(f: &SensorFrame, offset_mm: i32, blind: (bool, bool)) -> Observat
     // is the one nearer the cell's centre (the rear one is 130 mm before it, near the edge).
     let [v1, _, _, h2] = f.side_mm;
     let d = f.front_mm as i32;
+    // A wall farther than the next cell's is not mapped (see `crate::mapping::observe`).
     let (ahead_open, ahead_blocked) = if d < 400 + offset_mm {
         (0, true)
-    } else if d < (730 + offset_mm).min(770) {
-        (1, true)
     } else {
-        (2, false)
+        (1, false)
     };
     Observation {
         left_blocked: v1 < WALL_MM,
@@ -205,10 +228,16 @@ mod tests {
         assert_eq!((o.ahead_open, o.ahead_blocked), (0, true));
         f.front_mm = 600;
         assert_eq!(observe(&f, 0, (false, false)).ahead_open, 1);
-        f.front_mm = 670;
-        assert_eq!(observe(&f, DECIDE_BEFORE_MM, (false, false)).ahead_open, 1);
+        f.front_mm = 420;
+        let o = observe(&f, DECIDE_BEFORE_MM, (false, false));
+        assert_eq!(
+            (o.ahead_open, o.ahead_blocked),
+            (0, true),
+            "the wall ahead, from before the centre"
+        );
         f.front_mm = 800;
-        assert_eq!(observe(&f, DECIDE_BEFORE_MM, (false, false)).ahead_open, 2);
+        let o = observe(&f, DECIDE_BEFORE_MM, (false, false));
+        assert_eq!((o.ahead_open, o.ahead_blocked), (1, false));
         f.side_mm = [300, 300, 100, 100];
         let o = observe(&f, 0, (false, false));
         assert!(!o.left_blocked && o.right_blocked);

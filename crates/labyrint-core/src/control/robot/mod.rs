@@ -396,7 +396,7 @@ mod tests {
         let o = r.step(&inputs);
         assert_eq!(o.telemetry.state, State::DriveAndMap);
         let (obs, motion) = o.telemetry.decision.unwrap();
-        assert!(obs.left_blocked && obs.right_blocked && obs.ahead_open == 2);
+        assert!(obs.left_blocked && obs.right_blocked && obs.ahead_open == 1);
         assert_eq!(motion, Motion::Forward);
         // And accelerates, centred: equal duties in the middle of the corridor.
         let o = r.step(&inputs);

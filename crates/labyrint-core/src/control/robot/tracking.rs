@@ -7,7 +7,11 @@
 //! halfway between two centres, and so corrects `s` ([`Tracking::wall_edge`]).
 
 use crate::control::junction::Edge;
-use crate::control::sensor::{SensorFrame, D_MM, T_S_MS, UM_PER_TICK};
+use crate::control::sensor::{SensorFrame, D_MM, IR_PERIOD_MS, T_S_MS, UM_PER_TICK};
+
+/// How long ago a detected wall edge was passed, on average, ms: one sample of the median
+/// filter and half a measurement period of the IR unit.
+const EDGE_LAG_MS: i32 = (T_S_MS + IR_PERIOD_MS / 2) as i32;
 
 /// Side sensors sit this far before and behind the robot's centre, mm.
 pub(super) const HALF_D: i32 = D_MM as i32 / 2;
@@ -107,9 +111,10 @@ impl Tracking {
             } else {
                 cell_mm / 2 + HALF_D
             };
-            // The checks' median filter passes an edge one sample late: the robot has gone
-            // on by that sample's travel since.
-            self.s_um = corrected * 1000 + self.last_ds_um;
+            // The edge was passed one sample (the checks' median filter) and half an IR
+            // measurement period (the unit's held output) ago: the robot has gone on by that
+            // time's travel since, at the last sample's speed.
+            self.s_um = corrected * 1000 + self.last_ds_um * EDGE_LAG_MS / T_S_MS as i32;
         }
     }
 }
