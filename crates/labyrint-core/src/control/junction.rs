@@ -18,6 +18,12 @@ use crate::control::sensor::T_S_MS;
 /// Default threshold on `Dx_v`, `Dx_h`, mm/s (a jump of 50 mm in one sample).
 pub const DEFAULT_THRESHOLD_MM_S: u32 = 2500;
 
+/// A reading this far from a sensor's steady level has left it, mm (the noise at a wall is
+/// some 2 mm).
+pub const LEVEL_BAND_MM: u16 = 8;
+/// A reading away from its level this many samples is the new level (a ramp is shorter).
+const RAMP_MAX: u8 = 8;
+
 /// A wall edge passed by one sensor.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Edge {
@@ -27,6 +33,10 @@ pub struct Edge {
     pub front: bool,
     /// The wall began (the reading fell) rather than ended.
     pub wall_begins: bool,
+    /// Samples before this one in which the jumping sensor's reading had already left its
+    /// steady level: a wall's end face or a dark panel seen through the beam makes the
+    /// reading ramp for a few samples before it jumps, and the edge is where the ramp began.
+    pub ramp: u8,
 }
 
 /// The junction detector's memory: the last two samples' readings.
@@ -42,11 +52,21 @@ pub struct JunctionDetector {
     prev2: Option<[u16; 4]>,
     /// Samples each side (left, right) is still held off after an edge.
     hold: (u8, u8),
+    /// Each sensor's steady level, mm (0: none yet), and the samples since its reading left
+    /// it by more than [`LEVEL_BAND_MM`].
+    level: [u16; 4],
+    left_level: [u8; 4],
     /// `Dx_v`, `Dx_h` of the last sample, mm/s.
     pub rates: (u32, u32),
 }
 
 impl JunctionDetector {
+    /// Whether side sensor `i`'s reading is at its steady level (not in the middle of a
+    /// ramp or a jump).
+    pub fn settled(&self, i: usize) -> bool {
+        self.left_level[i] == 0
+    }
+
     /// Forgets the last sample (after a turn the differences jump without a junction).
     pub fn reset(&mut self) {
         *self = JunctionDetector::default();
@@ -63,6 +83,17 @@ impl JunctionDetector {
             return (None, None);
         };
         let before = self.prev2.replace(prev).unwrap_or(prev);
+        for i in 0..4 {
+            let x = side_mm[i];
+            if self.level[i] == 0 || self.left_level[i] >= RAMP_MAX {
+                (self.level[i], self.left_level[i]) = (x, 0);
+            } else if x.abs_diff(self.level[i]) <= LEVEL_BAND_MM {
+                self.level[i] = ((3 * self.level[i] as u32 + x as u32) / 4) as u16;
+                self.left_level[i] = 0;
+            } else {
+                self.left_level[i] += 1;
+            }
+        }
         let s = side_mm.map(|x| x as i32);
         // Of the last sample and the last two, the one that moved the pair's difference more.
         let pair = |a: usize, b: usize| {
@@ -84,6 +115,7 @@ impl JunctionDetector {
         let (right_d, right_p) = pair(2, 3);
         self.rates = (rate(left_d), rate(right_d));
         // Which sensor of the pair moved more, and which way.
+        let ramps = self.left_level;
         let edge = |p: [i32; 4], left: bool, a: usize, b: usize, front_index: usize| {
             let (da, db) = (s[a] - p[a], s[b] - p[b]);
             let (jump, idx) = if da.abs() >= db.abs() {
@@ -95,6 +127,7 @@ impl JunctionDetector {
                 left,
                 front: idx == front_index,
                 wall_begins: jump < 0,
+                ramp: ramps[idx].saturating_sub(1),
             }
         };
         let fire = |rate: u32, hold: &mut u8| {
@@ -128,7 +161,7 @@ mod tests {
         // 40 mm and 40 mm: neither sample alone passes 50 mm, the two together do.
         assert_eq!(j.update([140, 100, 100, 100], t), (None, None));
         let (l, _) = j.update([180, 100, 100, 100], t);
-        assert!(l.is_some_and(|e| e.front && !e.wall_begins));
+        assert!(l.is_some_and(|e| e.front && !e.wall_begins && e.ramp == 1));
         assert_eq!(j.update([185, 100, 100, 100], t), (None, None), "held off");
     }
 
@@ -146,7 +179,8 @@ mod tests {
             Some(Edge {
                 left: true,
                 front: true,
-                wall_begins: false
+                wall_begins: false,
+                ramp: 0
             })
         );
         // Over the last two samples the difference moved by 200 mm.
@@ -161,7 +195,8 @@ mod tests {
             Some(Edge {
                 left: true,
                 front: false,
-                wall_begins: false
+                wall_begins: false,
+                ramp: 0
             })
         );
         // The wall comes back at the front-right... on the right side nothing changed.
@@ -171,7 +206,8 @@ mod tests {
             Some(Edge {
                 left: false,
                 front: true,
-                wall_begins: false
+                wall_begins: false,
+                ramp: 0
             })
         );
     }

@@ -121,6 +121,8 @@ pub struct Mission {
     slice: u16,
     /// Exploring ended with the stop rule met: the route is claimed the shortest.
     claimed: bool,
+    /// The goal and the known start-goal length when the claim was made.
+    claim: Option<(Cell, Option<u16>)>,
 }
 
 impl Mission {
@@ -135,6 +137,7 @@ impl Mission {
             failure: None,
             slice: SLICE_POPS,
             claimed: false,
+            claim: None,
         }
     }
 
@@ -219,6 +222,12 @@ impl Mission {
     /// cannot be the maze ([`Failure::Inconsistent`]).
     pub fn claimed(&self) -> bool {
         self.claimed
+    }
+
+    /// What was claimed, while the claim stands: the goal and the known start-goal length
+    /// when it was made (`None` if no proof of that map was at hand).
+    pub fn claim(&self) -> Option<(Cell, Option<u16>)> {
+        self.claim.filter(|_| self.claimed)
     }
 
     /// Moves (cells driven) so far.
@@ -315,6 +324,9 @@ impl Mission {
                     Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
                     Poll::Ready(None) => {
                         self.claimed = true;
+                        // The proof the stop rule was met on, if the explorer left it.
+                        let length = k.proof.and_then(|p| p.pessimistic);
+                        self.claim = k.goal.map(|g| (g, length));
                         self.task = Task::Return;
                     }
                 },

@@ -68,7 +68,7 @@ pub const BEAM_HALF_RAD: f64 = 0.05;
 /// with the faults that act on the light (panels that read far, a unit that is off).
 pub(crate) fn measure(
     maze: &Maze,
-    (x, y, a): (f64, f64, f64),
+    ray: (f64, f64, f64),
     i: usize,
     t: f64,
     range: f64,
@@ -78,9 +78,22 @@ pub(crate) fn measure(
     if faults.ir_off(i, t) {
         return range;
     }
+    beam(maze, ray, range, timing, |p| faults.panel_factor(p))
+}
+
+/// The distance a unit's beam reads, m, along `a` from `(x, y)` within `range`, each panel
+/// read `factor(panel)` times as far as it is: the intensity-weighted mean of the rays that
+/// meet a panel (one ray for [`IrTiming::Ideal`]), `range` if none does.
+pub(crate) fn beam(
+    maze: &Maze,
+    (x, y, a): (f64, f64, f64),
+    range: f64,
+    timing: IrTiming,
+    factor: impl Fn((isize, isize, u8)) -> f64,
+) -> f64 {
     let ray = |a: f64| {
         let (d, panel) = ray_panel(maze, x, y, a, range);
-        panel.map(|p| (d * faults.panel_factor(p)).min(range))
+        panel.map(|p| (d * factor(p)).min(range))
     };
     if timing == IrTiming::Ideal {
         return ray(a).unwrap_or(range);

@@ -205,7 +205,7 @@ impl<'a> World<'a> {
             rng,
             faults,
             ir: IrUnits::new(cfg.ir_timing, cfg.seed),
-            scoring: Scoring::new(&body, cfg.ir_timing.lag_samples()),
+            scoring: Scoring::new(&body, cfg.ir_timing),
             body,
             bias,
             t: 0.0,
@@ -460,8 +460,16 @@ pub fn claim(maze: &Maze, frame: &Frame, mission: &mut Mission) -> (bool, bool) 
         return (false, false);
     }
     let true_goal = frame.to_map(maze.goal());
-    let right_goal = mission.goal() == Some(true_goal);
-    let length = mission.proof().ok().flatten().and_then(|p| p.pessimistic);
+    // Judged as it was made: the goal and length at the claim (the map may change after,
+    // on the way home), else the map as it ends.
+    let (goal, length) = match mission.claim() {
+        Some((g, Some(len))) => (Some(g), Some(len)),
+        _ => (
+            mission.goal(),
+            mission.proof().ok().flatten().and_then(|p| p.pessimistic),
+        ),
+    };
+    let right_goal = goal == Some(true_goal);
     let right_length = length.map(u32::from) == maze.shortest_path();
     (true, !(right_goal && right_length))
 }

@@ -5,8 +5,9 @@
 //! None of it reaches the control module: it is what the bench and the tests judge it by.
 
 use super::body::Body;
+use super::ir::{beam, IrTiming};
 use super::sensors::SIDE_SENSORS;
-use super::world::{blocked, cell_at, ray, CELL_M};
+use super::world::{blocked, cell_at, CELL_M};
 use super::PhysicsRun;
 use labyrint_core::State;
 use labyrint_maze::Maze;
@@ -32,14 +33,15 @@ fn driving(s: State) -> bool {
 }
 
 impl Scoring {
-    /// A run starting with the body here; a detection may come up to `lag` samples after
-    /// its edge beyond the 3 every detection is allowed (the IR units' own lag, see
-    /// [`Edges::score`]).
-    pub(crate) fn new(body: &Body, lag: u64) -> Scoring {
+    /// A run starting with the body here, its IR units timed and shaped by `timing`: the
+    /// truth follows their beam, and a detection may come up to [`IrTiming::lag_samples`]
+    /// after its edge beyond the 3 every detection is allowed (see [`Edges::score`]).
+    pub(crate) fn new(body: &Body, timing: IrTiming) -> Scoring {
         Scoring {
             straight_since: (body.x, body.y),
             edges: Edges {
-                lag,
+                lag: timing.lag_samples(),
+                timing,
                 ..Edges::default()
             },
             ..Scoring::default()
@@ -114,6 +116,8 @@ struct Edges {
     detected: [Vec<u64>; 2],
     /// Samples a detection may lag its edge beyond 3: the IR units' measurement delay.
     lag: u64,
+    /// The IR model, whose beam the truth follows.
+    timing: IrTiming,
 }
 
 impl Edges {
@@ -123,14 +127,16 @@ impl Edges {
     }
 
     fn sample(&mut self, maze: &Maze, body: &Body, sample: u64, det: (bool, bool)) {
-        // Ground truth: does each sensor's line of sight meet a wall within the robot's wall
-        // threshold (200 mm)? Along the sensor's own ray, so that a robot at an angle (placed
-        // askew, or knocked) passes an edge where its sensor does, not where a point beside it
-        // would.
+        // Ground truth: does each sensor's beam, as it is now, read a wall within the robot's
+        // wall threshold (200 mm)? Along the sensor's own beam, so that a robot at an angle
+        // (placed askew, or knocked) passes an edge where its sensor does, not where a point
+        // beside it would; without noise, faults or the unit's timing (the detector is
+        // allowed its lag, see `score`), so that the figure is the detector's.
+        let timing = self.timing;
         let walls: [bool; 4] = std::array::from_fn(|i| {
             let (fx, fy, dir) = SIDE_SENSORS[i];
             let (sx, sy) = body.world_point(fx, fy);
-            ray(maze, sx, sy, body.a + dir, 0.3) < 0.2
+            beam(maze, (sx, sy, body.a + dir), 0.3, timing, |_| 1.0) < 0.2
         });
         if let Some(last) = self.last {
             for (i, side) in [(0usize, 0usize), (1, 0), (2, 1), (3, 1)] {

@@ -53,7 +53,7 @@ impl Robot {
         let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
             self.decided = true;
             self.cell_reached();
-            let obs = observe(f, DECIDE_BEFORE_MM, blind(&self.faulty));
+            let obs = observe(f, DECIDE_BEFORE_MM, self.unseen_sides());
             self.planning = Some(obs);
             Some(self.mission.begin(&obs))
         } else if self.planning.is_some() {
@@ -162,11 +162,17 @@ impl Robot {
     /// (by more than [`PAIR_TOLERANCE_MM`] against the corridor's heading) is not looking at
     /// one straight wall but at a wall edge half in its beam or a wall's end face; its side
     /// counts as no wall this sample, so the other side or the gyro steers. A pair with a
-    /// faulty sensor has no angle to compare (the checks copied the partner's reading).
+    /// faulty sensor has no angle to compare (the checks copied the partner's reading): its
+    /// side counts as no wall while the working sensor's reading is on the move.
     fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
         let expect = D_MM as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000;
         let mut out = side_mm;
         for (a, b) in [(0, 1), (2, 3)] {
+            if self.lone_unsettled(a, b) {
+                out[a] = SIDE_MAX_MM;
+                out[b] = SIDE_MAX_MM;
+                continue;
+            }
             let (x1, x2) = (side_mm[a], side_mm[b]);
             let walled = x1 < WALL_MM && x2 < WALL_MM && !self.faulty[a] && !self.faulty[b];
             if walled && ((x1 as i32 - x2 as i32) - expect).abs() > PAIR_TOLERANCE_MM {
@@ -175,6 +181,27 @@ impl Robot {
             }
         }
         out
+    }
+
+    /// The sides the map must not learn from now: blind ones (both sensors faulty), and a
+    /// side down to one sensor whose reading is on the move (a wall's end face through the
+    /// beam reads a wall that is not there; with its partner's reading there is no second
+    /// opinion).
+    fn unseen_sides(&self) -> (bool, bool) {
+        let (mut l, mut r) = blind(&self.faulty);
+        l |= self.lone_unsettled(0, 1);
+        r |= self.lone_unsettled(2, 3);
+        (l, r)
+    }
+
+    /// Whether exactly one sensor of pair `a`, `b` is faulty and the other's reading is not at
+    /// its steady level.
+    fn lone_unsettled(&self, a: usize, b: usize) -> bool {
+        match (self.faulty[a], self.faulty[b]) {
+            (true, false) => !self.junction.settled(b),
+            (false, true) => !self.junction.settled(a),
+            _ => false,
+        }
     }
 
     /// On the centre: carry out the pending motion.

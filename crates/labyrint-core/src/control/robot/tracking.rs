@@ -103,7 +103,13 @@ impl Tracking {
     /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
     /// (to where the robot was a sample ago, when the edge was passed, and the travel since).
     pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
-        let s = self.s_mm();
+        // The edge was passed one sample (the checks' median filter) and half an IR
+        // measurement period (the unit's held output) before the sample its reading left its
+        // level, and that was `ramp` samples ago: the robot has gone on by that time's travel
+        // since, at the last sample's speed.
+        let since_um =
+            self.last_ds_um * (EDGE_LAG_MS + e.ramp as i32 * T_S_MS as i32) / T_S_MS as i32;
+        let s = (self.s_um - since_um) / 1000;
         let at = if e.front { s + HALF_D } else { s - HALF_D };
         if (at - cell_mm / 2).abs() < 60 {
             let corrected = if e.front {
@@ -111,10 +117,7 @@ impl Tracking {
             } else {
                 cell_mm / 2 + HALF_D
             };
-            // The edge was passed one sample (the checks' median filter) and half an IR
-            // measurement period (the unit's held output) ago: the robot has gone on by that
-            // time's travel since, at the last sample's speed.
-            self.s_um = corrected * 1000 + self.last_ds_um * EDGE_LAG_MS / T_S_MS as i32;
+            self.s_um = corrected * 1000 + since_um;
         }
     }
 }
