@@ -20,9 +20,9 @@ fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
 /// this motor mismatch and IR model: at least `clean_min` of the 325 runs completed without
 /// a wall contact on a true shortest path, none with a false proof or ended by the time
 /// limit; over all runs at most `missed_max` junction edges missed and `invented_max`
-/// invented (of some 55,000), and the centring no worse than 1.5 times the figures of the
-/// idealised sensors before the data-sheet model (RMS over all runs, and the largest offset
-/// of any run).
+/// invented (of some 55,000), and the centring no worse than documented (RMS over all runs,
+/// and the largest offset of any run, rounded up to 0.1 mm). docs/physics.md compares them
+/// with the idealised sensors' figures before the data-sheet model.
 struct Row {
     timing: IrTiming,
     mismatch: f64,
@@ -87,57 +87,57 @@ fn physics_row(row: Row) {
         row.missed_max
     );
     assert!(
-        rms_mm <= 1.5 * row.rms_doc_mm,
+        rms_mm <= row.rms_doc_mm,
         "RMS lateral error {rms_mm:.2} mm, documented {} mm",
         row.rms_doc_mm
     );
     assert!(
-        max_mm <= 1.5 * row.max_doc_mm,
+        max_mm <= row.max_doc_mm,
         "largest lateral error {max_mm:.2} mm, documented {} mm",
         row.max_doc_mm
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 321 / 325 clean, RMS 2.5 mm,
-/// max 7.8 mm (idealised sensors: 2.3 and 5.7), 408 edges missed and 639 invented of 55,455.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 319 / 325 clean, RMS 2.49 mm,
+/// max 7.93 mm, 23 edges missed and 36 invented of 55,531.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.10,
-        clean_min: 321,
-        rms_doc_mm: 2.3,
-        max_doc_mm: 5.7,
-        missed_max: 408,
-        invented_max: 639,
+        clean_min: 319,
+        rms_doc_mm: 2.5,
+        max_doc_mm: 8.0,
+        missed_max: 23,
+        invented_max: 36,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 323 / 325 clean, RMS 1.6 mm, max 6.2 mm
-/// (idealised sensors: 1.2 and 4.2), 292 missed, 539 invented.
+/// docs/physics.md, data-sheet IR model, +-5 %: 324 / 325 clean, RMS 1.53 mm, max 6.33 mm,
+/// 34 missed, 27 invented.
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.05,
-        clean_min: 323,
-        rms_doc_mm: 1.2,
-        max_doc_mm: 4.2,
-        missed_max: 292,
-        invented_max: 539,
+        clean_min: 324,
+        rms_doc_mm: 1.6,
+        max_doc_mm: 6.4,
+        missed_max: 34,
+        invented_max: 27,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 2.3 mm, max 5.3 mm,
-/// no edge missed, one invented (found 4 samples after its edge).
+/// docs/physics.md, idealised IR readings, +-10 %: 324 / 325 clean, RMS 2.30 mm, max 5.14
+/// mm, no edge missed, one invented.
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::Ideal,
         mismatch: 0.10,
-        clean_min: 325,
+        clean_min: 324,
         rms_doc_mm: 2.3,
-        max_doc_mm: 5.7,
+        max_doc_mm: 5.2,
         missed_max: 0,
         invented_max: 1,
     });
@@ -188,7 +188,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 173.22, "mission time");
+    assert_eq!(total, 172.48, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }

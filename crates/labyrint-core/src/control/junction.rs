@@ -83,8 +83,7 @@ impl JunctionDetector {
             return (None, None);
         };
         let before = self.prev2.replace(prev).unwrap_or(prev);
-        for i in 0..4 {
-            let x = side_mm[i];
+        for (i, &x) in side_mm.iter().enumerate() {
             if self.level[i] == 0 || self.left_level[i] >= RAMP_MAX {
                 (self.level[i], self.left_level[i]) = (x, 0);
             } else if x.abs_diff(self.level[i]) <= LEVEL_BAND_MM {

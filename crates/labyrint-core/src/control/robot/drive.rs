@@ -18,6 +18,9 @@ use crate::mapping::observe::Observation;
 use crate::mapping::time::{isqrt, CELL_MM};
 use core::task::Poll;
 
+/// The largest steering trim, per mille of the duty (a 30 % mismatch between the motors).
+const TRIM_MAX_PM: i32 = 300;
+
 /// How far a pair's difference `x_1 - x_2` may stray from what the gyro's heading against
 /// the corridor gives (`d * theta`), mm: 20 mm is 0.17 rad, three times the largest heading
 /// error measured in corridors.
@@ -154,8 +157,28 @@ impl Robot {
                 other => other,
             };
         }
+        let u = self.trimmed(u, v);
         let (l, r) = apply(v, u);
         (forward(l), forward(r))
+    }
+
+    /// `u` with the steering trim added, and the trim learnt: the motors' mismatch needs a
+    /// steady steering effort to drive straight, which a P law (the gyro's heading hold) only
+    /// gives with a steady heading error (1.9 degrees at +-10 % mismatch), enough to drift
+    /// 40 mm sideways across an open room. The trim integrates what the law asks for while
+    /// cruising straight (a 256th of it a sample, as a share of the duty `v`), so that the
+    /// law's own effort averages to nothing.
+    fn trimmed(&mut self, u: i32, v: u8) -> i32 {
+        let v = v as i32;
+        if v == 0 {
+            return u;
+        }
+        let cruising = self.v_ref_mm_s >= self.params.speed_mm_s as i32 && self.planning.is_none();
+        if cruising && self.state != State::Stop {
+            let step = u * 1000 / v;
+            self.trim_acc = (self.trim_acc + step).clamp(-TRIM_MAX_PM * 256, TRIM_MAX_PM * 256);
+        }
+        (u + self.trim_acc / 256 * v / 1000).clamp(-v / 2, v / 2)
     }
 
     /// The side readings the PD law may use: a pair whose angle the gyro does not bear out

@@ -138,6 +138,8 @@ pub struct Robot {
     v_ref_mm_s: i32,
     /// The heading the walls last gave (the corridor's direction), mrad.
     yaw_goal_mrad: i32,
+    /// The steering trim's integral: 256 times the trim, per mille of the duty.
+    trim_acc: i32,
     turn_start_mrad: i32,
     turn_target_mrad: i32,
     settle: u8,
@@ -173,6 +175,7 @@ impl Robot {
             track: Tracking::default(),
             v_ref_mm_s: 0,
             yaw_goal_mrad: 0,
+            trim_acc: 0,
             turn_start_mrad: 0,
             turn_target_mrad: 0,
             settle: 0,
@@ -203,6 +206,12 @@ impl Robot {
     /// fill its map).
     pub fn into_mission(self) -> Mission {
         self.mission
+    }
+
+    /// The gyro's yaw since the start and the heading the walls last gave (the one it
+    /// holds), mrad.
+    pub fn yaw_mrad(&self) -> (i32, i32) {
+        (self.track.yaw_mrad, self.yaw_goal_mrad)
     }
 
     /// The state.
