@@ -18,6 +18,9 @@ use crate::mapping::observe::Observation;
 use crate::mapping::time::{isqrt, CELL_MM};
 use core::task::Poll;
 
+/// Turning slower than this, mrad/s, the walls' angle may correct the heading held.
+const SLOW_TURN_MRAD_S: i32 = 200;
+
 /// The largest steering trim, per mille of the duty (a 30 % mismatch between the motors).
 const TRIM_MAX_PM: i32 = 300;
 
@@ -133,7 +136,11 @@ impl Robot {
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
             // through the next junction and the base of the next turn.
             // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
-            if walls_angle && self.quiet >= 3 && terms.e_theta.abs() < 40 {
+            // And only while the robot turns slowly: the IR readings are some 40 ms old (a
+            // sample of the median, half a measurement period), so at 1 rad/s the walls'
+            // angle lags the gyro's by 40 mrad; under 0.2 rad/s, by 8 at most.
+            let slow = self.track.rate_mrad_s(f).abs() < SLOW_TURN_MRAD_S;
+            if walls_angle && slow && self.quiet >= 3 && terms.e_theta.abs() < 40 {
                 let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / (2 * D_MM as i32);
                 self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
             }

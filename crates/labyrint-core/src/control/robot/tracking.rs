@@ -68,6 +68,11 @@ impl Tracking {
         self.missed = self.missed.saturating_add(1).min(50);
     }
 
+    /// The yaw rate in `f`, less the gyro's bias, mrad/s.
+    pub(super) fn rate_mrad_s(&self, f: &SensorFrame) -> i32 {
+        f.gyro_mrad_s as i32 - self.bias
+    }
+
     /// At rest before the start: one more sample of the gyro's bias.
     pub(super) fn sample_bias(&mut self, gyro_mrad_s: i16) {
         // A running mean over the last some 1000 samples (20 s), so that a robot left idle
