@@ -15,9 +15,11 @@
 //!   measures the distance but no angle, and finds no wall edges); with both sensors of a side
 //!   faulty the side is *blind*: it reads as no wall for the PD law, and the map learns
 //!   nothing of that side ([`blind`]).
-//! - **The goal**: the floor sensor must see black over 100 mm of forward travel before the
-//!   goal is believed (the goal is a whole 400 mm cell; a dark mark of a few centimetres is
-//!   not).
+//! - **The goal**: the floor sensor must see black over 75 mm of forward travel before the
+//!   goal is believed (the goal is a whole 400 mm cell; a dark mark of 5 cm, 51 mm crossed at
+//!   10 degrees, is not). The robot reads a cell 70 mm before its centre, 130 mm into it, so
+//!   the 55 mm left over is what its position along the corridor may be off by (100 mm left
+//!   30 mm, and a robot 40 mm ahead of itself drove over the goal unseen).
 
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, SIDE_MAX_MM};
@@ -29,7 +31,7 @@ const STUCK_SAMPLES: u8 = 25;
 /// Travel over which those samples must spread, um.
 const STUCK_TRAVEL_UM: i32 = 150_000;
 /// Forward travel over black before the goal is believed, um.
-pub const GOAL_CONFIRM_UM: i32 = 100_000;
+pub const GOAL_CONFIRM_UM: i32 = 75_000;
 /// A partner reads "a wall" for the dead-sensor test below this, mm (margin under
 /// [`WALL_MM`]).
 const NEAR_MM: u16 = WALL_MM - 40;
@@ -295,7 +297,7 @@ mod tests {
     }
 
     #[test]
-    fn the_goal_needs_100_mm_of_black() {
+    fn the_goal_needs_75_mm_of_black() {
         let mut c = SensorChecks::default();
         let black = SensorFrame {
             on_goal: true,
@@ -310,7 +312,7 @@ mod tests {
         while !c.check(&black, 6000).frame.on_goal {
             n += 1;
         }
-        assert_eq!(n, 16, "confirmed after 100 mm");
+        assert_eq!(n, 12, "confirmed after 75 mm");
         // Standing on it keeps it.
         assert!(c.check(&black, 0).frame.on_goal);
     }
