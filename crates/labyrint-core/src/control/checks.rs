@@ -1,9 +1,16 @@
 //! Sensor values checked before use: the robot does not believe a single reading.
 //!
-//! - **Outliers** (a glitch, a random ADC value): every IR reading is the median of its last
-//!   three samples, so a single wild sample never reaches the PD law, the junction detector or
-//!   the map. A real wall edge is a step, which the median passes one sample (6 mm at
-//!   0.3 m/s) late; the position correction at a wall edge allows for that sample.
+//! - **Outliers** (a glitch, a random ADC value): a reading passes at once when it is near
+//!   the one passed last (within [`STEP_MM`] plus a 32nd of the distance: noise and the
+//!   robot's own motion), and a bigger change only when the next sample confirms it (within
+//!   [`CONFIRM_MM`] plus a 32nd); otherwise the last reading passed stands. A real wall edge
+//!   is a step that the Sharp unit holds for its whole measurement period (38 ms, two
+//!   samples), so it passes one sample (6 mm at 0.3 m/s) late, as through a median of three;
+//!   the position correction at a wall edge allows for that sample. Two glitches within
+//!   three samples, which a median of three passes (some three times a run at 0.5 % of
+//!   samples, four sensors), pass here only if they agree. A median of three also delayed
+//!   every small change by a sample: without it the corridor centring is twice as good
+//!   (docs/physics.md).
 //! - **A dead side sensor** (reads nothing in range): over 250 mm of forward travel it reads
 //!   no wall while the other sensor of its pair reads one. Wall edges give such a
 //!   disagreement only over the 120 mm between the pair's sensors, so this is a fault. It
@@ -24,6 +31,11 @@
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, SIDE_MAX_MM};
 
+/// A reading within this (plus a 32nd of the distance) of the one passed last passes, mm.
+pub const STEP_MM: u16 = 8;
+/// A bigger change passes when the next sample is within this (plus a 32nd) of it, mm.
+pub const CONFIRM_MM: u16 = 6;
+
 /// Forward travel over which a side sensor may read no wall while its partner reads one, um.
 const OFF_AFTER_UM: i32 = 250_000;
 /// Samples of the same reading that make a sensor stuck.
@@ -42,7 +54,7 @@ const PARTNER: [usize; 4] = [1, 0, 3, 2];
 /// The frame after the checks, and what they found.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Checked {
-    /// The frame to use: IR readings median-filtered, faulty ones replaced, the goal only
+    /// The frame to use: IR readings checked for outliers, faulty ones replaced, the goal only
     /// once confirmed.
     pub frame: SensorFrame,
     /// The side sensors found faulty (`[x_v1, x_v2, x_h1, x_h2]`).
@@ -63,8 +75,9 @@ pub fn pair_sees_wall(faulty: &[bool; 4], f: &SensorFrame, a: usize, b: usize) -
 /// The checks' memory.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SensorChecks {
-    /// The last three raw IR samples, side sensors then the front one.
-    hist: [[u16; 3]; 5],
+    /// Per IR reading (side sensors, then the front one): the last raw sample and the
+    /// reading passed on.
+    hist: [(u16, u16); 5],
     /// Samples seen, up to 3.
     seen: u8,
     /// Forward travel with this sensor reading no wall and its partner one, um.
@@ -83,8 +96,15 @@ pub struct SensorChecks {
     black_um: i32,
 }
 
-fn median3(a: u16, b: u16, c: u16) -> u16 {
-    a.max(b).min(a.min(b).max(c))
+/// The reading to pass on for raw sample `r`, after raw sample `last_raw` and the reading
+/// `passed` (see the module docs).
+fn outlier_checked(r: u16, last_raw: u16, passed: u16) -> u16 {
+    let slack = passed.max(r) / 32;
+    if r.abs_diff(passed) <= STEP_MM + slack || r.abs_diff(last_raw) <= CONFIRM_MM + slack {
+        r
+    } else {
+        passed
+    }
 }
 
 impl SensorChecks {
@@ -97,19 +117,19 @@ impl SensorChecks {
             raw.side_mm[3],
             raw.front_mm,
         ];
-        let mut med = [0u16; 5];
+        let mut passed = [0u16; 5];
         for (i, &r) in readings.iter().enumerate() {
             let h = &mut self.hist[i];
             if self.seen == 0 {
-                *h = [r; 3];
-            } else {
-                *h = [h[1], h[2], r];
+                *h = (r, r);
             }
-            med[i] = median3(h[0], h[1], h[2]);
+            let out = outlier_checked(r, h.0, h.1);
+            *h = (r, out);
+            passed[i] = out;
         }
         self.seen = self.seen.saturating_add(1).min(3);
         let fwd = ds_um.max(0);
-        let side = [med[0], med[1], med[2], med[3]];
+        let side = [passed[0], passed[1], passed[2], passed[3]];
         let changed: [bool; 4] = core::array::from_fn(|i| side[i] != self.last[i]);
         for i in 0..4 {
             let p = PARTNER[i];
@@ -171,7 +191,7 @@ impl SensorChecks {
         }
         let frame = SensorFrame {
             side_mm: out,
-            front_mm: med[4],
+            front_mm: passed[4],
             on_goal: self.black_um >= GOAL_CONFIRM_UM,
             ..*raw
         };
@@ -183,7 +203,7 @@ impl SensorChecks {
 mod tests {
     use super::*;
 
-    /// A reading that changes from sample to sample, also after the median of three.
+    /// A reading that changes from sample to sample, also after the outlier check.
     fn wiggle(n: u16) -> u16 {
         100 + n * 7 % 5
     }
@@ -211,6 +231,25 @@ mod tests {
         assert_eq!(a.frame.side_mm[0], 100);
         let b = c.check(&frame([300, 101, 99, 100], 600), 6000);
         assert_eq!(b.frame.side_mm[0], 300);
+    }
+
+    #[test]
+    fn two_glitches_in_three_samples_do_not_get_through_and_small_changes_are_not_delayed() {
+        let mut c = SensorChecks::default();
+        for _ in 0..3 {
+            c.check(&frame([300, 300, 100, 100], 600), 6000);
+        }
+        // x_h2 beside no wall... x_v1 reads no wall; two random values a sample apart (a
+        // median of three passes the first of them).
+        for v in [45, 300, 24, 300, 300] {
+            let got = c.check(&frame([v, 300, 100, 100], 600), 6000);
+            assert_eq!(got.frame.side_mm[0], 300, "{v}");
+        }
+        // The robot drifting toward a wall: each small change passes at once.
+        for (k, v) in [102u16, 104, 106, 108].into_iter().enumerate() {
+            let got = c.check(&frame([300, 300, v, 100], 600), 6000);
+            assert_eq!(got.frame.side_mm[2], v, "sample {k}");
+        }
     }
 
     #[test]

@@ -10,7 +10,7 @@
 //! | module | holds | SPEC |
 //! | --- | --- | --- |
 //! | [`sensor`] | `SensorFrame`, sensor geometry (`D_MM`, `T_S_MS`), the ADC-to-mm tables | 3 |
-//! | [`checks`] | `SensorChecks`: IR readings median-filtered, dead and stuck side sensors found and replaced, the goal confirmed | 3 |
+//! | [`checks`] | `SensorChecks`: IR readings checked for outliers (a change passes once confirmed), dead and stuck side sensors found and replaced, the goal confirmed | 3 |
 //! | [`pd`] | `pd(v, side, gains)`: `e_x`, `e_theta`, `u_max`, `u`; `apply(v, u)` | 4.2 |
 //! | [`junction`] | `JunctionDetector`: eqs. 2 and 3 against a threshold | 4.3 |
 //! | [`robot`] | `Robot::step(&Inputs) -> Output`: Mode, State, driving, turns, tasks, cell tracking | 4.1 |

@@ -137,7 +137,7 @@ impl Robot {
             // through the next junction and the base of the next turn.
             // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
             // And only while the robot turns slowly: the IR readings are some 40 ms old (a
-            // sample of the median, half a measurement period), so at 1 rad/s the walls'
+            // sample of the outlier check, half a measurement period), so at 1 rad/s the walls'
             // angle lags the gyro's by 40 mrad; under 0.2 rad/s, by 8 at most.
             let slow = self.track.rate_mrad_s(f).abs() < SLOW_TURN_MRAD_S;
             if walls_angle && slow && self.quiet >= 3 && terms.e_theta.abs() < 40 {

@@ -9,7 +9,7 @@
 use crate::control::junction::Edge;
 use crate::control::sensor::{SensorFrame, D_MM, IR_PERIOD_MS, T_S_MS, UM_PER_TICK};
 
-/// How long ago a detected wall edge was passed, on average, ms: one sample of the median
+/// How long ago a detected wall edge was passed, on average, ms: one sample of the outlier check
 /// filter and half a measurement period of the IR unit.
 const EDGE_LAG_MS: i32 = (T_S_MS + IR_PERIOD_MS / 2) as i32;
 
@@ -108,7 +108,7 @@ impl Tracking {
     /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
     /// (to where the robot was a sample ago, when the edge was passed, and the travel since).
     pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
-        // The edge was passed one sample (the checks' median filter) and half an IR
+        // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
         // level, and that was `ramp` samples ago: the robot has gone on by that time's travel
         // since, at the last sample's speed.
