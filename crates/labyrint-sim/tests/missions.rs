@@ -120,7 +120,7 @@ fn every_start_heading_works() {
 }
 
 /// README and docs/bench.md: `best` is at least 5 % faster than the seed's `nearest` over the
-/// whole mission on `tsea56/` (documented 7.1 %) and `micromouse/` (5.6 %), mean mission
+/// whole mission on `tsea56/` (documented 7.1 %) and `micromouse/` (5.0 %), mean mission
 /// time at cell level, every delivery a true shortest path.
 #[test]
 fn best_beats_nearest_by_five_percent_on_tsea56_and_micromouse() {

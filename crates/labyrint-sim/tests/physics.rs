@@ -98,48 +98,48 @@ fn physics_row(row: Row) {
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 319 / 325 clean, RMS 2.49 mm,
-/// max 7.93 mm, 23 edges missed and 36 invented of 55,531.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.56 mm,
+/// max 4.14 mm, 1 edge missed and 11 invented of 55,300.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.10,
-        clean_min: 319,
-        rms_doc_mm: 2.5,
-        max_doc_mm: 8.0,
-        missed_max: 23,
-        invented_max: 36,
+        clean_min: 325,
+        rms_doc_mm: 0.6,
+        max_doc_mm: 4.2,
+        missed_max: 1,
+        invented_max: 11,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 324 / 325 clean, RMS 1.53 mm, max 6.33 mm,
-/// 34 missed, 27 invented.
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 3.69 mm,
+/// none missed, 4 invented.
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.05,
-        clean_min: 324,
-        rms_doc_mm: 1.6,
-        max_doc_mm: 6.4,
-        missed_max: 34,
-        invented_max: 27,
+        clean_min: 325,
+        rms_doc_mm: 0.6,
+        max_doc_mm: 3.7,
+        missed_max: 0,
+        invented_max: 4,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 324 / 325 clean, RMS 2.30 mm, max 5.14
-/// mm, no edge missed, one invented.
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.44 mm, max 3.21
+/// mm, 2 edges missed, 4 invented.
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::Ideal,
         mismatch: 0.10,
-        clean_min: 324,
-        rms_doc_mm: 2.3,
-        max_doc_mm: 5.2,
-        missed_max: 0,
-        invented_max: 1,
+        clean_min: 325,
+        rms_doc_mm: 0.5,
+        max_doc_mm: 3.3,
+        missed_max: 2,
+        invented_max: 4,
     });
 }
 
@@ -188,7 +188,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 172.48, "mission time");
+    assert_eq!(total, 172.76, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }

@@ -1,7 +1,7 @@
 //! The reduced fault matrix (`labyrint faults`), its figures held: at course level every
 //! `tsea56/` maze with one seed, at severe level the first 20. The thresholds are the
 //! figures measured and documented in docs/reliability.md; a run ended by the time limit
-//! fails the test at either level, and so does a false proof at course level.
+//! or a false proof fails the test at either level.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -91,18 +91,18 @@ fn course_level_faults_over_every_tsea56_maze() {
     check(
         &rows,
         &[
-            ("none", 59),
-            ("placement", 59),
-            ("ir-garbage", 58),
-            ("ir-off", 59),
-            ("ir-stuck", 59),
-            ("ir-wrong", 55),
+            ("none", 60),
+            ("placement", 60),
+            ("ir-garbage", 60),
+            ("ir-off", 60),
+            ("ir-stuck", 60),
+            ("ir-wrong", 58),
             ("gyro-drift", 60),
             ("slip", 60),
-            ("motor-weak", 59),
+            ("motor-weak", 60),
             ("floor-false", 60),
             ("frames", 60),
-            ("bump", 57),
+            ("bump", 58),
         ],
         "course",
     );
@@ -111,21 +111,24 @@ fn course_level_faults_over_every_tsea56_maze() {
 #[test]
 fn severe_level_faults_over_twenty_tsea56_mazes() {
     let rows = matrix(&tsea56()[..20], "severe");
+    for r in &rows {
+        assert_eq!(r["false_proofs"], 0, "a false proof at severe level: {r}");
+    }
     check(
         &rows,
         &[
             ("none", 20),
             ("placement", 13),
-            ("ir-garbage", 15),
+            ("ir-garbage", 19),
             ("ir-off", 1),
-            ("ir-stuck", 13),
+            ("ir-stuck", 16),
             ("ir-wrong", 19),
             ("gyro-drift", 20),
             ("slip", 16),
-            ("motor-weak", 19),
+            ("motor-weak", 20),
             ("floor-false", 20),
             ("frames", 20),
-            ("bump", 6),
+            ("bump", 7),
         ],
         "severe",
     );

@@ -109,7 +109,8 @@ impl JunctionDetector {
                 (d1, one)
             }
         };
-        let rate = |d: i32| d.unsigned_abs() * 1000 / T_S_MS;
+        // mm per sample to mm/s: a multiplication (`T_S_MS` divides 1000).
+        let rate = |d: i32| d.unsigned_abs() * (1000 / T_S_MS);
         let (left_d, left_p) = pair(0, 1);
         let (right_d, right_p) = pair(2, 3);
         self.rates = (rate(left_d), rate(right_d));

@@ -21,8 +21,8 @@ use core::task::Poll;
 /// Turning slower than this, mrad/s, the walls' angle may correct the heading held.
 const SLOW_TURN_MRAD_S: i32 = 200;
 
-/// The largest steering trim, per mille of the duty (a 30 % mismatch between the motors).
-const TRIM_MAX_PM: i32 = 300;
+/// The largest steering trim, duty steps (a 30 % mismatch at the cruise duty of some 130).
+const TRIM_MAX_DUTY: i32 = 40;
 
 /// How far a pair's difference `x_1 - x_2` may stray from what the gyro's heading against
 /// the corridor gives (`d * theta`), mm: 20 mm is 0.17 rad, three times the largest heading
@@ -173,19 +173,17 @@ impl Robot {
     /// steady steering effort to drive straight, which a P law (the gyro's heading hold) only
     /// gives with a steady heading error (1.9 degrees at +-10 % mismatch), enough to drift
     /// 40 mm sideways across an open room. The trim integrates what the law asks for while
-    /// cruising straight (a 256th of it a sample, as a share of the duty `v`), so that the
+    /// cruising straight (a 256th of it a sample, in duty steps: learnt at the cruise duty,
+    /// where nearly all the driving is; no division, the chip's step is tight), so that the
     /// law's own effort averages to nothing.
     fn trimmed(&mut self, u: i32, v: u8) -> i32 {
         let v = v as i32;
-        if v == 0 {
-            return u;
-        }
         let cruising = self.v_ref_mm_s >= self.params.speed_mm_s as i32 && self.planning.is_none();
         if cruising && self.state != State::Stop {
-            let step = u * 1000 / v;
-            self.trim_acc = (self.trim_acc + step).clamp(-TRIM_MAX_PM * 256, TRIM_MAX_PM * 256);
+            let max = TRIM_MAX_DUTY << 8;
+            self.trim_acc = (self.trim_acc + u).clamp(-max, max);
         }
-        (u + self.trim_acc / 256 * v / 1000).clamp(-v / 2, v / 2)
+        (u + (self.trim_acc >> 8)).clamp(-v / 2, v / 2)
     }
 
     /// The side readings the PD law may use: a pair whose angle the gyro does not bear out
@@ -195,7 +193,8 @@ impl Robot {
     /// faulty sensor has no angle to compare (the checks copied the partner's reading): its
     /// side counts as no wall while the working sensor's reading is on the move.
     fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
-        let expect = D_MM as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000;
+        // d * theta, mm: 120 mm times mrad / 1000, as 123 / 1024 (no division on the chip).
+        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
         let mut out = side_mm;
         for (a, b) in [(0, 1), (2, 3)] {
             if self.lone_unsettled(a, b) {

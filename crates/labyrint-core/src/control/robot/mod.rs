@@ -138,7 +138,7 @@ pub struct Robot {
     v_ref_mm_s: i32,
     /// The heading the walls last gave (the corridor's direction), mrad.
     yaw_goal_mrad: i32,
-    /// The steering trim's integral: 256 times the trim, per mille of the duty.
+    /// The steering trim's integral: 256 times the trim, duty steps.
     trim_acc: i32,
     turn_start_mrad: i32,
     turn_target_mrad: i32,

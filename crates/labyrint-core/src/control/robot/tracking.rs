@@ -12,6 +12,8 @@ use crate::control::sensor::{SensorFrame, D_MM, IR_PERIOD_MS, T_S_MS, UM_PER_TIC
 /// How long ago a detected wall edge was passed, on average, ms: one sample of the outlier check
 /// filter and half a measurement period of the IR unit.
 const EDGE_LAG_MS: i32 = (T_S_MS + IR_PERIOD_MS / 2) as i32;
+/// `EDGE_LAG_MS` in samples, times 64, rounded.
+const EDGE_LAG_Q6: i32 = (EDGE_LAG_MS * 64 + T_S_MS as i32 / 2) / T_S_MS as i32;
 
 /// Side sensors sit this far before and behind the robot's centre, mm.
 pub(super) const HALF_D: i32 = D_MM as i32 / 2;
@@ -111,18 +113,24 @@ impl Tracking {
         // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
         // level, and that was `ramp` samples ago: the robot has gone on by that time's travel
-        // since, at the last sample's speed.
-        let since_um =
-            self.last_ds_um * (EDGE_LAG_MS + e.ramp as i32 * T_S_MS as i32) / T_S_MS as i32;
-        let s = (self.s_um - since_um) / 1000;
-        let at = if e.front { s + HALF_D } else { s - HALF_D };
-        if (at - cell_mm / 2).abs() < 60 {
-            let corrected = if e.front {
-                cell_mm / 2 - HALF_D
+        // since, at the last sample's speed. All in um, without a division (the chip's step
+        // is tight): `EDGE_LAG_MS / T_S_MS` = 39 / 20 as 125 / 64.
+        let ds = self.last_ds_um;
+        let since_um = ds * e.ramp as i32 + ((ds * EDGE_LAG_Q6) >> 6);
+        let s_um = self.s_um - since_um;
+        let half_d_um = HALF_D * 1000;
+        let at_um = if e.front {
+            s_um + half_d_um
+        } else {
+            s_um - half_d_um
+        };
+        if (at_um - cell_mm * 500).abs() < 60_000 {
+            let corrected_um = if e.front {
+                cell_mm * 500 - half_d_um
             } else {
-                cell_mm / 2 + HALF_D
+                cell_mm * 500 + half_d_um
             };
-            self.s_um = corrected * 1000 + since_um;
+            self.s_um = corrected_um + since_um;
         }
     }
 }
