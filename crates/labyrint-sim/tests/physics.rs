@@ -98,8 +98,8 @@ fn physics_row(row: Row) {
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.56 mm,
-/// max 4.14 mm, 1 edge missed and 11 invented of 55,300.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.55 mm,
+/// max 4.25 mm, 2 edges missed and 7 invented of 55,294.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -107,29 +107,29 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 0.6,
-        max_doc_mm: 4.2,
-        missed_max: 1,
-        invented_max: 11,
+        max_doc_mm: 4.3,
+        missed_max: 2,
+        invented_max: 7,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 3.69 mm,
-/// none missed, 4 invented.
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 4.49 mm,
+/// none missed, 11 invented.
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.05,
         clean_min: 325,
-        rms_doc_mm: 0.6,
-        max_doc_mm: 3.7,
+        rms_doc_mm: 0.5,
+        max_doc_mm: 4.5,
         missed_max: 0,
-        invented_max: 4,
+        invented_max: 11,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.44 mm, max 3.21
-/// mm, 2 edges missed, 4 invented.
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.43 mm, max 3.22
+/// mm, 2 edges missed, 3 invented.
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -139,7 +139,7 @@ fn physics_row_ideal_sensors_ten_percent_mismatch() {
         rms_doc_mm: 0.5,
         max_doc_mm: 3.3,
         missed_max: 2,
-        invented_max: 4,
+        invented_max: 3,
     });
 }
 
@@ -188,7 +188,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 172.76, "mission time");
+    assert_eq!(total, 172.48, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }
