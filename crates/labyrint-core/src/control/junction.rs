@@ -45,7 +45,8 @@ pub struct Edge {
 /// with a width sees a wall edge over several millimetres, so a jump may come split over two
 /// samples. `Dx` is taken over the last sample and over the last two, whichever is larger
 /// (the jump within `2 T_s`, counted per `T_s`); an edge found on a side is not found again
-/// there in the next sample.
+/// there in the next sample. Each sensor's steady level is followed too, so that an edge
+/// says how long its reading had ramped before it jumped ([`Edge::ramp`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct JunctionDetector {
     prev: Option<[u16; 4]>,
@@ -55,7 +56,7 @@ pub struct JunctionDetector {
     /// Each sensor's steady level, mm (0: none yet), and the samples since its reading left
     /// it by more than [`LEVEL_BAND_MM`].
     level: [u16; 4],
-    left_level: [u8; 4],
+    off_level: [u8; 4],
     /// `Dx_v`, `Dx_h` of the last sample, mm/s.
     pub rates: (u32, u32),
 }
@@ -64,7 +65,7 @@ impl JunctionDetector {
     /// Whether side sensor `i`'s reading is at its steady level (not in the middle of a
     /// ramp or a jump).
     pub fn settled(&self, i: usize) -> bool {
-        self.left_level[i] == 0
+        self.off_level[i] == 0
     }
 
     /// Forgets the last sample (after a turn the differences jump without a junction).
@@ -84,13 +85,13 @@ impl JunctionDetector {
         };
         let before = self.prev2.replace(prev).unwrap_or(prev);
         for (i, &x) in side_mm.iter().enumerate() {
-            if self.level[i] == 0 || self.left_level[i] >= RAMP_MAX {
-                (self.level[i], self.left_level[i]) = (x, 0);
+            if self.level[i] == 0 || self.off_level[i] >= RAMP_MAX {
+                (self.level[i], self.off_level[i]) = (x, 0);
             } else if x.abs_diff(self.level[i]) <= LEVEL_BAND_MM {
                 self.level[i] = ((3 * self.level[i] as u32 + x as u32) / 4) as u16;
-                self.left_level[i] = 0;
+                self.off_level[i] = 0;
             } else {
-                self.left_level[i] += 1;
+                self.off_level[i] += 1;
             }
         }
         let s = side_mm.map(|x| x as i32);
@@ -115,7 +116,7 @@ impl JunctionDetector {
         let (right_d, right_p) = pair(2, 3);
         self.rates = (rate(left_d), rate(right_d));
         // Which sensor of the pair moved more, and which way.
-        let ramps = self.left_level;
+        let ramps = self.off_level;
         let edge = |p: [i32; 4], left: bool, a: usize, b: usize, front_index: usize| {
             let (da, db) = (s[a] - p[a], s[b] - p[b]);
             let (jump, idx) = if da.abs() >= db.abs() {

@@ -25,8 +25,8 @@ const SLOW_TURN_MRAD_S: i32 = 200;
 const TRIM_MAX_DUTY: i32 = 40;
 
 /// How far a pair's difference `x_1 - x_2` may stray from what the gyro's heading against
-/// the corridor gives (`d * theta`), mm: 20 mm is 0.17 rad, three times the largest heading
-/// error measured in corridors.
+/// the corridor gives (`d * theta`), mm: 20 mm is 0.17 rad (ten degrees), several times
+/// what the walls and the gyro disagree by in a straight corridor.
 pub const PAIR_TOLERANCE_MM: i32 = 20;
 
 impl Robot {
@@ -134,9 +134,8 @@ impl Robot {
         let u = if wall_beside && self.state != State::StepForward {
             // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds
-            // through the next junction and the base of the next turn.
-            // Only on steady walls: next to an edge one sensor of a pair reads half the gap.
-            // And only while the robot turns slowly: the IR readings are some 40 ms old (a
+            // through the next junction and the base of the next turn. Only on steady walls
+            // (next to an edge one sensor of a pair reads half the gap), and only while the robot turns slowly: the IR readings are some 40 ms old (a
             // sample of the outlier check, half a measurement period), so at 1 rad/s the walls'
             // angle lags the gyro's by 40 mrad; under 0.2 rad/s, by 8 at most.
             let slow = self.track.rate_mrad_s(f).abs() < SLOW_TURN_MRAD_S;
