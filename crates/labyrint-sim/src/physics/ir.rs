@@ -150,6 +150,13 @@ impl IrUnits {
         }
     }
 
+    /// Unit `i` measured `d_m` with noise draw `gain`: its output holds them.
+    fn take(&mut self, i: usize, d_m: f64, gain: f64) {
+        self.held_m[i] = d_m;
+        self.gain[i] = gain;
+        self.measurements[i] += 1;
+    }
+
     /// The timing model.
     pub(crate) fn timing(&self) -> IrTiming {
         self.timing
@@ -167,9 +174,7 @@ impl IrUnits {
             if self.held_m[i].is_nan()
                 || (self.timing == IrTiming::DataSheet && t >= self.next_s[i])
             {
-                self.held_m[i] = measure(i);
-                self.gain[i] = draw();
-                self.measurements[i] += 1;
+                self.take(i, measure(i), draw());
                 while self.next_s[i] <= t {
                     self.next_s[i] += self.period_s[i];
                 }
@@ -186,9 +191,7 @@ impl IrUnits {
         draw: impl FnOnce() -> f64,
     ) -> (f64, f64) {
         if self.timing == IrTiming::Ideal || self.held_m[i].is_nan() {
-            self.held_m[i] = measure();
-            self.gain[i] = draw();
-            self.measurements[i] += 1;
+            self.take(i, measure(), draw());
         }
         (self.held_m[i], self.gain[i])
     }

@@ -40,7 +40,6 @@ impl Scoring {
         Scoring {
             straight_since: (body.x, body.y),
             edges: Edges {
-                lag: timing.lag_samples(),
                 timing,
                 ..Edges::default()
             },
@@ -114,8 +113,6 @@ struct Edges {
     truth: [Vec<u64>; 2],
     /// Samples at which the detector fired, per side.
     detected: [Vec<u64>; 2],
-    /// Samples a detection may lag its edge beyond 3: the IR units' measurement delay.
-    lag: u64,
     /// The IR model, whose beam the truth follows.
     timing: IrTiming,
 }
@@ -156,12 +153,13 @@ impl Edges {
     }
 
     /// (true, detected, false, missed): a detection within 3 samples of a true edge on the
-    /// same side matches it, or up to `lag` samples more after it. The truth is the sample
+    /// same side matches it, or up to [`IrTiming::lag_samples`] more after it. The truth is the sample
     /// at which a sensor's axis passed the edge; a free-running IR unit measures up to one
     /// period (47.9 ms, 3 samples) later, and the checks' median passes the change a sample
     /// after the frame that brought it.
     fn score(&self) -> (u32, u32, u32, u32) {
-        let lag = self.lag;
+        // Samples a detection may lag its edge beyond 3: the IR units' measurement delay.
+        let lag = self.timing.lag_samples();
         let near = |d: u64, t: u64| d.abs_diff(t) <= 3 || (d > t && d - t <= 3 + lag);
         let mut fa = 0;
         let mut mi = 0;
