@@ -151,6 +151,13 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
                 over += (r.mission_s() - t0) / t0 * 100.0;
                 n_over += 1;
             }
+            if r.false_proof {
+                let why = format!(
+                    "{} seed {}: false proof: a route claimed the shortest that is not",
+                    mazes[*m].0, seed
+                );
+                row.failures.push(why);
+            }
             if let Some(f) = &r.failure {
                 let why = format!("{} seed {}: {f}", mazes[*m].0, seed);
                 row.failures.push(why);
@@ -204,7 +211,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
         .flat_map(|r| r.failures.iter().map(move |f| (r, f)))
         .collect();
     if !failed.is_empty() {
-        println!("\nfailures:");
+        println!("\nfailures (and false proofs):");
         for (r, why) in failed.iter().take(40) {
             println!("  {} {}: {why}", r.fault, r.level);
         }

@@ -35,6 +35,12 @@ pub const SLICE_POPS: u16 = 80;
 /// mean the robot is lost, not that a sensor glitched.
 pub const MAX_CONTRADICTIONS: u16 = 8;
 
+/// Contradictions past which the mission makes no claim when its stop rule is met: it fails
+/// with [`Failure::Inconsistent`] instead. A glitching sensor gives one or two a run (each
+/// cell is looked at again); more mean the pose was wrong for a while, and a map written
+/// then may hold a wrong wall that was never seen again.
+pub const CLAIM_CONTRADICTIONS: u16 = 4;
+
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Task {
@@ -322,6 +328,13 @@ impl Mission {
                 Task::Explore => match self.explorer.explore(k)? {
                     Poll::Pending => return Ok(Poll::Pending),
                     Poll::Ready(Some(h)) => return Ok(Poll::Ready(go(k, h))),
+                    Poll::Ready(None) if k.contradictions > CLAIM_CONTRADICTIONS => {
+                        // The stop rule is met, but on a map that contradicted itself this
+                        // often the robot has likely been lost on the way: no claim.
+                        return Err(Failure::Inconsistent {
+                            contradictions: k.contradictions,
+                        });
+                    }
                     Poll::Ready(None) => {
                         self.claimed = true;
                         // The proof the stop rule was met on, if the explorer left it.

@@ -59,7 +59,9 @@ impl Robot {
         let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
             self.decided = true;
             self.cell_reached();
-            let obs = observe(f, DECIDE_BEFORE_MM, self.unseen_sides());
+            let (bl, br) = self.unseen_sides();
+            let (al, ar) = self.askew_pairs(f.side_mm);
+            let obs = observe(f, DECIDE_BEFORE_MM, (bl || al, br || ar));
             self.planning = Some(obs);
             Some(self.mission.begin(&obs))
         } else if self.planning.is_some() {
@@ -102,7 +104,7 @@ impl Robot {
                     self.v_ref_mm_s = 0;
                     return (stopped(), stopped());
                 }
-                return self.arrive();
+                return self.arrive(f);
             }
             let brake = isqrt(2 * p.brake_mm_s2 as u64 * to_go.max(0) as u64) as i32;
             v_max = v_max.min(brake.max(40));
@@ -110,6 +112,7 @@ impl Robot {
         let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
         self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
         let v = duty_for(&p, self.v_ref_mm_s);
+        self.reanchor(f.side_mm);
         let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains);
         // A side whose pair lost a sensor (the checks put the partner's reading in its
         // place) measures distance but no angle: the angle then comes from the other pair if
@@ -211,15 +214,36 @@ impl Robot {
         out
     }
 
-    /// The sides the map must not learn from now: blind ones (both sensors faulty), and a
-    /// side down to one sensor whose reading is on the move (a wall's end face through the
+    /// The sides the map must not learn from now: blind ones (both sensors faulty), both
+    /// after a knock (until the next rest on a centre), and a side down to one sensor whose
+    /// reading is on the move (a wall's end face through the
     /// beam reads a wall that is not there; with its partner's reading there is no second
     /// opinion).
     fn unseen_sides(&self) -> (bool, bool) {
         let (mut l, mut r) = blind(&self.faulty);
         l |= self.lone_unsettled(0, 1);
         r |= self.lone_unsettled(2, 3);
-        (l, r)
+        // After a knock, until the robot stands on a centre again, its pose is in doubt: a
+        // wall seen askew may be the neighbour's.
+        let doubt = self.anchor.knocked;
+        (l || doubt, r || doubt)
+    }
+
+    /// The sides (left, right) whose pair sees a wall at an angle the held heading does not
+    /// bear out (by [`PAIR_TOLERANCE_MM`]): read where the next cell's walls are read, both
+    /// sensors of a pair face that cell, so the robot is askew of where it thinks (a knock
+    /// the gyro did not see) or one reading is wrong; that side is not mapped.
+    fn askew_pairs(&self, side_mm: [u16; 4]) -> (bool, bool) {
+        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
+        let askew = |a: usize, b: usize| {
+            let (x1, x2) = (side_mm[a], side_mm[b]);
+            x1 < WALL_MM
+                && x2 < WALL_MM
+                && !self.faulty[a]
+                && !self.faulty[b]
+                && ((x1 as i32 - x2 as i32) - expect).abs() > PAIR_TOLERANCE_MM
+        };
+        (askew(0, 1), askew(2, 3))
     }
 
     /// Whether exactly one sensor of pair `a`, `b` is faulty and the other's reading is not at
@@ -233,12 +257,23 @@ impl Robot {
     }
 
     /// On the centre: carry out the pending motion.
-    fn arrive(&mut self) -> (MotorCommand, MotorCommand) {
+    fn arrive(&mut self, f: &SensorFrame) -> (MotorCommand, MotorCommand) {
         self.v_ref_mm_s = 0;
         self.track.s_um = 0;
         self.decided = false;
         self.state = match self.pending.take() {
-            Some(m) => self.start_motion(m),
+            Some(m @ Motion::Turn(_)) if core::mem::take(&mut self.anchor.knocked) => {
+                // A turn on the spot after a knock: from the centre (the knock may have left
+                // the robot off it).
+                match self.recentre_before(f, m, true) {
+                    Some(s) => s,
+                    None => self.start_motion(m),
+                }
+            }
+            Some(m) => {
+                self.anchor.knocked = false;
+                self.start_motion(m)
+            }
             None => State::Decide,
         };
         (stopped(), stopped())

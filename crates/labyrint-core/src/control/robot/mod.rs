@@ -18,8 +18,10 @@
 //! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
 //! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
 //! | `recentre.rs` | moving back to the cell's centre before a turn on the spot |
+//! | `anchor.rs` | the heading re-anchored on the walls after a knock |
 //! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
 
+mod anchor;
 mod drive;
 pub mod io;
 mod recentre;
@@ -159,6 +161,8 @@ pub struct Robot {
     stall: stall::Stall,
     /// The re-centring manoeuvre under way.
     recentring: recentre::Recentre,
+    /// The re-anchoring of the heading on the walls.
+    anchor: anchor::Anchor,
 }
 
 impl Robot {
@@ -189,6 +193,7 @@ impl Robot {
             faulty: [false; 4],
             stall: stall::Stall::default(),
             recentring: recentre::Recentre::default(),
+            anchor: anchor::Anchor::default(),
         }
     }
 
@@ -349,6 +354,7 @@ impl Robot {
                 self.track.s_um = 0;
                 self.decided = false;
                 self.junction.reset();
+                self.anchor.drive_begins();
                 self.drive_state()
             }
             Motion::Turn(t) => self.begin_turn(t),

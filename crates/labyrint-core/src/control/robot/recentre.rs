@@ -23,11 +23,36 @@ use crate::mapping::mission::Motion;
 /// Off the centre by more than this (sideways, or along the corridor from a wall ahead), a
 /// robot re-centres before it turns, mm.
 pub const OFF_CENTRE_MM: i32 = 20;
-/// The angle of the sideways move, mrad (25 degrees).
-const SIDE_ANGLE_MRAD: i32 = 436;
-/// sin and cos of it, per mille.
-const SIN_PM: i32 = 423;
-const COS_PM: i32 = 906;
+/// Rolled in on a centre (a turn decided on the move), the offset one wall alone must give,
+/// mm: a panel that reads 35 % far (`ir-wrong` at `severe`) puts a centred robot 35 mm off.
+pub const ONE_WALL_ROLLED_MM: i32 = 40;
+/// The angles of the sideways move, largest first: mrad, and their sin and cos per mille
+/// (25, 20, 15 and 10 degrees). The largest whose swept corner fits beside the robot is
+/// taken ([`side_angle`]).
+const SIDE_ANGLES: [(i32, i32, i32); 4] = [
+    (436, 423, 906),
+    (349, 342, 940),
+    (262, 259, 966),
+    (175, 174, 985),
+];
+/// Half the body's length and width, mm (250 x 200), and half a cell.
+const HALF_LENGTH_MM: i32 = 125;
+const HALF_WIDTH_MM: i32 = 100;
+const HALF_CELL_MM: i32 = 200;
+/// What a swept corner keeps from the wall, mm.
+const CORNER_MARGIN_MM: i32 = 5;
+
+/// The sideways move's angle for a robot `off_mm` off the centre: turned by `phi` on the
+/// spot, its rear corner on the near side reaches `125 sin phi + 100 cos phi` toward that
+/// wall, which must stay within the `200 - off` beside it (less a margin). 25 degrees fits
+/// up to 51 mm off, 10 degrees up to 74 (and beyond, the least there is).
+fn side_angle(off_mm: i32) -> (i32, i32, i32) {
+    let room = (HALF_CELL_MM - off_mm.abs() - CORNER_MARGIN_MM) * 1000;
+    SIDE_ANGLES
+        .into_iter()
+        .find(|&(_, sin, cos)| HALF_LENGTH_MM * sin + HALF_WIDTH_MM * cos <= room)
+        .unwrap_or(SIDE_ANGLES[3])
+}
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
 /// Duty of the spins.
@@ -54,12 +79,20 @@ pub(super) struct Recentre {
     settle: u8,
     /// The motion to carry out after.
     then: Option<Motion>,
+    /// Once the steps are done, look at the walls again (a re-centring may be due) before
+    /// the motion: set after a turn that stalled, whose steps only spin back.
+    look_again: bool,
 }
 
 impl Robot {
     /// At rest on a centre, about to `motion`: if it is a turn and the robot stands off the
     /// centre, the manoeuvre that re-centres it first (the state to go to), else `None`.
-    pub(super) fn recentre_before(&mut self, f: &SensorFrame, motion: Motion) -> Option<State> {
+    pub(super) fn recentre_before(
+        &mut self,
+        f: &SensorFrame,
+        motion: Motion,
+        rolled_in: bool,
+    ) -> Option<State> {
         let yaw = self.yaw_goal_mrad;
         if !matches!(motion, Motion::Turn(_)) {
             return None;
@@ -69,10 +102,18 @@ impl Robot {
         // Sideways offset, positive toward the left wall.
         let left = ok(0, 1).then(|| CENTRED_MM - (v1 + v2) / 2);
         let right = ok(2, 3).then(|| (h1 + h2) / 2 - CENTRED_MM);
-        let side = match (left, right) {
-            (Some(l), Some(r)) => (l + r) / 2,
-            (Some(o), None) | (None, Some(o)) => o,
-            (None, None) => 0,
+        // The offset, and whether one wall alone gives it.
+        let (side, one_wall) = match (left, right) {
+            (Some(l), Some(r)) => ((l + r) / 2, false),
+            (Some(o), None) | (None, Some(o)) => (o, true),
+            (None, None) => (0, false),
+        };
+        // Rolled in on the centre, the PD law has centred the robot on the walls it passed:
+        // one wall's word that it is off counts only beyond what a dark panel gives.
+        let side_limit = if rolled_in && one_wall {
+            ONE_WALL_ROLLED_MM
+        } else {
+            OFF_CENTRE_MM
         };
         let front = f.front_mm as i32;
         let wall_ahead = front < 400;
@@ -87,7 +128,8 @@ impl Robot {
             0
         };
         let wall_ahead = wall_ahead && along != 0;
-        if side.abs() <= OFF_CENTRE_MM && along.abs() <= OFF_CENTRE_MM {
+        let side = if side.abs() <= side_limit { 0 } else { side };
+        if side == 0 && along.abs() <= OFF_CENTRE_MM {
             return None;
         }
         let mut steps = [None; 4];
@@ -95,8 +137,9 @@ impl Robot {
         let mut driven_um = 0;
         if side.abs() > OFF_CENTRE_MM {
             // Moving right (side > 0) forward needs the nose turned right.
-            let len_um = side.abs() * 1_000_000 / SIN_PM;
-            let fwd_room = front - 125 - len_um * COS_PM / 1000 / 1000 > 40;
+            let (side_angle_mrad, sin_pm, cos_pm) = side_angle(side);
+            let len_um = side.abs() * 1_000_000 / sin_pm;
+            let fwd_room = front - 125 - len_um * cos_pm / 1000 / 1000 > 40;
             let behind_open = {
                 // The mission's pose already faces where the turn will: the heading now is
                 // that turned back.
@@ -115,18 +158,18 @@ impl Robot {
             let (turn, len) = if fwd_room || !behind_open {
                 (
                     if side > 0 {
-                        -SIDE_ANGLE_MRAD
+                        -side_angle_mrad
                     } else {
-                        SIDE_ANGLE_MRAD
+                        side_angle_mrad
                     },
                     len_um,
                 )
             } else {
                 (
                     if side > 0 {
-                        SIDE_ANGLE_MRAD
+                        side_angle_mrad
                     } else {
-                        -SIDE_ANGLE_MRAD
+                        -side_angle_mrad
                     },
                     -len_um,
                 )
@@ -136,7 +179,7 @@ impl Robot {
                 steps[n + 1] = Some(Step::Straight(len, yaw + turn));
                 steps[n + 2] = Some(Step::Spin(yaw));
                 n += 3;
-                driven_um = len * COS_PM / 1000;
+                driven_um = len * cos_pm / 1000;
             }
         }
         steps[n] = Some(if wall_ahead {
@@ -150,8 +193,33 @@ impl Robot {
             from_um: self.track.s_um,
             settle: 0,
             then: Some(motion),
+            look_again: false,
         };
         Some(State::Recentre)
+    }
+
+    /// After a turn on the spot stalled (the body met a wall: the robot was off its centre,
+    /// or knocked while it turned): spin back to the heading the turn began from, take the
+    /// corridor's heading from the walls there, re-centre if the walls say so, and turn
+    /// again.
+    pub(super) fn retry_turn(&mut self, t: Turn) -> State {
+        let q = match t {
+            Turn::Left => 1,
+            Turn::Right => -1,
+            Turn::Around => 2,
+            Turn::Straight => 0,
+        };
+        let base = self.turn_target_mrad - q * super::turn::QUARTER_MRAD;
+        self.yaw_goal_mrad = base;
+        self.recentring = Recentre {
+            steps: [Some(Step::Spin(base)), None, None, None],
+            at: 0,
+            from_um: self.track.s_um,
+            settle: 0,
+            then: Some(Motion::Turn(t)),
+            look_again: true,
+        };
+        State::Recentre
     }
 
     /// `Recentre`: one step of the manoeuvre a tick; the motion asked for once it is done.
@@ -159,15 +227,35 @@ impl Robot {
         let r = &mut self.recentring;
         let Some(step) = r.steps.get(r.at as usize).copied().flatten() else {
             let then = r.then.take().unwrap_or(Motion::Turn(Turn::Straight));
+            let again = core::mem::take(&mut r.look_again);
             self.track.s_um = 0;
-            self.state = self.start_motion(then);
+            self.state = if again {
+                self.align_at_rest(f);
+                match self.recentre_before(f, then, false) {
+                    Some(s) => s,
+                    None => self.start_motion(then),
+                }
+            } else {
+                self.start_motion(then)
+            };
             return (stopped(), stopped());
         };
         let yaw = self.track.yaw_mrad;
-        let hold = |target: i32, v: u8| {
-            // Heading held by the gyro: a duty step per 20 mrad off, within a third of v.
-            let u = ((target - yaw) / 20).clamp(-(v as i32) / 3, v as i32 / 3);
-            (u, v)
+        // The steering trim learnt while cruising, scaled to this duty: the motors'
+        // mismatch is a ratio of their speeds, and speed grows with the duty over the dead
+        // band.
+        let p = &self.params;
+        let over = |d: u8| (d as i32 - p.dead_duty as i32).max(1);
+        let trim = (self.trim_acc >> 8) * over(MOVE_DUTY)
+            / over(super::io::duty_for(p, p.speed_mm_s as i32));
+        // Heading held by the gyro: a duty step per 8 mrad off (at 20, the mismatch of
+        // +-10 % held the heading 7 degrees off on a backward move), within a third of v,
+        // and the trim (for the weaker wheel, whichever way the wheels turn).
+        let hold = |target: i32, v: u8, fwd: bool| {
+            let third = v as i32 / 3;
+            let u = ((target - yaw) >> 3).clamp(-third, third);
+            let u = if fwd { u + trim } else { u - trim };
+            (u.clamp(-third, third), v)
         };
         let cmds = match step {
             Step::Spin(target) => {
@@ -187,7 +275,7 @@ impl Robot {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
-                    let (u, v) = hold(target, MOVE_DUTY);
+                    let (u, v) = hold(target, MOVE_DUTY, len >= 0);
                     if len >= 0 {
                         (forward((v as i32 - u) as u8), forward((v as i32 + u) as u8))
                     } else {
@@ -204,7 +292,7 @@ impl Robot {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
-                    let (u, v) = hold(target, MOVE_DUTY);
+                    let (u, v) = hold(target, MOVE_DUTY, gap > 0);
                     if gap > 0 {
                         (forward((v as i32 - u) as u8), forward((v as i32 + u) as u8))
                     } else {
@@ -222,5 +310,28 @@ impl Robot {
             r.from_um = self.track.s_um;
         }
         cmds
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sideways_angle_keeps_the_swept_corner_off_the_wall() {
+        // 25 degrees up to 51 mm off the centre, then 20, 15, 10.
+        assert_eq!(side_angle(30).0, 436);
+        assert_eq!(side_angle(-51).0, 436);
+        assert_eq!(side_angle(52).0, 349);
+        assert_eq!(side_angle(62).0, 262);
+        assert_eq!(side_angle(70).0, 175);
+        for off in 0..=74 {
+            let (_, sin, cos) = side_angle(off);
+            let reach = HALF_LENGTH_MM * sin + HALF_WIDTH_MM * cos;
+            assert!(
+                reach <= (HALF_CELL_MM - off - CORNER_MARGIN_MM) * 1000,
+                "{off} mm"
+            );
+        }
     }
 }

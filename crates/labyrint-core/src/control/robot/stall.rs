@@ -13,6 +13,7 @@ use super::io::{backward, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
 use crate::control::sensor::{SensorFrame, D_MM};
+use crate::mapping::cell::Turn;
 use crate::mapping::failure::Failure;
 
 /// Ticks of stall (2 s at 20 ms) that make a stall.
@@ -107,15 +108,17 @@ impl Robot {
             return (stopped(), stopped());
         }
         let resume = self.stall.resume.take().unwrap_or(State::Decide);
-        if !matches!(
-            resume,
-            State::TurnLeft | State::TurnRight | State::TurnAround
-        ) {
-            self.align_at_rest(f);
-            self.v_ref_mm_s = 0;
-            self.junction.reset();
-        }
-        self.state = resume;
+        self.state = match resume {
+            State::TurnLeft => self.retry_turn(Turn::Left),
+            State::TurnRight => self.retry_turn(Turn::Right),
+            State::TurnAround => self.retry_turn(Turn::Around),
+            other => {
+                self.align_at_rest(f);
+                self.v_ref_mm_s = 0;
+                self.junction.reset();
+                other
+            }
+        };
         (stopped(), stopped())
     }
 

@@ -35,6 +35,7 @@ impl Robot {
                 // At rest on a centre: the heading from the walls, and the stalls forgiven.
                 self.align_at_rest(f);
                 self.cell_reached();
+                self.anchor.knocked = false;
                 // On a centre both sensors of a side face the same neighbour: where they
                 // disagree one of them is wrong (dead, stuck, not yet found so), and that side
                 // is not written into the map.
@@ -51,7 +52,7 @@ impl Robot {
             match r {
                 Ok(motion) => {
                     tele.decision = Some((obs, motion));
-                    self.state = match self.recentre_before(f, motion) {
+                    self.state = match self.recentre_before(f, motion, false) {
                         Some(s) => s,
                         None => self.start_motion(motion),
                     };

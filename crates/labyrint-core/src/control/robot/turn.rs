@@ -11,7 +11,7 @@ use super::{MotorCommand, Robot, State};
 use crate::mapping::cell::Turn;
 
 /// A quarter turn, mrad.
-const QUARTER_MRAD: i32 = 1571;
+pub(super) const QUARTER_MRAD: i32 = 1571;
 
 impl Robot {
     /// Sets up a turn from rest: the state that carries it out.

@@ -1,0 +1,201 @@
+//! Re-anchoring the heading on the walls after a knock: the gyro does not see the body
+//! pushed round, so after a knock the heading the gyro holds (`yaw_goal`) is no longer the
+//! corridor's, and the walls' angle disagrees with it by the knock's angle. Every sample the
+//! PD law leaves such a pair out (`PAIR_TOLERANCE_MM`: a wall edge half in one beam gives
+//! that too, for the few samples it passes). A disagreement that stays is no edge: when the
+//! walls read steady and keep telling one angle for [`BOTH_SIDES_MM`] of travel (both sides
+//! agreeing) or [`ONE_SIDE_MM`] (one side: longer than the 120 mm between a pair's sensors,
+//! so a dark panel under one of them has passed), the corridor's heading is taken from them.
+//! The centring then trusts the walls again and takes out the lateral offset the knock left.
+
+use super::Robot;
+use crate::control::pd::WALL_MM;
+use crate::control::sensor::{D_MM, T_S_MS};
+
+/// Travel with both sides' walls agreeing on an angle the held heading does not bear out,
+/// mm, before the heading is taken from them.
+pub const BOTH_SIDES_MM: i32 = 140;
+/// The same with one side's wall only, mm.
+pub const ONE_SIDE_MM: i32 = 200;
+/// A pair's `x_1 - x_2` this far from what the held heading gives is a disagreement, mm
+/// (six degrees; the PD law leaves a pair out beyond `PAIR_TOLERANCE_MM`, ten).
+const DISAGREE_MM: i32 = 12;
+/// How far the two sides' `x_1 - x_2` may differ to count as one angle, mm.
+const AGREE_MM: i32 = 8;
+
+/// After a knock: the travel with the walls disagreeing before they are believed, mm.
+pub const KNOCKED_MM: i32 = 40;
+/// Both sensors of a side that move by more than this the same way within two samples, mm,
+/// while both see the wall, tell a knock (the body pushed sideways): a wall edge or a panel's boundary passes one sensor at a time
+/// (the other is 120 mm behind).
+const JUMP_MM: i32 = 15;
+
+/// What the re-anchoring remembers.
+#[derive(Clone, Copy, Debug, Default)]
+pub(super) struct Anchor {
+    /// Travel with the disagreement, mm times 1000 / `T_S_MS` (the speed in mm/s summed).
+    both: i32,
+    one: i32,
+    /// The side readings one and two samples ago.
+    last: [u16; 4],
+    before: [u16; 4],
+    /// Samples since the drive began (the readings before it are not this corridor's).
+    samples: u8,
+    /// A knock was seen since the robot last stood on a centre.
+    pub(super) knocked: bool,
+}
+
+impl Robot {
+    /// One sample of the check, while driving straight: re-anchors `yaw_goal` on the walls
+    /// when they have disagreed with it long enough.
+    pub(super) fn reanchor(&mut self, side_mm: [u16; 4]) {
+        let [v1, v2, h1, h2] = side_mm.map(|x| x as i32);
+        let steady = |a: usize, b: usize| {
+            side_mm[a] < WALL_MM
+                && side_mm[b] < WALL_MM
+                && !self.faulty[a]
+                && !self.faulty[b]
+                && self.junction.settled(a)
+                && self.junction.settled(b)
+        };
+        // d * theta of the held heading, mm (as in the PD's plausibility check).
+        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
+        let off = |d: i32| (d - expect).abs() > DISAGREE_MM;
+        let (dl, dr) = (v1 - v2, h1 - h2);
+        let v = self.v_ref_mm_s.max(0);
+        let a = &mut self.anchor;
+        // A knock: both sensors of a side moved the same way at once, by more than the
+        // heading against the corridor explains (v theta over the two samples, toward the
+        // left wall for a heading left of the corridor's).
+        let then = a.before;
+        (a.before, a.last) = (a.last, side_mm);
+        a.samples = a.samples.saturating_add(1);
+        let toward_left = v * (self.track.yaw_mrad - self.yaw_goal_mrad) / 25_000;
+        let jumped = |i: usize, j: usize, expect: i32| {
+            let seen = |x: [u16; 4]| x[i] < WALL_MM && x[j] < WALL_MM;
+            let d = |k: usize| side_mm[k] as i32 - then[k] as i32 - expect;
+            let shifted =
+                (d(i) > JUMP_MM && d(j) > JUMP_MM) || (d(i) < -JUMP_MM && d(j) < -JUMP_MM);
+            a.samples > 2 && seen(side_mm) && seen(then) && shifted
+        };
+        if jumped(0, 1, -toward_left) || jumped(2, 3, toward_left) {
+            a.knocked = true;
+        }
+        let (both_mm, one_mm) = if a.knocked {
+            (KNOCKED_MM, KNOCKED_MM)
+        } else {
+            (BOTH_SIDES_MM, ONE_SIDE_MM)
+        };
+        // `e_theta = 2 d theta` from the walls, if they disagree with the held heading.
+        let e_theta = match (steady(0, 1), steady(2, 3)) {
+            (true, true) if (dl - dr).abs() <= AGREE_MM && off((dl + dr) / 2) => {
+                a.both += v;
+                a.one += v;
+                (a.both >= both_mm * 1000 / T_S_MS as i32).then_some(dl + dr)
+            }
+            (true, false) if off(dl) => {
+                a.both = 0;
+                a.one += v;
+                (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dl)
+            }
+            (false, true) if off(dr) => {
+                a.both = 0;
+                a.one += v;
+                (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dr)
+            }
+            _ => {
+                (a.both, a.one) = (0, 0);
+                None
+            }
+        };
+        if let Some(e) = e_theta {
+            (a.both, a.one) = (0, 0);
+            // Up to some 30 degrees; more is no wall beside a straight corridor.
+            if e.abs() <= 140 {
+                self.yaw_goal_mrad = self.track.yaw_mrad + e * 1000 / (2 * D_MM as i32);
+                // Held off the corridor's heading, the robot has drifted off its line too.
+                self.anchor.knocked = true;
+            }
+        }
+    }
+}
+
+impl Anchor {
+    /// A drive begins: the readings before it are forgotten (the knock seen stays).
+    pub(super) fn drive_begins(&mut self) {
+        *self = Anchor {
+            knocked: self.knocked,
+            ..Anchor::default()
+        };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::control::robot::{Params, Robot};
+    use crate::{Mission, StopRule, Strategy};
+
+    fn cruising() -> Robot {
+        let mut r = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        r.v_ref_mm_s = 300;
+        r
+    }
+
+    #[test]
+    fn a_steady_angle_of_both_walls_re_anchors_the_heading_a_passing_one_does_not() {
+        // Both pairs read x_1 - x_2 = 30 mm: the corridor lies 250 mrad (14 degrees) off the
+        // heading the gyro holds.
+        let askew = [115, 85, 115, 85];
+        let mut r = cruising();
+        // 100 mm of it (at 300 mm/s, 6 mm a sample): a wall edge or a dark panel passing.
+        for _ in 0..16 {
+            r.reanchor(askew);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0, "re-anchored on a passing disagreement");
+        // A straight stretch between: forgotten.
+        r.reanchor([100; 4]);
+        for _ in 0..16 {
+            r.reanchor(askew);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0);
+        // 140 mm of it: the heading the walls give.
+        for _ in 0..8 {
+            r.reanchor(askew);
+        }
+        assert_eq!(r.yaw_goal_mrad, 250);
+        assert!(
+            r.anchor.knocked,
+            "held off its line: re-centre before a turn"
+        );
+    }
+
+    #[test]
+    fn one_wall_needs_longer_and_both_sensors_jumping_together_is_a_knock() {
+        let mut r = cruising();
+        for _ in 0..30 {
+            r.reanchor([115, 85, 300, 300]);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0, "one wall: 200 mm, not 180");
+        for _ in 0..4 {
+            r.reanchor([115, 85, 300, 300]);
+        }
+        assert_eq!(r.yaw_goal_mrad, 250);
+
+        let mut r = cruising();
+        for _ in 0..5 {
+            r.reanchor([100, 100, 100, 100]);
+        }
+        assert!(!r.anchor.knocked);
+        // One sensor at a time (a wall edge, a panel's boundary): no knock.
+        r.reanchor([130, 100, 100, 100]);
+        r.reanchor([130, 100, 100, 100]);
+        r.reanchor([130, 100, 100, 100]);
+        assert!(!r.anchor.knocked);
+        // Both sensors of a side 25 mm nearer at once: the body was pushed.
+        r.reanchor([105, 75, 100, 100]);
+        assert!(r.anchor.knocked);
+    }
+}
