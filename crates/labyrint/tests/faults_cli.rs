@@ -124,7 +124,7 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("ir-stuck", 16),
             ("ir-wrong", 20),
             ("gyro-drift", 20),
-            ("slip", 17),
+            ("slip", 19),
             ("motor-weak", 20),
             ("floor-false", 20),
             ("frames", 19),

@@ -36,7 +36,20 @@ pub(super) struct Tracking {
     last_ds_um: i32,
     /// Each wheel's travel in the last frame, counted positive, um.
     last_wheels_um: (i32, i32),
+    /// A front sensor's wall edge whose correction was too big to take from one edge, um,
+    /// waiting for the rear sensor of its pair to pass the same edge.
+    pending: Option<(i32, Edge)>,
 }
+
+/// A wall edge corrects `s` at once within this of where the odometry puts it, um ...
+const EDGE_WINDOW_UM: i32 = 60_000;
+/// ... and up to this when the rear sensor of the pair, passing the same edge 120 mm later,
+/// asks for the same correction within [`EDGE_AGREE_UM`]: wheels that slipped put `s`
+/// farther ahead than one edge is trusted with, and beyond the window no edge would ever
+/// bring it back. (A glitch gives an edge at one sensor, often two in a row; never the same
+/// edge at both sensors of a pair.)
+const EDGE_FAR_UM: i32 = 150_000;
+const EDGE_AGREE_UM: i32 = 20_000;
 
 impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
@@ -108,7 +121,8 @@ impl Tracking {
 
     /// A wall edge seen by the front or rear sensor of a pair: it stands on the boundary
     /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
-    /// (to where the robot was a sample ago, when the edge was passed, and the travel since).
+    /// (to where the robot was a sample ago, when the edge was passed, and the travel since):
+    /// within 60 mm at once, within 150 mm when the next edge agrees.
     pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
         // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
@@ -124,7 +138,24 @@ impl Tracking {
         } else {
             s_um - half_d_um
         };
-        if (at_um - cell_mm * 500).abs() < 60_000 {
+        let error_um = at_um - cell_mm * 500;
+        let take = if error_um.abs() < EDGE_WINDOW_UM {
+            true
+        } else if error_um.abs() < EDGE_FAR_UM {
+            // Taken when the rear sensor agrees with the front one; a front sensor's edge is
+            // remembered for it.
+            let agreed = self.pending.is_some_and(|(p, pe)| {
+                !e.front
+                    && pe.left == e.left
+                    && pe.wall_begins == e.wall_begins
+                    && (p - error_um).abs() < EDGE_AGREE_UM
+            });
+            self.pending = (e.front && !agreed).then_some((error_um, e));
+            agreed
+        } else {
+            false
+        };
+        if take {
             let corrected_um = if e.front {
                 cell_mm * 500 - half_d_um
             } else {
@@ -132,5 +163,67 @@ impl Tracking {
             };
             self.s_um = corrected_um + since_um;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(front: bool) -> Edge {
+        Edge {
+            left: true,
+            front,
+            wall_begins: false,
+            ramp: 0,
+        }
+    }
+
+    /// Odometry `ahead_mm` ahead of the truth when the front sensor passes the boundary at
+    /// 200 mm (the centre then 60 mm before it), standing still (no lag to allow for).
+    fn at_front_edge(ahead_mm: i32) -> Tracking {
+        Tracking {
+            s_um: (200 - HALF_D + ahead_mm) * 1000,
+            ..Tracking::default()
+        }
+    }
+
+    #[test]
+    fn an_edge_near_where_odometry_puts_it_corrects_s_at_once() {
+        let mut t = at_front_edge(40);
+        t.wall_edge(edge(true), 400);
+        assert_eq!(t.s_um, (200 - HALF_D) * 1000);
+    }
+
+    #[test]
+    fn a_far_correction_waits_for_the_rear_sensor_of_the_pair() {
+        let mut t = at_front_edge(100);
+        t.wall_edge(edge(true), 400);
+        assert_eq!(
+            t.s_um,
+            (200 - HALF_D + 100) * 1000,
+            "one edge is not trusted that far"
+        );
+        // 120 mm on, the rear sensor passes the same edge, still 100 mm ahead.
+        t.s_um += 2 * HALF_D * 1000;
+        t.wall_edge(edge(false), 400);
+        assert_eq!(t.s_um, (200 + HALF_D) * 1000);
+    }
+
+    #[test]
+    fn a_glitch_twice_at_one_sensor_does_not_move_s() {
+        // A glitch: an edge in, an edge out, at the same sensor.
+        let mut t = at_front_edge(-110);
+        let before = t.s_um;
+        t.wall_edge(edge(true), 400);
+        t.wall_edge(edge(true), 400);
+        assert_eq!(t.s_um, before);
+        // Nor beyond the far limit, whatever agrees.
+        let mut t = at_front_edge(170);
+        let before = t.s_um;
+        t.wall_edge(edge(true), 400);
+        t.s_um += 2 * HALF_D * 1000;
+        t.wall_edge(edge(false), 400);
+        assert_eq!(t.s_um, before + 2 * HALF_D * 1000);
     }
 }
