@@ -99,7 +99,7 @@ fn physics_row(row: Row) {
 }
 
 /// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.55 mm,
-/// max 4.25 mm, 2 edges missed and 7 invented of 55,294.
+/// max 4.15 mm, 2 edges missed and 12 invented of 55,290.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -107,14 +107,14 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 0.6,
-        max_doc_mm: 4.3,
+        max_doc_mm: 4.2,
         missed_max: 2,
-        invented_max: 7,
+        invented_max: 12,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 4.49 mm,
-/// none missed, 11 invented.
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.48 mm, max 3.80 mm,
+/// none missed, 5 invented.
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -122,9 +122,9 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         mismatch: 0.05,
         clean_min: 325,
         rms_doc_mm: 0.5,
-        max_doc_mm: 4.5,
+        max_doc_mm: 3.85,
         missed_max: 0,
-        invented_max: 11,
+        invented_max: 5,
     });
 }
 

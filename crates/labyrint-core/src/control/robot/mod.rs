@@ -123,6 +123,11 @@ pub const DECIDE_BEFORE_MM: i32 = 70;
 /// then stands still within 500 ms of losing the link, the wheels' run-down included.
 pub const LINK_TIMEOUT_MS: u16 = 200;
 
+/// Ticks the wheels stand still before the gyro's reading counts as its bias.
+const STILL_TICKS: u8 = 20;
+/// ... and while its reading is within this of the bias, mrad/s (four times the noise).
+const STILL_RATE_MRAD_S: i32 = 20;
+
 /// The control module.
 pub struct Robot {
     mission: Mission,
@@ -163,6 +168,10 @@ pub struct Robot {
     recentring: recentre::Recentre,
     /// The re-anchoring of the heading on the walls.
     anchor: anchor::Anchor,
+    /// Ticks in a row the wheels have not turned.
+    still_ticks: u8,
+    /// Whether the last tick drove a motor.
+    driven: bool,
 }
 
 impl Robot {
@@ -194,6 +203,8 @@ impl Robot {
             stall: stall::Stall::default(),
             recentring: recentre::Recentre::default(),
             anchor: anchor::Anchor::default(),
+            still_ticks: 0,
+            driven: false,
         }
     }
 
@@ -280,6 +291,21 @@ impl Robot {
     /// One control step: a frame in, two motor commands and telemetry out.
     pub fn step(&mut self, inputs: &Inputs) -> Output {
         let (rate, ds_um) = self.track.update(&inputs.frame);
+        // Standing still on the way (after a stop, a turn's settling, a decision, the
+        // pick-up): the gyro reads its bias; after a few ticks, once the wheels have run down.
+        // (Motors off since the last tick, and a reading within the gyro's noise of the bias:
+        // a spin starting shows on the gyro a tick before it shows on the encoders.)
+        if self.track.wheels_um() == (0, 0) && !self.driven && self.mode == Mode::Autonomous {
+            self.still_ticks = self.still_ticks.saturating_add(1);
+            if self.still_ticks > STILL_TICKS
+                && self.state != State::Idle
+                && rate.abs() < STILL_RATE_MRAD_S
+            {
+                self.track.still(inputs.frame.gyro_mrad_s);
+            }
+        } else {
+            self.still_ticks = 0;
+        }
         // Every IR reading checked before use (outliers, dead and stuck sensors, the goal).
         let checked = self.checks.check(&inputs.frame, ds_um);
         self.faulty = checked.faulty;
@@ -332,6 +358,7 @@ impl Robot {
         } else {
             (left, right)
         };
+        self.driven = left.duty > 0 || right.duty > 0;
         tele.state = self.state;
         tele.task = self.mission.task();
         tele.failure = self.failure;

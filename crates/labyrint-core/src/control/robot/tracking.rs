@@ -29,7 +29,10 @@ pub(super) struct Tracking {
     pub(super) yaw_mrad: i32,
     bias_sum: i32,
     bias_n: i32,
-    bias: i32,
+    /// The gyro's bias, 1/64 mrad/s: the frame's rate comes in whole mrad/s, and a bias
+    /// truncated to them left up to 1 mrad/s (3.4 degrees a minute) in the yaw; the mean of
+    /// many noisy samples is finer than that.
+    bias_q6: i32,
     /// Ticks since the last frame that brought none.
     missed: u8,
     /// Forward travel in the last frame, um.
@@ -69,11 +72,13 @@ impl Tracking {
         self.last_ds_um = ds;
         let um = UM_PER_TICK as i32;
         self.last_wheels_um = (dl.abs() * um, dr.abs() * um);
-        let rate = f.gyro_mrad_s as i32 - self.bias;
+        let rate_q6 = ((f.gyro_mrad_s as i32) << 6) - self.bias_q6;
+        let rate = rate_q6 >> 6;
         // Integrate in microradians (mrad/s x ms), so no fraction of a step is lost; over the
         // ticks that brought no frame too (the encoders count on by themselves).
         let ticks = 1 + core::mem::take(&mut self.missed) as i32;
-        self.yaw_urad = self.yaw_urad.saturating_add(rate * T_S_MS as i32 * ticks);
+        let step_urad = (rate_q6 * T_S_MS as i32) >> 6;
+        self.yaw_urad = self.yaw_urad.saturating_add(step_urad * ticks);
         self.yaw_mrad = self.yaw_urad / 1000;
         (rate, ds)
     }
@@ -85,7 +90,7 @@ impl Tracking {
 
     /// The yaw rate in `f`, less the gyro's bias, mrad/s.
     pub(super) fn rate_mrad_s(&self, f: &SensorFrame) -> i32 {
-        f.gyro_mrad_s as i32 - self.bias
+        (((f.gyro_mrad_s as i32) << 6) - self.bias_q6) >> 6
     }
 
     /// At rest before the start: one more sample of the gyro's bias.
@@ -100,11 +105,25 @@ impl Tracking {
         self.bias_n += 1;
     }
 
+    /// Standing still (the wheels have not turned for a few ticks) on the way: one more
+    /// sample of the bias, and the bias taken afresh from the running mean, the yaw kept
+    /// (a zero-velocity update). The idle calibration before the start may have been short.
+    pub(super) fn still(&mut self, gyro_mrad_s: i16) {
+        self.sample_bias(gyro_mrad_s);
+        self.take_bias();
+    }
+
+    fn take_bias(&mut self) {
+        if self.bias_n > 0 {
+            // At most 1000 samples of at most 32,768: times 64 still within i32 (saturating
+            // all the same; no 64-bit division on the chip).
+            self.bias_q6 = self.bias_sum.saturating_mul(64) / self.bias_n;
+        }
+    }
+
     /// The start: the bias measured so far is taken, the yaw counts from here.
     pub(super) fn start(&mut self) {
-        if self.bias_n > 0 {
-            self.bias = self.bias_sum / self.bias_n;
-        }
+        self.take_bias();
         self.yaw_urad = 0;
         self.yaw_mrad = 0;
     }
@@ -186,6 +205,43 @@ mod tests {
             s_um: (200 - HALF_D + ahead_mm) * 1000,
             ..Tracking::default()
         }
+    }
+
+    fn gyro(rate: i16) -> SensorFrame {
+        SensorFrame {
+            gyro_mrad_s: rate,
+            ..SensorFrame::default()
+        }
+    }
+
+    #[test]
+    fn a_bias_between_whole_mrad_per_s_leaves_no_drift() {
+        // The gyro's bias is 12.5 mrad/s: its readings, at rest, 12 and 13 in turn.
+        let mut t = Tracking::default();
+        for k in 0..50 {
+            t.sample_bias(12 + (k % 2) as i16);
+        }
+        t.start();
+        for k in 0..3000 {
+            t.update(&gyro(12 + (k % 2) as i16));
+        }
+        // A minute at rest: under 5 mrad (a bias in whole mrad/s drifted 30).
+        assert!(t.yaw_mrad.abs() < 5, "{} mrad", t.yaw_mrad);
+    }
+
+    #[test]
+    fn standing_still_on_the_way_corrects_a_short_calibration() {
+        // Calibrated on 10 samples that read 10 mrad/s; the bias is 20.
+        let mut t = Tracking::default();
+        for _ in 0..10 {
+            t.sample_bias(10);
+        }
+        t.start();
+        assert_eq!(t.rate_mrad_s(&gyro(20)), 10);
+        for _ in 0..500 {
+            t.still(20);
+        }
+        assert_eq!(t.rate_mrad_s(&gyro(20)), 0);
     }
 
     #[test]
