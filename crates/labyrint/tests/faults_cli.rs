@@ -120,7 +120,7 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("none", 20),
             ("placement", 13),
             ("ir-garbage", 20),
-            ("ir-off", 2),
+            ("ir-off", 4),
             ("ir-stuck", 15),
             ("ir-wrong", 20),
             ("gyro-drift", 20),

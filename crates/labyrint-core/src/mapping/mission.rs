@@ -236,6 +236,13 @@ impl Mission {
         self.claim.filter(|_| self.claimed)
     }
 
+    /// Whether `obs`, seen where the mission's pose is, contradicts what the map knows
+    /// (the robot may look again before it hands the observation in).
+    pub fn contradicts(&self, obs: &Observation) -> bool {
+        let (cell, heading) = self.pose();
+        obs.contradicts(self.map(), cell, heading)
+    }
+
     /// Moves (cells driven) so far.
     pub fn moves(&self) -> u32 {
         self.known.moves()

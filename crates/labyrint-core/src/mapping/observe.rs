@@ -21,6 +21,8 @@ use crate::mapping::map::{Knowledge, Map};
 
 /// How many cells ahead the front sensor's readings are mapped (see the module docs).
 pub const FRONT_RANGE_CELLS: u8 = 1;
+// `Observation::writes` has room for one cell ahead.
+const _: () = assert!(FRONT_RANGE_CELLS == 1);
 
 /// One observation in a cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -56,7 +58,7 @@ impl Observation {
         heading: Heading,
         mut changed: impl FnMut(Cell, Knowledge, Knowledge, bool),
     ) {
-        let mut set = |c: Cell, k: Knowledge| {
+        for (c, k) in self.writes(cell, heading).into_iter().flatten() {
             let before = map.knowledge(c);
             let contradiction = before != Knowledge::Unexplored && before != k;
             let k = if contradiction {
@@ -67,8 +69,23 @@ impl Observation {
             if map.set(c, k) {
                 changed(c, before, k, contradiction);
             }
-        };
-        set(cell, Knowledge::Open);
+        }
+    }
+
+    /// Whether this observation from `cell` facing `heading` contradicts what `map` knows
+    /// (what [`Observation::apply`] would send back to unexplored).
+    pub fn contradicts(&self, map: &Map, cell: Cell, heading: Heading) -> bool {
+        self.writes(cell, heading)
+            .into_iter()
+            .flatten()
+            .any(|(c, k)| {
+                let before = map.knowledge(c);
+                before != Knowledge::Unexplored && before != k
+            })
+    }
+
+    /// The cells this observation writes, and what.
+    fn writes(&self, cell: Cell, heading: Heading) -> [Option<(Cell, Knowledge)>; 5] {
         let side = |blocked: bool| {
             if blocked {
                 Knowledge::Blocked
@@ -76,25 +93,29 @@ impl Observation {
                 Knowledge::Open
             }
         };
+        let mut out = [None; 5];
+        out[0] = Some((cell, Knowledge::Open));
         if !self.blind.0 {
-            set(
+            out[1] = Some((
                 cell.step(heading.turned(Turn::Left)),
                 side(self.left_blocked),
-            );
+            ));
         }
         if !self.blind.1 {
-            set(
+            out[2] = Some((
                 cell.step(heading.turned(Turn::Right)),
                 side(self.right_blocked),
-            );
+            ));
         }
+        // FRONT_RANGE_CELLS is 1: at most one open cell ahead, or the blocked one.
         let ahead = self.ahead_open.min(FRONT_RANGE_CELLS) as u16;
-        for n in 1..=ahead {
-            set(cell.steps(heading, n), Knowledge::Open);
+        if ahead >= 1 {
+            out[3] = Some((cell.steps(heading, 1), Knowledge::Open));
         }
         if self.ahead_blocked && ahead < FRONT_RANGE_CELLS as u16 {
-            set(cell.steps(heading, ahead + 1), Knowledge::Blocked);
+            out[4] = Some((cell.steps(heading, ahead + 1), Knowledge::Blocked));
         }
+        out
     }
 }
 
@@ -200,6 +221,17 @@ mod tests {
         let mut count = |x: bool| contra += x as u32;
         seen(0, true).apply(&mut map, c, Heading::North, |_, _, _, x| count(x));
         assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Blocked);
+        // What the robot asks before it hands a reading in: it agrees, or it does not.
+        assert!(!seen(0, true).contradicts(&map, c, Heading::North));
+        assert!(seen(1, false).contradicts(&map, c, Heading::North));
+        let mut blind = seen(0, true);
+        blind.left_blocked = false;
+        assert!(blind.contradicts(&map, c, Heading::North));
+        blind.blind = (true, false);
+        assert!(
+            !blind.contradicts(&map, c, Heading::North),
+            "a blind side says nothing"
+        );
         // Seen again otherwise: a contradiction, the cell unexplored again.
         seen(1, false).apply(&mut map, c, Heading::North, |_, _, _, x| count(x));
         assert_eq!(map.knowledge(Cell::new(8, 10)), Knowledge::Unexplored);

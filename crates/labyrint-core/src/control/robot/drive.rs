@@ -62,8 +62,15 @@ impl Robot {
             let (bl, br) = self.unseen_sides();
             let (al, ar) = self.askew_pairs(f.side_mm);
             let obs = observe(f, DECIDE_BEFORE_MM, (bl || al, br || ar));
-            self.planning = Some(obs);
-            Some(self.mission.begin(&obs))
+            if self.mission.contradicts(&obs) {
+                // Seen on the move, it contradicts the map: stop on the centre and look
+                // again there (`decide`), before the map changes.
+                self.state = State::Stop;
+                None
+            } else {
+                self.planning = Some(obs);
+                Some(self.mission.begin(&obs))
+            }
         } else if self.planning.is_some() {
             Some(self.mission.resume())
         } else {

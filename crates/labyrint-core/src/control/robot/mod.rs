@@ -123,6 +123,10 @@ pub const DECIDE_BEFORE_MM: i32 = 70;
 /// then stands still within 500 ms of losing the link, the wheels' run-down included.
 pub const LINK_TIMEOUT_MS: u16 = 200;
 
+/// Ticks (1.2 s) the robot stands before it looks again at a reading that contradicts the
+/// map.
+pub const LOOK_AGAIN_TICKS: u8 = 60;
+
 /// Ticks the wheels stand still before the gyro's reading counts as its bias.
 const STILL_TICKS: u8 = 20;
 /// ... and while its reading is within this of the bias, mrad/s (four times the noise).
@@ -172,6 +176,10 @@ pub struct Robot {
     still_ticks: u8,
     /// Whether the last tick drove a motor.
     driven: bool,
+    /// Ticks left to stand before looking again at what contradicted the map.
+    look_wait: u8,
+    /// This decision's observation was looked at again.
+    looked_again: bool,
 }
 
 impl Robot {
@@ -205,6 +213,8 @@ impl Robot {
             anchor: anchor::Anchor::default(),
             still_ticks: 0,
             driven: false,
+            look_wait: 0,
+            looked_again: false,
         }
     }
 

@@ -4,7 +4,7 @@
 
 use super::drive::observe;
 use super::io::{backward, forward, stopped};
-use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry};
+use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry, LOOK_AGAIN_TICKS};
 use crate::control::checks::blind;
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, T_S_MS};
@@ -31,6 +31,11 @@ impl Robot {
         // At rest: the decision may take a few ticks (see `Mission::begin`).
         let (obs, poll) = match self.planning {
             Some(obs) => (obs, self.mission.resume()),
+            None if self.look_wait > 0 => {
+                // Looking again: standing still a while before the second reading.
+                self.look_wait -= 1;
+                return (stopped(), stopped());
+            }
             None => {
                 // At rest on a centre: the heading from the walls, and the stalls forgiven.
                 self.align_at_rest(f);
@@ -43,6 +48,15 @@ impl Robot {
                 let (bl, br) = blind(&self.faulty);
                 let blind = (bl || v1 != v2, br || h1 != h2);
                 let obs = observe(f, 0, blind);
+                // What contradicts the map is looked at again before the map changes: a
+                // second reading after LOOK_AGAIN_TICKS (a glitch, a sensor out for a
+                // moment, has passed by then); the second reading is handed in.
+                if !self.looked_again && self.mission.contradicts(&obs) {
+                    self.looked_again = true;
+                    self.look_wait = LOOK_AGAIN_TICKS;
+                    return (stopped(), stopped());
+                }
+                self.looked_again = false;
                 self.planning = Some(obs);
                 (obs, self.mission.begin(&obs))
             }
