@@ -99,7 +99,7 @@ fn physics_row(row: Row) {
 }
 
 /// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.55 mm,
-/// max 4.15 mm, 2 edges missed and 12 invented of 55,290.
+/// max 4.15 mm, 2 edges missed and 9 invented of 55,318.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -109,12 +109,12 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         rms_doc_mm: 0.6,
         max_doc_mm: 4.2,
         missed_max: 2,
-        invented_max: 12,
+        invented_max: 9,
     });
 }
 
 /// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.48 mm, max 3.80 mm,
-/// none missed, 5 invented.
+/// none missed, 6 invented.
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -124,7 +124,7 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         rms_doc_mm: 0.5,
         max_doc_mm: 3.85,
         missed_max: 0,
-        invented_max: 5,
+        invented_max: 6,
     });
 }
 

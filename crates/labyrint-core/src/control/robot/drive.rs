@@ -21,6 +21,9 @@ use core::task::Poll;
 /// Turning slower than this, mrad/s, the walls' angle may correct the heading held.
 const SLOW_TURN_MRAD_S: i32 = 200;
 
+/// A side whose both readings are under this, mm, is near enough for the clearance guard.
+const GUARD_MM: i32 = 60;
+
 /// The largest steering trim, duty steps (a 30 % mismatch at the cruise duty of some 130).
 const TRIM_MAX_DUTY: i32 = 40;
 
@@ -174,6 +177,7 @@ impl Robot {
             };
         }
         let u = self.trimmed(u, v);
+        let u = self.clearance_guard(f.side_mm, u, v);
         let (l, r) = apply(v, u);
         (forward(l), forward(r))
     }
@@ -193,6 +197,41 @@ impl Robot {
             self.trim_acc = (self.trim_acc + u).clamp(-max, max);
         }
         (u + (self.trim_acc >> 8)).clamp(-v / 2, v / 2)
+    }
+
+    /// Near a wall (placed against the start square's edge, or knocked there), a turn of the
+    /// body swings a corner into it: turned by `theta` from the wall, a corner 125 mm from
+    /// the centre comes `125 sin theta` nearer, so a body `d` mm from the wall may turn at
+    /// most `d / 125` rad off its direction either way. The steering is held to that (the
+    /// gyro holding the limit instead of the PD law's wish); as the robot rolls at that angle
+    /// it moves away and the limit grows. A reading of 38 mm (the sensor's near end) counts
+    /// as a body 3 mm off.
+    fn clearance_guard(&self, side_mm: [u16; 4], u: i32, v: u8) -> i32 {
+        let near = |a: usize, b: usize| {
+            let (x1, x2) = (side_mm[a] as i32, side_mm[b] as i32);
+            (x1 < GUARD_MM && x2 < GUARD_MM && !self.faulty[a] && !self.faulty[b])
+                .then(|| ((x1 + x2) / 2 - 35).max(0))
+        };
+        let d = match (near(0, 1), near(2, 3)) {
+            (Some(l), Some(r)) => l.min(r),
+            (Some(x), None) | (None, Some(x)) => x,
+            (None, None) => return u,
+        };
+        // mrad: d / 125 rad (a shift, no division on the chip: 8 = 1000 / 125).
+        let max = d << 3;
+        let theta = self.track.yaw_mrad - self.yaw_goal_mrad;
+        // u > 0 turns the nose left (the right wheel faster), raising the yaw.
+        let hold = |target: i32| {
+            let err = self.track.yaw_mrad - target;
+            (-(self.params.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
+        };
+        if theta >= max && u > 0 {
+            hold(self.yaw_goal_mrad + max).min(u)
+        } else if theta <= -max && u < 0 {
+            hold(self.yaw_goal_mrad - max).max(u)
+        } else {
+            u
+        }
     }
 
     /// The side readings the PD law may use: a pair whose angle the gyro does not bear out
@@ -313,6 +352,29 @@ pub fn observe(f: &SensorFrame, offset_mm: i32, blind: (bool, bool)) -> Observat
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_clearance_guard_keeps_a_body_against_a_wall_from_turning_into_it() {
+        use crate::control::robot::Params;
+        use crate::{Mission, StopRule, Strategy};
+        let mut r = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        // Against the left wall (readings of 40 mm: a body 5 mm off it, 40 mrad allowed),
+        // the nose 60 mrad right of the corridor.
+        let against = [40, 40, 300, 300];
+        r.track.yaw_mrad = -60;
+        // Turning further right is held back: the gyro turns it back toward the limit.
+        assert!(r.clearance_guard(against, -30, 120) > 0);
+        // Turning back toward the corridor is left alone.
+        assert_eq!(r.clearance_guard(against, 30, 120), 30);
+        // Within the limit, or away from the walls, the PD law steers as it will.
+        r.track.yaw_mrad = -20;
+        assert_eq!(r.clearance_guard(against, -30, 120), -30);
+        r.track.yaw_mrad = -60;
+        assert_eq!(r.clearance_guard([100; 4], -30, 120), -30);
+    }
 
     #[test]
     fn observation_thresholds() {
