@@ -203,13 +203,7 @@ impl Robot {
     /// corridor's heading from the walls there, re-centre if the walls say so, and turn
     /// again.
     pub(super) fn retry_turn(&mut self, t: Turn) -> State {
-        let q = match t {
-            Turn::Left => 1,
-            Turn::Right => -1,
-            Turn::Around => 2,
-            Turn::Straight => 0,
-        };
-        let base = self.turn_target_mrad - q * super::turn::QUARTER_MRAD;
+        let base = self.turn_target_mrad - super::turn::quarters(t) * super::turn::QUARTER_MRAD;
         self.yaw_goal_mrad = base;
         self.recentring = Recentre {
             steps: [Some(Step::Spin(base)), None, None, None],

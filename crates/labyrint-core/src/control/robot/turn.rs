@@ -13,15 +13,20 @@ use crate::mapping::cell::Turn;
 /// A quarter turn, mrad.
 pub(super) const QUARTER_MRAD: i32 = 1571;
 
+/// A turn in quarter turns, counter-clockwise.
+pub(super) fn quarters(t: Turn) -> i32 {
+    match t {
+        Turn::Left => 1,
+        Turn::Right => -1,
+        Turn::Around => 2,
+        Turn::Straight => 0,
+    }
+}
+
 impl Robot {
     /// Sets up a turn from rest: the state that carries it out.
     pub(super) fn begin_turn(&mut self, t: Turn) -> State {
-        let q = match t {
-            Turn::Left => 1,
-            Turn::Right => -1,
-            Turn::Around => 2,
-            Turn::Straight => 0,
-        };
+        let q = quarters(t);
         self.turn_start_mrad = self.track.yaw_mrad;
         self.turn_target_mrad = self.yaw_goal_mrad + q * QUARTER_MRAD;
         self.yaw_goal_mrad = self.turn_target_mrad;
