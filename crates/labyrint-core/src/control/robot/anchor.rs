@@ -70,7 +70,9 @@ impl Robot {
         let then = a.before;
         (a.before, a.last) = (a.last, side_mm);
         a.samples = a.samples.saturating_add(1);
-        let toward_left = v * (self.track.yaw_mrad - self.yaw_goal_mrad) / 25_000;
+        // (Both within bounds that cannot overflow: any speed or heading a link may set.)
+        let theta = (self.track.yaw_mrad - self.yaw_goal_mrad).clamp(-4_000, 4_000);
+        let toward_left = v.min(10_000) * theta / 25_000;
         let jumped = |i: usize, j: usize, expect: i32| {
             let seen = |x: [u16; 4]| x[i] < WALL_MM && x[j] < WALL_MM;
             let d = |k: usize| side_mm[k] as i32 - then[k] as i32 - expect;
@@ -89,18 +91,18 @@ impl Robot {
         // `e_theta = 2 d theta` from the walls, if they disagree with the held heading.
         let e_theta = match (steady(0, 1), steady(2, 3)) {
             (true, true) if (dl - dr).abs() <= AGREE_MM && off((dl + dr) / 2) => {
-                a.both += v;
-                a.one += v;
+                a.both = a.both.saturating_add(v);
+                a.one = a.one.saturating_add(v);
                 (a.both >= both_mm * 1000 / T_S_MS as i32).then_some(dl + dr)
             }
             (true, false) if off(dl) => {
                 a.both = 0;
-                a.one += v;
+                a.one = a.one.saturating_add(v);
                 (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dl)
             }
             (false, true) if off(dr) => {
                 a.both = 0;
-                a.one += v;
+                a.one = a.one.saturating_add(v);
                 (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dr)
             }
             _ => {
