@@ -7,6 +7,13 @@
 //! agreeing) or [`ONE_SIDE_MM`] (one side: longer than the 120 mm between a pair's sensors,
 //! so a dark panel under one of them has passed), the corridor's heading is taken from them.
 //! The centring then trusts the walls again and takes out the lateral offset the knock left.
+//!
+//! A knock is also seen directly: both sensors of a side moving the same way at once, by
+//! more than the heading explains ([`JUMP_MM`]). Then the walls are believed after
+//! [`KNOCKED_MM`], the robot re-centres before a turn decided on the move, and the map
+//! learns nothing until the robot stands on a centre again (its pose is in doubt). A
+//! re-anchoring marks the robot knocked too: held off the corridor's heading, it has
+//! drifted off its line.
 
 use super::Robot;
 use crate::control::pd::WALL_MM;
@@ -26,9 +33,9 @@ const AGREE_MM: i32 = 8;
 /// After a knock: the travel with the walls disagreeing before they are believed, mm.
 pub const KNOCKED_MM: i32 = 40;
 /// Both sensors of a side that move by more than this the same way within two samples, mm,
-/// while both see the wall, tell a knock (the body pushed sideways): a wall edge or a panel's boundary passes one sensor at a time
-/// (the other is 120 mm behind).
-const JUMP_MM: i32 = 15;
+/// while both see the wall, tell a knock (the body pushed sideways): a wall edge or a
+/// panel's boundary passes one sensor at a time (the other is 120 mm behind).
+pub const JUMP_MM: i32 = 15;
 
 /// What the re-anchoring remembers.
 #[derive(Clone, Copy, Debug, Default)]
