@@ -65,8 +65,7 @@ impl Robot {
                 && self.junction.settled(a)
                 && self.junction.settled(b)
         };
-        // d * theta of the held heading, mm (as in the PD's plausibility check).
-        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
+        let expect = self.held_pair_diff_mm();
         let off = |d: i32| (d - expect).abs() > DISAGREE_MM;
         let (dl, dr) = (v1 - v2, h1 - h2);
         let v = self.v_ref_mm_s.max(0);
@@ -80,9 +79,9 @@ impl Robot {
         // (Both within bounds that cannot overflow: any speed or heading a link may set.)
         let theta = (self.track.yaw_mrad - self.yaw_goal_mrad).clamp(-4_000, 4_000);
         let toward_left = v.min(10_000) * theta / 25_000;
-        let jumped = |i: usize, j: usize, expect: i32| {
+        let jumped = |i: usize, j: usize, drift: i32| {
             let seen = |x: [u16; 4]| x[i] < WALL_MM && x[j] < WALL_MM;
-            let d = |k: usize| side_mm[k] as i32 - then[k] as i32 - expect;
+            let d = |k: usize| side_mm[k] as i32 - then[k] as i32 - drift;
             let shifted =
                 (d(i) > JUMP_MM && d(j) > JUMP_MM) || (d(i) < -JUMP_MM && d(j) < -JUMP_MM);
             a.samples > 2 && seen(side_mm) && seen(then) && shifted

@@ -158,8 +158,7 @@ impl Robot {
             }
             terms.u
         } else {
-            let err = self.track.yaw_mrad - self.yaw_goal_mrad;
-            (-(p.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
+            self.heading_hold(self.yaw_goal_mrad, v)
         };
         // State changes on junction edges: centring off in junctions, back on after.
         if self.state != State::Stop {
@@ -221,14 +220,10 @@ impl Robot {
         let max = d << 3;
         let theta = self.track.yaw_mrad - self.yaw_goal_mrad;
         // u > 0 turns the nose left (the right wheel faster), raising the yaw.
-        let hold = |target: i32| {
-            let err = self.track.yaw_mrad - target;
-            (-(self.params.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
-        };
         if theta >= max && u > 0 {
-            hold(self.yaw_goal_mrad + max).min(u)
+            self.heading_hold(self.yaw_goal_mrad + max, v).min(u)
         } else if theta <= -max && u < 0 {
-            hold(self.yaw_goal_mrad - max).max(u)
+            self.heading_hold(self.yaw_goal_mrad - max, v).max(u)
         } else {
             u
         }
@@ -241,23 +236,38 @@ impl Robot {
     /// faulty sensor has no angle to compare (the checks copied the partner's reading): its
     /// side counts as no wall while the working sensor's reading is on the move.
     fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
-        // d * theta, mm: 120 mm times mrad / 1000, as 123 / 1024 (no division on the chip).
-        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
         let mut out = side_mm;
         for (a, b) in [(0, 1), (2, 3)] {
-            if self.lone_unsettled(a, b) {
-                out[a] = SIDE_MAX_MM;
-                out[b] = SIDE_MAX_MM;
-                continue;
-            }
-            let (x1, x2) = (side_mm[a], side_mm[b]);
-            let walled = x1 < WALL_MM && x2 < WALL_MM && !self.faulty[a] && !self.faulty[b];
-            if walled && ((x1 as i32 - x2 as i32) - expect).abs() > PAIR_TOLERANCE_MM {
+            if self.lone_unsettled(a, b) || self.pair_askew(side_mm, a, b) {
                 out[a] = SIDE_MAX_MM;
                 out[b] = SIDE_MAX_MM;
             }
         }
         out
+    }
+
+    /// The gyro holding `target`, mrad: the steering, within half of `v` (`u > 0` turns the
+    /// nose left).
+    fn heading_hold(&self, target: i32, v: u8) -> i32 {
+        let err = self.track.yaw_mrad - target;
+        (-(self.params.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
+    }
+
+    /// What a pair's `x_1 - x_2` is at the held heading against the corridor's: `d theta`,
+    /// mm (120 mm times mrad / 1000, as 123 / 1024: no division on the chip).
+    pub(super) fn held_pair_diff_mm(&self) -> i32 {
+        ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10
+    }
+
+    /// Whether pair `a`, `b` (both working, both seeing a wall) reads an angle the held
+    /// heading does not bear out, by more than [`PAIR_TOLERANCE_MM`].
+    fn pair_askew(&self, side_mm: [u16; 4], a: usize, b: usize) -> bool {
+        let (x1, x2) = (side_mm[a], side_mm[b]);
+        x1 < WALL_MM
+            && x2 < WALL_MM
+            && !self.faulty[a]
+            && !self.faulty[b]
+            && ((x1 as i32 - x2 as i32) - self.held_pair_diff_mm()).abs() > PAIR_TOLERANCE_MM
     }
 
     /// The sides the map must not learn from now: blind ones (both sensors faulty), both
@@ -280,16 +290,10 @@ impl Robot {
     /// sensors of a pair face that cell, so the robot is askew of where it thinks (a knock
     /// the gyro did not see) or one reading is wrong; that side is not mapped.
     fn askew_pairs(&self, side_mm: [u16; 4]) -> (bool, bool) {
-        let expect = ((self.yaw_goal_mrad - self.track.yaw_mrad) * 123) >> 10;
-        let askew = |a: usize, b: usize| {
-            let (x1, x2) = (side_mm[a], side_mm[b]);
-            x1 < WALL_MM
-                && x2 < WALL_MM
-                && !self.faulty[a]
-                && !self.faulty[b]
-                && ((x1 as i32 - x2 as i32) - expect).abs() > PAIR_TOLERANCE_MM
-        };
-        (askew(0, 1), askew(2, 3))
+        (
+            self.pair_askew(side_mm, 0, 1),
+            self.pair_askew(side_mm, 2, 3),
+        )
     }
 
     /// Whether exactly one sensor of pair `a`, `b` is faulty and the other's reading is not at
