@@ -9,6 +9,7 @@
 //! and back on the far side.
 
 use super::io::{duty_for, forward, stopped};
+use super::recentre::OFF_CENTRE_MM;
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
 use crate::control::checks::blind;
 use crate::control::pd::{apply, pd, WALL_MM};
@@ -312,9 +313,14 @@ impl Robot {
         self.track.s_um = 0;
         self.decided = false;
         self.state = match self.pending.take() {
-            Some(m @ Motion::Turn(_)) if core::mem::take(&mut self.anchor.knocked) => {
-                // A turn on the spot after a knock: from the centre (the knock may have left
-                // the robot off it).
+            Some(m @ Motion::Turn(_))
+                if core::mem::take(&mut self.anchor.knocked)
+                    || (f.front_mm as i32) < CELL_MM as i32 / 2 - OFF_CENTRE_MM =>
+            {
+                // A turn on the spot after a knock, or past the centre by the wall ahead (a
+                // robot that began off its start cell's centre along the corridor, and met no
+                // wall edge since to put it right, brakes for the wrong centre): from the
+                // centre (the knock may have left the robot off it).
                 match self.recentre_before(f, m, true) {
                     Some(s) => s,
                     None => self.start_motion(m),

@@ -18,11 +18,13 @@
 //! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
 //! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
 //! | `recentre.rs` | moving back to the cell's centre before a turn on the spot |
+//! | `ease.rs` | easing off a side wall too near to turn beside (placed, or knocked) |
 //! | `anchor.rs` | the heading re-anchored on the walls after a knock |
 //! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
 
 mod anchor;
 mod drive;
+mod ease;
 pub mod io;
 mod recentre;
 mod stall;
@@ -180,6 +182,8 @@ pub struct Robot {
     look_wait: u8,
     /// This decision's observation was looked at again.
     looked_again: bool,
+    /// The robot eased off a side wall since its last motion.
+    eased: bool,
 }
 
 impl Robot {
@@ -215,6 +219,7 @@ impl Robot {
             driven: false,
             look_wait: 0,
             looked_again: false,
+            eased: false,
         }
     }
 
@@ -386,6 +391,7 @@ impl Robot {
 
     /// The state that carries out `motion` from rest on a centre.
     fn start_motion(&mut self, motion: Motion) -> State {
+        self.eased = false;
         match motion {
             Motion::Forward => {
                 self.track.s_um = 0;

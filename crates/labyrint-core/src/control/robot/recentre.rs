@@ -56,7 +56,7 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32) {
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
 /// Duty of the spins.
-const SPIN_DUTY: u8 = 80;
+pub(super) const SPIN_DUTY: u8 = 80;
 
 /// One step of the manoeuvre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,6 +67,8 @@ enum Step {
     Straight(i32, i32),
     /// Drive straight until the wall ahead is 200 mm away, holding this heading.
     ToWall(i32),
+    /// Ease off a side wall ([`super::ease`]).
+    Ease,
 }
 
 /// The manoeuvre under way.
@@ -76,12 +78,37 @@ pub(super) struct Recentre {
     at: u8,
     /// Encoder distance at the step's start, um.
     from_um: i32,
-    settle: u8,
+    /// Ticks at rest after the step (it is done).
+    pub(super) settle: u8,
     /// The motion to carry out after.
     then: Option<Motion>,
     /// Once the steps are done, look at the walls again (a re-centring may be due) before
     /// the motion: set after a turn that stalled, whose steps only spin back.
     look_again: bool,
+    /// The ease off a side wall, when that is the manoeuvre.
+    pub(super) ease: super::ease::Ease,
+    /// The straight moves' integral of the heading error, mrad ticks, and the direction it
+    /// was gathered in.
+    integral: i32,
+    integral_fwd: bool,
+}
+
+impl Recentre {
+    /// The ease off a side wall ([`super::ease`]), begun at `s_um`; the spin back and the
+    /// drive back are filled in once it is over, and then the robot decides again.
+    pub(super) fn ease(ease: super::ease::Ease, s_um: i32) -> Recentre {
+        Recentre {
+            steps: [Some(Step::Ease), None, None, None],
+            at: 0,
+            from_um: s_um,
+            settle: 0,
+            then: None,
+            look_again: false,
+            ease,
+            integral: 0,
+            integral_fwd: true,
+        }
+    }
 }
 
 impl Robot {
@@ -194,6 +221,9 @@ impl Robot {
             settle: 0,
             then: Some(motion),
             look_again: false,
+            ease: Default::default(),
+            integral: 0,
+            integral_fwd: true,
         };
         Some(State::Recentre)
     }
@@ -212,6 +242,9 @@ impl Robot {
             settle: 0,
             then: Some(Motion::Turn(t)),
             look_again: true,
+            ease: Default::default(),
+            integral: 0,
+            integral_fwd: true,
         };
         State::Recentre
     }
@@ -220,38 +253,97 @@ impl Robot {
     pub(super) fn recentre(&mut self, f: &SensorFrame, rate: i32) -> (MotorCommand, MotorCommand) {
         let r = &mut self.recentring;
         let Some(step) = r.steps.get(r.at as usize).copied().flatten() else {
-            let then = r.then.take().unwrap_or(Motion::Turn(Turn::Straight));
+            let then = r.then.take();
             let again = core::mem::take(&mut r.look_again);
             self.track.s_um = 0;
-            self.state = if again {
-                self.align_at_rest(f);
-                match self.recentre_before(f, then, false) {
-                    Some(s) => s,
-                    None => self.start_motion(then),
+            self.state = match then {
+                // An ease: decide again, near the centre.
+                None => State::Decide,
+                Some(then) if again => {
+                    self.align_at_rest(f);
+                    match self.recentre_before(f, then, false) {
+                        Some(s) => s,
+                        None => self.start_motion(then),
+                    }
                 }
-            } else {
-                self.start_motion(then)
+                Some(then) => self.start_motion(then),
             };
             return (stopped(), stopped());
         };
-        let yaw = self.track.yaw_mrad;
-        // The steering trim learnt while cruising, scaled to this duty: the motors'
-        // mismatch is a ratio of their speeds, and speed grows with the duty over the dead
-        // band.
+        let cmds = self.recentre_step(step, f, rate);
+        let r = &mut self.recentring;
+        if r.settle > 8 && rate.abs() < 60 {
+            if step == Step::Ease {
+                // The ease is over: back to the corridor's heading, and back along it.
+                let e = r.ease;
+                let at = r.at as usize;
+                if let Some(slot) = r.steps.get_mut(at + 1) {
+                    *slot = Some(Step::Spin(e.base()));
+                }
+                if let Some(slot) = r.steps.get_mut(at + 2) {
+                    *slot = Some(Step::Straight(-e.along_um(), e.base()));
+                }
+            }
+            r.at += 1;
+            r.settle = 0;
+            r.from_um = self.track.s_um;
+        }
+        cmds
+    }
+
+    /// Straight at [`MOVE_DUTY`] holding `target`, mrad, forward or backward: a duty step
+    /// per 4 mrad off (at 20, the mismatch of +-10 % held the heading 7 degrees off on a
+    /// backward move), within a third of the duty, and the steering trim learnt while
+    /// cruising (for the weaker wheel, whichever way the wheels turn), scaled to this duty:
+    /// the motors' mismatch is a ratio of their speeds, and speed grows with the duty over
+    /// the dead band.
+    ///
+    /// Before the trim is learnt (at the start) the mismatch would hold the heading a duty
+    /// step per 8 mrad off what it is asked, so an integral of the error takes it up: a duty
+    /// step per 64 mrad ticks, begun anew when the wheels change direction (the
+    /// mismatch's pull on the heading changes sign with them). At a step per 8 mrad and
+    /// 128 mrad ticks a creep beside a wall at the start swung 40 mrad off and touched.
+    pub(super) fn straight(&mut self, target: i32, fwd: bool) -> (MotorCommand, MotorCommand) {
         let p = &self.params;
         let over = |d: u8| (d as i32 - p.dead_duty as i32).max(1);
         let trim = (self.trim_acc >> 8) * over(MOVE_DUTY)
             / over(super::io::duty_for(p, p.speed_mm_s as i32));
-        // Heading held by the gyro: a duty step per 8 mrad off (at 20, the mismatch of
-        // +-10 % held the heading 7 degrees off on a backward move), within a third of v,
-        // and the trim (for the weaker wheel, whichever way the wheels turn).
-        let hold = |target: i32, v: u8, fwd: bool| {
-            let third = v as i32 / 3;
-            let u = ((target - yaw) >> 3).clamp(-third, third);
-            let u = if fwd { u + trim } else { u - trim };
-            (u.clamp(-third, third), v)
-        };
-        let cmds = match step {
+        let v = MOVE_DUTY;
+        let third = v as i32 / 3;
+        let err = target - self.track.yaw_mrad;
+        let r = &mut self.recentring;
+        if r.integral_fwd != fwd {
+            r.integral_fwd = fwd;
+            r.integral = 0;
+        }
+        r.integral = r
+            .integral
+            .saturating_add(err)
+            .clamp(-third << 6, third << 6);
+        let u = (err >> 2).clamp(-third, third) + (r.integral >> 6);
+        let u = if fwd { u + trim } else { u - trim };
+        let u = u.clamp(-third, third);
+        if fwd {
+            (forward((v as i32 - u) as u8), forward((v as i32 + u) as u8))
+        } else {
+            (
+                backward((v as i32 + u) as u8),
+                backward((v as i32 - u) as u8),
+            )
+        }
+    }
+
+    /// One tick of a spin or a straight step of the re-centring.
+    fn recentre_step(
+        &mut self,
+        step: Step,
+        f: &SensorFrame,
+        rate: i32,
+    ) -> (MotorCommand, MotorCommand) {
+        let yaw = self.track.yaw_mrad;
+        let s_um = self.track.s_um;
+        let r = &mut self.recentring;
+        match step {
             Step::Spin(target) => {
                 let to_go = target - yaw - rate * 60 / 1000;
                 if to_go.abs() < 15 || r.settle > 0 {
@@ -264,20 +356,12 @@ impl Robot {
                 }
             }
             Step::Straight(len, target) => {
-                let done = self.track.s_um - r.from_um;
+                let done = s_um - r.from_um;
                 if (len >= 0 && done >= len) || (len < 0 && done <= len) || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
-                    let (u, v) = hold(target, MOVE_DUTY, len >= 0);
-                    if len >= 0 {
-                        (forward((v as i32 - u) as u8), forward((v as i32 + u) as u8))
-                    } else {
-                        (
-                            backward((v as i32 + u) as u8),
-                            backward((v as i32 - u) as u8),
-                        )
-                    }
+                    self.straight(target, len >= 0)
                 }
             }
             Step::ToWall(target) => {
@@ -286,24 +370,11 @@ impl Robot {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
-                    let (u, v) = hold(target, MOVE_DUTY, gap > 0);
-                    if gap > 0 {
-                        (forward((v as i32 - u) as u8), forward((v as i32 + u) as u8))
-                    } else {
-                        (
-                            backward((v as i32 + u) as u8),
-                            backward((v as i32 - u) as u8),
-                        )
-                    }
+                    self.straight(target, gap > 0)
                 }
             }
-        };
-        if r.settle > 8 && rate.abs() < 60 {
-            r.at += 1;
-            r.settle = 0;
-            r.from_um = self.track.s_um;
+            Step::Ease => self.ease_tick(f, rate),
         }
-        cmds
     }
 }
 

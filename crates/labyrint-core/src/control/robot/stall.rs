@@ -9,6 +9,7 @@
 //! at every decision on a centre, so that a robot placed askew, or knocked, turns from the
 //! corridor's direction and not from wherever the gyro last pointed.
 
+use super::ease::TIGHT_MM;
 use super::io::{backward, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
@@ -126,7 +127,12 @@ impl Robot {
     /// work and see a wall (`e_theta = -2 d theta` for the pair, doubled for one side alone).
     pub(super) fn align_at_rest(&mut self, f: &SensorFrame) {
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
-        let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
+        // A pair at the sensors' near end reads no angle (both stand at 40 mm).
+        let ok = |a: usize, b: usize| {
+            pair_sees_wall(&self.faulty, f, a, b)
+                && f.side_mm[a] > TIGHT_MM
+                && f.side_mm[b] > TIGHT_MM
+        };
         let e_theta = match (ok(0, 1), ok(2, 3)) {
             (true, true) => (v1 - v2) + (h1 - h2),
             (true, false) => 2 * (v1 - v2),

@@ -37,6 +37,14 @@ impl Robot {
                 return (stopped(), stopped());
             }
             None => {
+                // Too near a side wall to turn or steer: ease off it first, once.
+                if !self.eased {
+                    if let Some(s) = self.ease_off(f) {
+                        self.eased = true;
+                        self.state = s;
+                        return (stopped(), stopped());
+                    }
+                }
                 // At rest on a centre: the heading from the walls, and the stalls forgiven.
                 self.align_at_rest(f);
                 self.cell_reached();
