@@ -22,6 +22,13 @@
 //!   measures the distance but no angle, and finds no wall edges); with both sensors of a side
 //!   faulty the side is *blind*: it reads as no wall for the PD law, and the map learns
 //!   nothing of that side ([`blind`]).
+//! - **A front sensor that stops seeing** (off for a moment): a wall ahead does not go away
+//!   while the robot drives straight at it. A wall read within [`FRONT_KEEP_MM`], its
+//!   readings bearing out the travel for three samples, is remembered (less the travel
+//!   since); a reading [`FRONT_VANISH_MM`] beyond it is not believed, and the remembered wall
+//!   stands in for it over up to [`FRONT_HOLD_UM`] of travel (a second in bursts at 0.3 m/s).
+//!   A turn (the gyro's yaw since the wall was first read past [`TURNED_MRAD`]) forgets
+//!   the wall: the sensor then faces another.
 //! - **The goal**: the floor sensor must see black over 75 mm of forward travel before the
 //!   goal is believed (the goal is a whole 400 mm cell; a dark mark of 5 cm, 51 mm crossed at
 //!   10 degrees, is not). The robot reads a cell 70 mm before its centre, 130 mm into it, so
@@ -29,7 +36,7 @@
 //!   30 mm, and a robot 40 mm ahead of itself drove over the goal unseen).
 
 use crate::control::pd::WALL_MM;
-use crate::control::sensor::{SensorFrame, SIDE_MAX_MM};
+use crate::control::sensor::{SensorFrame, SIDE_MAX_MM, T_S_MS};
 
 /// A reading within this (plus a 32nd of the distance) of the one passed last passes, mm.
 pub const STEP_MM: u16 = 8;
@@ -47,6 +54,19 @@ pub const GOAL_CONFIRM_UM: i32 = 75_000;
 /// A partner reads "a wall" for the dead-sensor test below this, mm (margin under
 /// [`WALL_MM`]).
 const NEAR_MM: u16 = WALL_MM - 40;
+
+/// A wall read ahead within this is remembered, mm.
+pub const FRONT_KEEP_MM: u16 = 600;
+/// A front reading this far beyond the remembered wall is a sensor that stopped seeing, mm.
+pub const FRONT_VANISH_MM: i32 = 150;
+/// The remembered wall stands in for the front reading over at most this travel, um.
+pub const FRONT_HOLD_UM: i32 = 400_000;
+/// Samples the front readings must bear out the travel before the wall is remembered.
+const FRONT_STEADY: u8 = 3;
+/// ... within this plus a 16th of the distance, mm.
+const FRONT_NOISE_MM: i32 = 30;
+/// Turned by this since the wall was first read, the robot faces another, mrad.
+pub const TURNED_MRAD: i32 = 250;
 
 /// The pair partner of each side sensor (`[x_v1, x_v2, x_h1, x_h2]`).
 const PARTNER: [usize; 4] = [1, 0, 3, 2];
@@ -94,6 +114,13 @@ pub struct SensorChecks {
     stuck: [bool; 4],
     /// Forward travel over black, um.
     black_um: i32,
+    /// The wall ahead remembered, um (0: none), samples it has been borne out, and the
+    /// travel over which it has stood in for the reading, um.
+    front_wall_um: i32,
+    front_steady: u8,
+    front_held_um: i32,
+    /// The gyro's yaw since the wall was first read, mrad.
+    front_turned_mrad: i32,
 }
 
 /// The reading to pass on for raw sample `r`, after raw sample `last_raw` and the reading
@@ -189,13 +216,64 @@ impl SensorChecks {
         } else {
             self.black_um = 0;
         }
+        let front = self.front_checked(passed[4], raw.gyro_mrad_s, ds_um);
         let frame = SensorFrame {
             side_mm: out,
-            front_mm: passed[4],
+            front_mm: front,
             on_goal: self.black_um >= GOAL_CONFIRM_UM,
             ..*raw
         };
         Checked { frame, faulty }
+    }
+}
+
+impl SensorChecks {
+    /// The front reading to pass on for `front` (after the outlier check), with the gyro's
+    /// reading and the travel since the last frame (see the module docs).
+    fn front_checked(&mut self, front: u16, gyro_mrad_s: i16, ds_um: i32) -> u16 {
+        // The heading since the wall was read (the PD law's steering sways it by tens of
+        // mrad; a turn is a quarter of 6283).
+        self.front_turned_mrad = self
+            .front_turned_mrad
+            .saturating_add(gyro_mrad_s as i32 * T_S_MS as i32 / 1000);
+        if self.front_turned_mrad.abs() > TURNED_MRAD {
+            self.front_wall_um = 0;
+            self.front_steady = 0;
+            self.front_held_um = 0;
+        }
+        let known = self.front_wall_um > 0;
+        if known {
+            self.front_wall_um = self.front_wall_um.saturating_sub(ds_um).max(1);
+        }
+        let predicted = self.front_wall_um / 1000;
+        let r = front as i32;
+        if known
+            && self.front_steady >= FRONT_STEADY
+            && r > predicted + FRONT_VANISH_MM
+            && self.front_held_um < FRONT_HOLD_UM
+        {
+            self.front_held_um = self.front_held_um.saturating_add(ds_um.abs());
+            return predicted as u16;
+        }
+        self.front_held_um = 0;
+        if front < FRONT_KEEP_MM {
+            // (Within the unit's noise at the distance: a Sharp reading of 350 mm moves by
+            // 20 mm from one measurement to the next.)
+            let borne_out = known && (r - predicted).abs() <= FRONT_NOISE_MM + r / 16;
+            self.front_steady = if borne_out {
+                self.front_steady.saturating_add(1)
+            } else {
+                0
+            };
+            self.front_wall_um = r * 1000;
+            if !borne_out {
+                self.front_turned_mrad = 0;
+            }
+        } else {
+            self.front_wall_um = 0;
+            self.front_steady = 0;
+        }
+        front
     }
 }
 

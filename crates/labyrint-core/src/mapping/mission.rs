@@ -386,8 +386,15 @@ impl Mission {
 
 /// The motion that heads for `heading`: a turn if not facing it, else a cell forward (the
 /// pose advanced as if it were carried out).
+///
+/// Forward into a cell that is unexplored while the robot faces it (it has just read it, so
+/// the reading contradicted what was known and the cell went back to unexplored) is not
+/// driven blind: the robot looks again instead (a turn by nothing, then a decision at rest),
+/// and that reading is written.
 fn go(k: &mut Known, heading: Heading) -> Motion {
-    if heading == k.heading {
+    if heading == k.heading && k.map.is_unexplored(k.cell.step(heading)) {
+        Motion::Turn(Turn::Straight)
+    } else if heading == k.heading {
         k.cell = k.cell.step(heading);
         k.moves += 1;
         Motion::Forward

@@ -69,6 +69,7 @@ impl Robot {
         let off = |d: i32| (d - expect).abs() > DISAGREE_MM;
         let (dl, dr) = (v1 - v2, h1 - h2);
         let v = self.v_ref_mm_s.max(0);
+        let faulty = self.faulty;
         let a = &mut self.anchor;
         // A knock: both sensors of a side moved the same way at once, by more than the
         // heading against the corridor explains (v theta over the two samples, toward the
@@ -84,7 +85,9 @@ impl Robot {
             let d = |k: usize| side_mm[k] as i32 - then[k] as i32 - drift;
             let shifted =
                 (d(i) > JUMP_MM && d(j) > JUMP_MM) || (d(i) < -JUMP_MM && d(j) < -JUMP_MM);
-            a.samples > 2 && seen(side_mm) && seen(then) && shifted
+            // (A faulty sensor carries its partner's reading: the pair's two readings are
+            // one, and move together whenever it does.)
+            a.samples > 2 && !faulty[i] && !faulty[j] && seen(side_mm) && seen(then) && shifted
         };
         if jumped(0, 1, -toward_left) || jumped(2, 3, toward_left) {
             a.knocked = true;
