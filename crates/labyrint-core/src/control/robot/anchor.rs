@@ -15,6 +15,14 @@
 //! re-anchoring marks the robot knocked too: held off the corridor's heading, it has
 //! drifted off its line.
 
+//!
+//! A side down to one working sensor has no pair to tell an angle at a glance, but its one
+//! reading tells one over a way: rolling at `theta` to its wall, the reading changes by
+//! `sin theta` per mm. Over [`LONE_MM`] of steady wall the wall's direction is the mean of
+//! the gyro's heading less what the reading's change says ([`Robot::lone_anchor`]); a
+//! heading that disagrees with it by more than [`LONE_DISAGREE_MRAD`] is taken from it. With
+//! a sensor of each pair faulty this is the only word from the walls on the heading.
+
 use super::Robot;
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{D_MM, T_S_MS};
@@ -37,6 +45,26 @@ pub const KNOCKED_MM: i32 = 40;
 /// panel's boundary passes one sensor at a time (the other is 120 mm behind).
 pub const JUMP_MM: i32 = 15;
 
+/// The way over which a lone sensor's reading gives the wall's direction, mm.
+pub const LONE_MM: i32 = 300;
+/// The direction a lone sensor gives, off the held heading by this, is taken, mrad (its
+/// error over 300 mm: some 7 mrad of a 2 mm reading noise).
+pub const LONE_DISAGREE_MRAD: i32 = 35;
+/// A lone sensor's reading that moves by more than this in a sample is a panel's boundary
+/// or an edge: the way is begun again, mm.
+const LONE_STEP_MM: i32 = 8;
+
+/// A lone sensor's way along its wall.
+#[derive(Clone, Copy, Debug, Default)]
+struct LoneWay {
+    /// Its reading at the way's start and last, mm (0: no way under way).
+    first_mm: i32,
+    last_mm: i32,
+    /// The way so far, um, and the heading against the held one summed over it, mrad mm.
+    way_um: i32,
+    theta_mm: i32,
+}
+
 /// What the re-anchoring remembers.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Anchor {
@@ -50,6 +78,8 @@ pub(super) struct Anchor {
     samples: u8,
     /// A knock was seen since the robot last stood on a centre.
     pub(super) knocked: bool,
+    /// The lone sensors' ways (left, right).
+    lone: [LoneWay; 2],
 }
 
 impl Robot {
@@ -131,9 +161,64 @@ impl Robot {
     }
 }
 
+impl Robot {
+    /// One sample of the lone sensors' check, driving straight at `v_mm_s` (see the module
+    /// docs): re-anchors `yaw_goal` on a side down to one working sensor.
+    pub(super) fn lone_anchor(&mut self, side_mm: [u16; 4], v_mm_s: i32) {
+        let theta = (self.track.yaw_mrad - self.yaw_goal_mrad).clamp(-1_000, 1_000);
+        let ds_um = v_mm_s.clamp(0, 2_000) * T_S_MS as i32;
+        let mut taken = None;
+        for (k, (a, b)) in [(0usize, 1usize), (2, 3)].into_iter().enumerate() {
+            let working = match (self.faulty[a], self.faulty[b]) {
+                (true, false) => b,
+                (false, true) => a,
+                _ => {
+                    self.anchor.lone[k] = LoneWay::default();
+                    continue;
+                }
+            };
+            let d = side_mm[working] as i32;
+            let w = &mut self.anchor.lone[k];
+            let steady = side_mm[working] < WALL_MM && self.junction.settled(working);
+            if !steady || (w.first_mm != 0 && (d - w.last_mm).abs() > LONE_STEP_MM) {
+                *w = LoneWay::default();
+                if steady {
+                    w.first_mm = d;
+                    w.last_mm = d;
+                }
+                continue;
+            }
+            if w.first_mm == 0 {
+                w.first_mm = d;
+            }
+            w.last_mm = d;
+            w.way_um = w.way_um.saturating_add(ds_um);
+            w.theta_mm = w.theta_mm.saturating_add(theta * ds_um / 1000);
+            if w.way_um >= LONE_MM * 1000 {
+                // The mean heading against the held one, and what the reading's change says
+                // of the heading against the wall: nose toward the left wall, its reading
+                // falls; toward the right wall, the right one falls.
+                let way_mm = w.way_um / 1000;
+                let mean = w.theta_mm / way_mm;
+                let slope = (d - w.first_mm) * 1000 / way_mm;
+                let wall = if k == 0 { mean + slope } else { mean - slope };
+                *w = LoneWay::default();
+                if wall.abs() > LONE_DISAGREE_MRAD && wall.abs() <= 250 {
+                    taken = Some(wall);
+                }
+            }
+        }
+        if let Some(wall) = taken {
+            self.yaw_goal_mrad += wall;
+            self.anchor.lone = [LoneWay::default(); 2];
+        }
+    }
+}
+
 impl Anchor {
     /// A drive begins: the readings before it are forgotten (the knock seen stays).
     pub(super) fn drive_begins(&mut self) {
+        // (The ways too: they were along other walls.)
         *self = Anchor {
             knocked: self.knocked,
             ..Anchor::default()

@@ -124,6 +124,7 @@ impl Robot {
         self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
         let v = duty_for(&p, self.v_ref_mm_s);
         self.reanchor(f.side_mm);
+        self.lone_anchor(f.side_mm, self.v_ref_mm_s);
         let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains);
         // A side whose pair lost a sensor (the checks put the partner's reading in its
         // place) measures distance but no angle: the angle then comes from the other pair if

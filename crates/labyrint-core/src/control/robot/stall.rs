@@ -24,6 +24,8 @@ const STALL_DUTY: u8 = 50;
 /// ... and each such wheel travelled less than a quarter of what its duty gives, or less
 /// than this, um (50 mm/s).
 const STALL_TRAVEL_UM: i32 = 1_000;
+/// The most `e_theta = 2 d theta` the walls at rest may give, mm (some 25 degrees).
+pub const ALIGN_MAX_MM: i32 = 100;
 /// Stalls allowed before the next cell is reached; the next one fails the mission.
 pub const MAX_TRIES: u8 = 3;
 /// Backing off: this many ticks at this duty (some 60 mm).
@@ -139,8 +141,10 @@ impl Robot {
             (false, true) => 2 * (h1 - h2),
             (false, false) => return,
         };
-        // Up to some 30 degrees; more is no wall beside a straight corridor.
-        if e_theta.abs() <= 140 {
+        // Up to some 25 degrees (a knock turns the robot by up to 20, a placement by 15):
+        // more is no wall beside a straight corridor, or a sensor frozen at another wall's
+        // reading and not yet found so (30 degrees let one turn a robot into a wall).
+        if e_theta.abs() <= ALIGN_MAX_MM {
             self.yaw_goal_mrad = self.track.yaw_mrad + e_theta * 1000 / (2 * D_MM as i32);
         }
     }
