@@ -25,6 +25,16 @@ const SLOW_TURN_MRAD_S: i32 = 200;
 /// A side whose both readings are under this, mm, is near enough for the clearance guard.
 const GUARD_MM: i32 = 60;
 
+/// A side down to one sensor that reads no wall is believed open once it has read so over
+/// this much travel, mm (longer than a second at cruise speed: a sensor that goes blind for
+/// a moment reads no wall too), ...
+pub const LONE_OPEN_MM: i32 = 320;
+/// ... or when its reading turned to no wall within this of the cell's boundary, where a
+/// real opening begins, mm.
+pub const LONE_EDGE_MM: i32 = 60;
+/// Where the side sensors stand along the body, mm (front sensors ahead of the centre).
+const SENSOR_AHEAD_MM: [i32; 4] = [60, -60, -60, 60];
+
 /// The largest steering trim, duty steps (a 30 % mismatch at the cruise duty of some 130).
 const TRIM_MAX_DUTY: i32 = 40;
 
@@ -58,6 +68,7 @@ impl Robot {
             self.track.wall_edge(e, cell);
         }
         let s = self.track.s_mm();
+        self.lone_open_track(f.side_mm);
         // Read the next cell and decide, 70 mm before its centre; a decision the mission left
         // pending goes on, one part a tick.
         let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
@@ -65,7 +76,8 @@ impl Robot {
             self.cell_reached();
             let (bl, br) = self.unseen_sides();
             let (al, ar) = self.askew_pairs(f.side_mm);
-            let obs = observe(f, DECIDE_BEFORE_MM, (bl || al, br || ar));
+            let (ol, or) = self.lone_open_doubtful(f.side_mm, s);
+            let obs = observe(f, DECIDE_BEFORE_MM, (bl || al || ol, br || ar || or));
             if self.mission.contradicts(&obs) {
                 // Seen on the move, it contradicts the map: stop on the centre and look
                 // again there (`decide`), before the map changes.
@@ -285,6 +297,47 @@ impl Robot {
         // wall seen askew may be the neighbour's.
         let doubt = self.anchor.knocked;
         (l || doubt, r || doubt)
+    }
+
+    /// The lone sensor of each side (the other faulty), if it has one.
+    fn lone_sensor(&self, k: usize) -> Option<usize> {
+        let (a, b) = (2 * k, 2 * k + 1);
+        match (self.faulty[a], self.faulty[b]) {
+            (true, false) => Some(b),
+            (false, true) => Some(a),
+            _ => None,
+        }
+    }
+
+    /// One sample of the travel over which each side's lone sensor has read no wall.
+    fn lone_open_track(&mut self, side_mm: [u16; 4]) {
+        let ds = self.v_ref_mm_s.clamp(0, 2_000) * T_S_MS as i32 / 1000;
+        for k in 0..2 {
+            self.lone_open_mm[k] = match self.lone_sensor(k) {
+                Some(i) if side_mm[i] >= WALL_MM => self.lone_open_mm[k].saturating_add(ds),
+                _ => 0,
+            };
+        }
+    }
+
+    /// The sides (left, right) down to one sensor that reads no wall at the reading point
+    /// `s_mm` but not yet believably: neither over [`LONE_OPEN_MM`] of travel nor since an
+    /// edge at the cell's boundary ([`LONE_EDGE_MM`]). One sensor gone blind for a moment
+    /// reads an opening where there is a wall; that side is not mapped.
+    fn lone_open_doubtful(&self, side_mm: [u16; 4], s_mm: i32) -> (bool, bool) {
+        let doubt = |k: usize| {
+            let Some(i) = self.lone_sensor(k) else {
+                return false;
+            };
+            let open = self.lone_open_mm[k];
+            // Where the sensor stood when its reading turned, from the last centre: the
+            // next cell's boundary is at half a cell.
+            let turned_at = s_mm + SENSOR_AHEAD_MM[i] - open;
+            side_mm[i] >= WALL_MM
+                && open < LONE_OPEN_MM
+                && (turned_at - CELL_MM as i32 / 2).abs() > LONE_EDGE_MM
+        };
+        (doubt(0), doubt(1))
     }
 
     /// The sides (left, right) whose pair sees a wall at an angle the held heading does not

@@ -184,6 +184,9 @@ pub struct Robot {
     looked_again: bool,
     /// The robot eased off a side wall since its last motion.
     eased: bool,
+    /// Per side (left, right), the travel over which its lone sensor (the other faulty) has
+    /// read no wall, mm.
+    lone_open_mm: [i32; 2],
 }
 
 impl Robot {
@@ -220,6 +223,7 @@ impl Robot {
             look_wait: 0,
             looked_again: false,
             eased: false,
+            lone_open_mm: [0; 2],
         }
     }
 
@@ -401,6 +405,7 @@ impl Robot {
         match motion {
             Motion::Forward => {
                 self.track.s_um = 0;
+                self.lone_open_mm = [0; 2];
                 self.decided = false;
                 self.junction.reset();
                 self.anchor.drive_begins();
