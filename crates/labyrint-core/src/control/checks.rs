@@ -27,8 +27,9 @@
 //!   readings bearing out the travel for three samples, is remembered (less the travel
 //!   since); a reading [`FRONT_VANISH_MM`] beyond it is not believed, and the remembered wall
 //!   stands in for it over up to [`FRONT_HOLD_UM`] of travel (a second in bursts at 0.3 m/s).
-//!   A turn (the gyro's yaw since the wall was first read past [`TURNED_MRAD`]) forgets
-//!   the wall: the sensor then faces another.
+//!   A turn (the gyro's yaw since the wall was first read past [`TURNED_MRAD`], or its
+//!   rate past [`SPINNING_MRAD_S`]) forgets the wall: the sensor then faces another. (A
+//!   wall learnt from the readings of a spin held a wall that was not there.)
 //! - **The goal**: the floor sensor must see black over 75 mm of forward travel before the
 //!   goal is believed (the goal is a whole 400 mm cell; a dark mark of 5 cm, 51 mm crossed at
 //!   10 degrees, is not). The robot reads a cell 70 mm before its centre, 130 mm into it, so
@@ -65,6 +66,9 @@ pub const FRONT_HOLD_UM: i32 = 400_000;
 const FRONT_STEADY: u8 = 3;
 /// ... within this plus a 16th of the distance, mm.
 const FRONT_NOISE_MM: i32 = 30;
+/// Turning faster than this, the robot spins (the PD law's steering sways it at up to some
+/// 350), and its front sensor sweeps the walls: no wall is remembered, mrad/s.
+pub const SPINNING_MRAD_S: u16 = 600;
 /// Turned by this since the wall was first read, the robot faces another, mrad.
 pub const TURNED_MRAD: i32 = 250;
 
@@ -126,8 +130,12 @@ pub struct SensorChecks {
 /// The reading to pass on for raw sample `r`, after raw sample `last_raw` and the reading
 /// `passed` (see the module docs).
 fn outlier_checked(r: u16, last_raw: u16, passed: u16) -> u16 {
+    // (The confirmation's slack is the two samples' own: two random values near the
+    // sensor's near end, confirmed with the slack of a far reading passed before, got
+    // through as a wall 60 mm ahead.)
     let slack = passed.max(r) / 32;
-    if r.abs_diff(passed) <= STEP_MM + slack || r.abs_diff(last_raw) <= CONFIRM_MM + slack {
+    let confirm_slack = last_raw.max(r) / 32;
+    if r.abs_diff(passed) <= STEP_MM + slack || r.abs_diff(last_raw) <= CONFIRM_MM + confirm_slack {
         r
     } else {
         passed
@@ -236,7 +244,9 @@ impl SensorChecks {
         self.front_turned_mrad = self
             .front_turned_mrad
             .saturating_add(gyro_mrad_s as i32 * T_S_MS as i32 / 1000);
-        if self.front_turned_mrad.abs() > TURNED_MRAD {
+        if self.front_turned_mrad.abs() > TURNED_MRAD
+            || gyro_mrad_s.unsigned_abs() > SPINNING_MRAD_S
+        {
             self.front_wall_um = 0;
             self.front_steady = 0;
             self.front_held_um = 0;

@@ -236,6 +236,12 @@ impl<'a> World<'a> {
         (self.body.x / CELL_M, -self.body.y / CELL_M, self.body.a)
     }
 
+    /// `frame` as the sensor link delivers it: with the `frames` fault, lost (`None`) or
+    /// corrupted on the wire and read back.
+    pub fn over_link(&mut self, frame: SensorFrame) -> Option<SensorFrame> {
+        self.faults.link(frame)
+    }
+
     /// This sample's sensor frame and buttons: the start button is pressed from 0.2 s on,
     /// the package-loaded button once the robot has waited the loading time in `pick_up`.
     pub fn inputs(&mut self) -> Inputs {
@@ -395,7 +401,7 @@ impl Hardware for SimHardware<'_, '_> {
     fn sensor_frame(&mut self) -> Option<SensorFrame> {
         let i = self.world.inputs();
         self.buttons = (i.start, i.loaded);
-        self.world.faults.link(i.frame)
+        self.world.over_link(i.frame)
     }
 
     fn buttons(&mut self) -> (bool, bool) {

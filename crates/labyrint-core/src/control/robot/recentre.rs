@@ -53,6 +53,8 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32) {
         .find(|&(_, sin, cos)| HALF_LENGTH_MM * sin + HALF_WIDTH_MM * cos <= room)
         .unwrap_or(SIDE_ANGLES[3])
 }
+/// The farthest a move to the wall ahead goes, um (the wall was within 400 mm).
+const TO_WALL_MAX_UM: i32 = 220_000;
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
 /// Duty of the spins.
@@ -366,7 +368,10 @@ impl Robot {
             }
             Step::ToWall(target) => {
                 let gap = f.front_mm as i32 - 200;
-                if gap.abs() <= 5 || r.settle > 0 {
+                // (No farther than a wall in range can be: a reading that goes wrong on the
+                // way does not drive the robot down the corridor.)
+                let far = (s_um - r.from_um).abs() > TO_WALL_MAX_UM;
+                if gap.abs() <= 5 || far || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
                 } else {
