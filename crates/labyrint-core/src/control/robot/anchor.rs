@@ -165,7 +165,11 @@ impl Robot {
     /// One sample of the lone sensors' check, driving straight at `v_mm_s` (see the module
     /// docs): re-anchors `yaw_goal` on a side down to one working sensor.
     pub(super) fn lone_anchor(&mut self, side_mm: [u16; 4], v_mm_s: i32) {
-        let theta = (self.track.yaw_mrad - self.yaw_goal_mrad).clamp(-1_000, 1_000);
+        let theta = self
+            .track
+            .yaw_mrad
+            .saturating_sub(self.yaw_goal_mrad)
+            .clamp(-1_000, 1_000);
         let ds_um = v_mm_s.clamp(0, 2_000) * T_S_MS as i32;
         let mut taken = None;
         for (k, (a, b)) in [(0usize, 1usize), (2, 3)].into_iter().enumerate() {
@@ -209,7 +213,7 @@ impl Robot {
             }
         }
         if let Some(wall) = taken {
-            self.yaw_goal_mrad += wall;
+            self.yaw_goal_mrad = self.yaw_goal_mrad.saturating_add(wall);
             self.anchor.lone = [LoneWay::default(); 2];
         }
     }

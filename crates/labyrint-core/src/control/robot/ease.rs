@@ -127,7 +127,7 @@ fn cos_pm(phi: i32) -> i32 {
 /// The largest angle off the corridor a gap allows, mrad: `(g - margin) / 125 mm` rad, less
 /// what the corridor's heading may be wrong by.
 fn allowed_mrad(gap_um: i32) -> i32 {
-    ((gap_um - MARGIN_UM) / 125 - HEADING_DOUBT_MRAD).clamp(0, CAP_MRAD)
+    (gap_um.saturating_sub(MARGIN_UM) / 125 - HEADING_DOUBT_MRAD).clamp(0, CAP_MRAD)
 }
 
 impl Robot {
@@ -184,7 +184,7 @@ impl Robot {
             e.measured += 1;
             if e.measured == MEASURE_TICKS {
                 let n = MEASURE_TICKS as i32;
-                e.base = yaw + e.sum_diff * 1000 / (n * D_MM as i32);
+                e.base = yaw.saturating_add(e.sum_diff * 1000 / (n * D_MM as i32));
                 let gap_mm = (200 - e.sum_mean / n + GAP_BIAS_MM).clamp(2, 40);
                 e.gap_um = gap_mm * 1000;
                 e.left_um = (100 - gap_mm) * 1000;
@@ -194,13 +194,16 @@ impl Robot {
             return (stopped(), stopped());
         }
         // Dead reckoning: the sideways move and the way along the corridor.
-        let phi = (yaw - e.base) * e.away;
-        let ds = s_um - e.last_um;
+        // (Within bounds that cannot overflow, whatever the inputs: the core is built with
+        // overflow checks.)
+        let phi = yaw.saturating_sub(e.base).clamp(-4_000, 4_000) * e.away;
+        let ds = s_um.saturating_sub(e.last_um).clamp(-100_000, 100_000);
         e.last_um = s_um;
         let off = ds * sin_pm(phi) / 1000;
-        e.gap_um += off;
-        e.left_um -= off;
-        e.along_um += ds * cos_pm(phi) / 1000;
+        e.gap_um = e.gap_um.saturating_add(off);
+        e.left_um = e.left_um.saturating_sub(off);
+        e.along_um = e.along_um.saturating_add(ds * cos_pm(phi) / 1000);
+        let rate = rate.clamp(-100_000, 100_000);
         if !e.aligned {
             // Spin to the corridor's heading, and settle.
             // (Once under way, until the angle to go changes sign: a spin that small
@@ -276,7 +279,7 @@ impl Robot {
             e.passes += 1;
             return (stopped(), stopped());
         }
-        let target = e.base + want * e.away;
+        let target = e.base.saturating_add(want * e.away);
         let fwd = e.forward;
         self.straight(target, fwd)
     }

@@ -312,7 +312,9 @@ impl Robot {
             / over(super::io::duty_for(p, p.speed_mm_s as i32));
         let v = MOVE_DUTY;
         let third = v as i32 / 3;
-        let err = target - self.track.yaw_mrad;
+        let err = target
+            .saturating_sub(self.track.yaw_mrad)
+            .clamp(-100_000, 100_000);
         let r = &mut self.recentring;
         if r.integral_fwd != fwd {
             r.integral_fwd = fwd;
@@ -347,7 +349,8 @@ impl Robot {
         let r = &mut self.recentring;
         match step {
             Step::Spin(target) => {
-                let to_go = target - yaw - rate * 60 / 1000;
+                let to_go = target.saturating_sub(yaw).clamp(-100_000, 100_000)
+                    - rate.clamp(-100_000, 100_000) * 60 / 1000;
                 if to_go.abs() < 15 || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
@@ -358,7 +361,7 @@ impl Robot {
                 }
             }
             Step::Straight(len, target) => {
-                let done = s_um - r.from_um;
+                let done = s_um.saturating_sub(r.from_um);
                 if (len >= 0 && done >= len) || (len < 0 && done <= len) || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
@@ -370,7 +373,7 @@ impl Robot {
                 let gap = f.front_mm as i32 - 200;
                 // (No farther than a wall in range can be: a reading that goes wrong on the
                 // way does not drive the robot down the corridor.)
-                let far = (s_um - r.from_um).abs() > TO_WALL_MAX_UM;
+                let far = s_um.saturating_sub(r.from_um).unsigned_abs() > TO_WALL_MAX_UM as u32;
                 if gap.abs() <= 5 || far || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
