@@ -367,6 +367,15 @@ impl Robot {
         self.track.s_um = 0;
         self.decided = false;
         self.state = match self.pending.take() {
+            Some(m @ Motion::Turn(_)) if self.tight(f) => {
+                // Rolled in beside a wall (drifted off the line in the open, or knocked):
+                // too near it to turn; ease off it first.
+                self.anchor.knocked = false;
+                match self.ease_off_then(f, Some(m)) {
+                    Some(s) => s,
+                    None => self.start_motion(m),
+                }
+            }
             Some(m @ Motion::Turn(_))
                 if core::mem::take(&mut self.anchor.knocked)
                     || (f.front_mm as i32) < CELL_MM as i32 / 2 - OFF_CENTRE_MM =>

@@ -32,6 +32,7 @@ use super::{MotorCommand, Robot, State};
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, D_MM, SIDE_MAX_MM};
 use crate::mapping::cell::Turn;
+use crate::mapping::mission::Motion;
 
 /// A working side sensor reading within this puts its side tight, mm: the sensors read no
 /// nearer than 40 mm (38 with noise), so the body may stand anywhere from touching the wall
@@ -131,15 +132,36 @@ fn allowed_mrad(gap_um: i32) -> i32 {
 }
 
 impl Robot {
+    /// Whether one side is tight (a working sensor within [`TIGHT_MM`]) and not both.
+    pub(super) fn tight(&self, f: &SensorFrame) -> bool {
+        let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
+        (tight(0) || tight(1)) != (tight(2) || tight(3))
+    }
+
     /// At rest on a centre, before reading the walls: if one side is tight (and not both),
     /// the ease that takes the body off that wall (the state to go to), else `None`.
     pub(super) fn ease_off(&mut self, f: &SensorFrame) -> Option<State> {
+        self.ease_off_then(f, None)
+    }
+
+    /// The same before `then`, a motion already decided (a turn decided on the move, the
+    /// robot rolled in beside a wall): the ease, then the motion (re-centred first if need
+    /// be) instead of a new decision.
+    pub(super) fn ease_off_then(&mut self, f: &SensorFrame, then: Option<Motion>) -> Option<State> {
         let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
         let (l, r) = (tight(0) || tight(1), tight(2) || tight(3));
         if l == r {
             return None;
         }
-        let (cell, heading) = self.mission.pose();
+        // The mission's pose faces where a turn decided will: the heading now is that
+        // turned back.
+        let (cell, after) = self.mission.pose();
+        let heading = match then {
+            Some(Motion::Turn(Turn::Left)) => after.turned(Turn::Right),
+            Some(Motion::Turn(Turn::Right)) => after.turned(Turn::Left),
+            Some(Motion::Turn(Turn::Around)) => after.turned(Turn::Around),
+            _ => after,
+        };
         let behind_open = self
             .mission
             .map()
@@ -152,7 +174,9 @@ impl Robot {
             spinning: true,
             ..Ease::default()
         };
-        Some(self.plan_ease())
+        self.recentring =
+            super::recentre::Recentre::ease(self.recentring.ease, self.track.s_um, then);
+        Some(State::Recentre)
     }
 
     /// `Recentre` in its ease step: one tick. Once the ease is over it settles (the spin
@@ -282,13 +306,6 @@ impl Robot {
         let target = e.base.saturating_add(want * e.away);
         let fwd = e.forward;
         self.straight(target, fwd)
-    }
-
-    /// The ease as the re-centring's steps: the ease, the spin back to the corridor's
-    /// heading, the drive back along it (filled in once the ease is over), then `Decide`.
-    fn plan_ease(&mut self) -> State {
-        self.recentring = super::recentre::Recentre::ease(self.recentring.ease, self.track.s_um);
-        State::Recentre
     }
 }
 

@@ -97,15 +97,16 @@ pub(super) struct Recentre {
 
 impl Recentre {
     /// The ease off a side wall ([`super::ease`]), begun at `s_um`; the spin back and the
-    /// drive back are filled in once it is over, and then the robot decides again.
-    pub(super) fn ease(ease: super::ease::Ease, s_um: i32) -> Recentre {
+    /// drive back are filled in once it is over, and then the robot decides again, or, with
+    /// a motion `then` already decided, re-centres for it if need be and carries it out.
+    pub(super) fn ease(ease: super::ease::Ease, s_um: i32, then: Option<Motion>) -> Recentre {
         Recentre {
             steps: [Some(Step::Ease), None, None, None],
             at: 0,
             from_um: s_um,
             settle: 0,
-            then: None,
-            look_again: false,
+            then,
+            look_again: then.is_some(),
             ease,
             integral: 0,
             integral_fwd: true,
