@@ -96,6 +96,8 @@ pub(super) struct Ease {
     passes: u8,
     /// Spun to the corridor's heading, the ticks settled since, and how far to creep, um.
     aligned: bool,
+    /// The creep is done (backward passes later go behind where it began).
+    crept: bool,
     spin_sign: i32,
     settled: u8,
     creep_um: i32,
@@ -255,9 +257,12 @@ impl Robot {
             }
             return (stopped(), stopped());
         }
-        if e.along_um < e.creep_um {
-            let base = e.base;
-            return self.straight(base, true);
+        if !e.crept {
+            if e.along_um < e.creep_um {
+                let base = e.base;
+                return self.straight(base, true);
+            }
+            e.crept = true;
         }
         // The near wall in range again: the body is clear of it. (Where the wall gives way
         // to an opening, dead reckoning goes on: the wall comes back.)
