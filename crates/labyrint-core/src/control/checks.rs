@@ -443,4 +443,54 @@ mod tests {
         // Standing on it keeps it.
         assert!(c.check(&black, 0).frame.on_goal);
     }
+
+    #[test]
+    fn a_wall_ahead_stands_in_for_a_front_sensor_gone_blind_until_a_spin() {
+        let mut c = SensorChecks::default();
+        let at = |front: u16, gyro: i16| SensorFrame {
+            side_mm: [100; 4],
+            front_mm: front,
+            gyro_mrad_s: gyro,
+            ..SensorFrame::default()
+        };
+        // Driving at a wall 500 mm ahead, 6 mm a sample.
+        let mut d = 500u16;
+        for _ in 0..10 {
+            c.check(&at(d, 0), 6000);
+            d -= 6;
+        }
+        // The sensor reads nothing in range for a second: the wall is where it was, less the
+        // travel (one sample late, as any step).
+        c.check(&at(800, 0), 6000);
+        for k in 1..=40u16 {
+            let got = c.check(&at(800, 0), 6000).frame.front_mm;
+            let want = d - 6 * (k + 1);
+            assert!(got.abs_diff(want) <= 12, "sample {k}: {got}, not {want}");
+        }
+        // Not beyond the hold's travel: the reading is believed again.
+        for _ in 0..40 {
+            c.check(&at(800, 0), 6000);
+        }
+        assert_eq!(c.check(&at(800, 0), 6000).frame.front_mm, 800);
+        // A spin forgets the wall: the sensor then faces another.
+        let mut c = SensorChecks::default();
+        for k in 0..10u16 {
+            c.check(&at(400 - 6 * k, 0), 6000);
+        }
+        c.check(&at(340, 1500), 0);
+        c.check(&at(800, 1500), 0);
+        assert_eq!(c.check(&at(800, 1500), 0).frame.front_mm, 800);
+    }
+
+    #[test]
+    fn two_random_values_near_the_front_sensors_near_end_do_not_pass_as_a_wall() {
+        let mut c = SensorChecks::default();
+        for _ in 0..3 {
+            c.check(&frame([100; 4], 800), 6000);
+        }
+        // (They once passed with the slack of the far reading before them: 800 / 32.)
+        assert_eq!(c.check(&frame([100; 4], 52), 6000).frame.front_mm, 800);
+        assert_eq!(c.check(&frame([100; 4], 83), 6000).frame.front_mm, 800);
+        assert_eq!(c.check(&frame([100; 4], 800), 6000).frame.front_mm, 800);
+    }
 }

@@ -571,6 +571,22 @@ mod tests {
         assert_eq!(m.failure(), first);
         assert!(first.is_some());
     }
+
+    #[test]
+    fn forward_into_a_cell_left_unexplored_is_a_look_again() {
+        // Facing a cell a contradicting reading sent back to unexplored: no blind drive.
+        let mut k = Known::new();
+        let ahead = k.cell.step(k.heading);
+        assert!(k.map.is_unexplored(ahead));
+        let (cell, moves) = (k.cell, k.moves);
+        let h = k.heading;
+        assert_eq!(go(&mut k, h), Motion::Turn(Turn::Straight));
+        assert_eq!((k.cell, k.moves), (cell, moves), "the pose moved");
+        // Seen open: forward.
+        k.map.set(ahead, crate::mapping::map::Knowledge::Open);
+        assert_eq!(go(&mut k, h), Motion::Forward);
+        assert_eq!(k.cell, ahead);
+    }
 }
 
 #[cfg(test)]

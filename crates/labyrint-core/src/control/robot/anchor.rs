@@ -298,4 +298,43 @@ mod tests {
         r.reanchor([105, 75, 100, 100]);
         assert!(r.anchor.knocked);
     }
+
+    #[test]
+    fn a_lone_sensor_tells_the_walls_direction_over_its_way() {
+        // The right pair down to its rear sensor (the front one stuck). The right wall comes
+        // 1 mm nearer every 6 mm driven: the nose points 167 mrad toward it, the corridor
+        // lies 167 mrad left of the heading held.
+        let mut r = cruising();
+        r.faulty = [false, false, false, true];
+        let mut d = 150i32;
+        let mut samples = 0;
+        while r.yaw_goal_mrad == 0 && samples < 200 {
+            r.lone_anchor([100, 100, d as u16, d as u16], 300);
+            d -= 1;
+            samples += 1;
+        }
+        // Over 300 mm (50 samples of 6 mm): the heading taken, within its noise.
+        assert_eq!(samples, 50);
+        assert!(
+            (r.yaw_goal_mrad - 167).abs() <= 5,
+            "goal {}",
+            r.yaw_goal_mrad
+        );
+        // A wall the held heading bears out moves nothing.
+        let mut r = cruising();
+        r.faulty = [true, false, false, false];
+        for _ in 0..200 {
+            r.lone_anchor([100, 100, 300, 300], 300);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0);
+        // A step in the reading (a dark panel's boundary: 30 mm, 100 mrad over the way)
+        // begins the way again: 40 samples, a step, 40 more, never 50 in a row.
+        let mut r = cruising();
+        r.faulty = [false, false, false, true];
+        for k in 0..120 {
+            let d = 120 + 30 * ((k / 40) % 2);
+            r.lone_anchor([100, 100, d as u16, 300], 300);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0, "took an angle across a step");
+    }
 }

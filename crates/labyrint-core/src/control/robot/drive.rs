@@ -474,4 +474,43 @@ mod tests {
         let o = observe(&f, 0, (false, false));
         assert!(!o.left_blocked && o.right_blocked);
     }
+
+    #[test]
+    fn a_lone_sensor_reading_no_wall_is_believed_only_when_it_may_be() {
+        use crate::control::robot::Params;
+        use crate::{Mission, StopRule, Strategy};
+        let mut r = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        r.v_ref_mm_s = 300;
+        // The right front sensor faulty: the rear one (60 mm behind the centre) is alone.
+        r.faulty = [false, false, false, true];
+        let open = [100, 100, 300, 300];
+        let s = CELL_MM as i32 - DECIDE_BEFORE_MM;
+        // It turned to no wall 150 mm ago, the robot 180 mm from the last centre (the
+        // sensor at 120): mid-cell, where no wall ends. Not believed.
+        r.lone_open_mm = [0, 150];
+        assert_eq!(r.lone_open_doubtful(open, s), (false, true));
+        // At the boundary (turned 70 mm ago: the sensor stood at 200): believed.
+        r.lone_open_mm = [0, 70];
+        assert_eq!(r.lone_open_doubtful(open, s), (false, false));
+        // Over a long way: believed, wherever it began.
+        r.lone_open_mm = [0, LONE_OPEN_MM];
+        assert_eq!(r.lone_open_doubtful(open, s), (false, false));
+        // A wall read, or both sensors working: nothing in doubt.
+        r.lone_open_mm = [0, 100];
+        assert_eq!(r.lone_open_doubtful([100; 4], s), (false, false));
+        r.faulty = [false; 4];
+        assert_eq!(r.lone_open_doubtful(open, s), (false, false));
+        // The travel is counted while the lone sensor reads no wall, and forgotten at a wall.
+        r.faulty = [false, false, false, true];
+        r.lone_open_mm = [0, 0];
+        for _ in 0..10 {
+            r.lone_open_track(open);
+        }
+        assert_eq!(r.lone_open_mm, [0, 60]);
+        r.lone_open_track([100; 4]);
+        assert_eq!(r.lone_open_mm, [0, 0]);
+    }
 }
