@@ -22,10 +22,15 @@ fn tsea56() -> Vec<PathBuf> {
 
 /// Runs the matrix; returns the rows by fault name.
 fn matrix(mazes: &[PathBuf], level: &str) -> Vec<Value> {
+    matrix_with(mazes, level, &["--seeds", "1"], 12)
+}
+
+/// Runs the matrix with more options, expecting `n_rows` rows.
+fn matrix_with(mazes: &[PathBuf], level: &str, more: &[&str], n_rows: usize) -> Vec<Value> {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_labyrint"));
-    cmd.args([
-        "faults", "--seeds", "1", "--level", level, "--json", "--mazes",
-    ]);
+    cmd.args(["faults", "--level", level, "--json"]);
+    cmd.args(more);
+    cmd.arg("--mazes");
     cmd.args(mazes);
     let out = cmd.output().expect("run labyrint faults");
     assert!(
@@ -38,7 +43,7 @@ fn matrix(mazes: &[PathBuf], level: &str) -> Vec<Value> {
         .lines()
         .map(|l| serde_json::from_str(l).expect("a JSON row"))
         .collect();
-    assert_eq!(rows.len(), 12, "the clean row and eleven faults");
+    assert_eq!(rows.len(), n_rows, "the clean row and the faults");
     for r in &rows {
         for k in [
             "fault",
@@ -129,6 +134,40 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("floor-false", 20),
             ("frames", 20),
             ("bump", 7),
+        ],
+        "severe",
+    );
+}
+
+/// The placements, dead and frozen sensors that only seeds 2 and 3 bring (a body touching
+/// the start square's side wall, the front sensor among those off in bursts), at the
+/// judged mismatch of +-10 %.
+#[test]
+fn severe_sensor_and_placement_faults_over_three_seeds() {
+    let rows = matrix_with(
+        &tsea56()[..20],
+        "severe",
+        &[
+            "--seeds",
+            "3",
+            "--mismatch",
+            "0.10",
+            "--only",
+            "placement,ir-off,ir-stuck",
+        ],
+        4,
+    );
+    for r in &rows {
+        assert_eq!(r["runs"], 60);
+        assert_eq!(r["false_proofs"], 0, "a false proof at severe level: {r}");
+    }
+    check(
+        &rows,
+        &[
+            ("none", 60),
+            ("placement", 56),
+            ("ir-off", 57),
+            ("ir-stuck", 57),
         ],
         "severe",
     );
