@@ -123,8 +123,8 @@ pub struct SensorChecks {
     front_wall_um: i32,
     front_steady: u8,
     front_held_um: i32,
-    /// The gyro's yaw since the wall was first read, mrad.
-    front_turned_mrad: i32,
+    /// The gyro's readings summed since the wall was first read, mrad/s (a tick each).
+    front_turned: i32,
 }
 
 /// The reading to pass on for raw sample `r`, after raw sample `last_raw` and the reading
@@ -238,13 +238,13 @@ impl SensorChecks {
 impl SensorChecks {
     /// The front reading to pass on for `front` (after the outlier check), with the gyro's
     /// reading and the travel since the last frame (see the module docs).
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn front_checked(&mut self, front: u16, gyro_mrad_s: i16, ds_um: i32) -> u16 {
         // The heading since the wall was read (the PD law's steering sways it by tens of
-        // mrad; a turn is a quarter of 6283).
-        self.front_turned_mrad = self
-            .front_turned_mrad
-            .saturating_add(gyro_mrad_s as i32 * T_S_MS as i32 / 1000);
-        if self.front_turned_mrad.abs() > TURNED_MRAD
+        // mrad; a turn is a quarter of 6283), summed in mrad/s a tick (no division on the
+        // chip: a turn of `TURNED_MRAD` is that times 1000 / T_S).
+        self.front_turned = self.front_turned.saturating_add(gyro_mrad_s as i32);
+        if self.front_turned.unsigned_abs() > (TURNED_MRAD * 1000 / T_S_MS as i32) as u32
             || gyro_mrad_s.unsigned_abs() > SPINNING_MRAD_S
         {
             self.front_wall_um = 0;
@@ -252,32 +252,40 @@ impl SensorChecks {
             self.front_held_um = 0;
         }
         let known = self.front_wall_um > 0;
+        if !known && front >= FRONT_KEEP_MM {
+            // Nothing remembered and no wall near: the common case, and quick.
+            return front;
+        }
         if known {
             self.front_wall_um = self.front_wall_um.saturating_sub(ds_um).max(1);
         }
-        let predicted = self.front_wall_um / 1000;
-        let r = front as i32;
+        // (In um throughout: a product, not a division, a tick.)
+        let predicted_um = self.front_wall_um;
+        let r_um = front as i32 * 1000;
         if known
             && self.front_steady >= FRONT_STEADY
-            && r > predicted + FRONT_VANISH_MM
+            && r_um > predicted_um + FRONT_VANISH_MM * 1000
             && self.front_held_um < FRONT_HOLD_UM
         {
-            self.front_held_um = self.front_held_um.saturating_add(ds_um.abs());
-            return predicted as u16;
+            self.front_held_um = self
+                .front_held_um
+                .saturating_add(ds_um.unsigned_abs() as i32);
+            return (predicted_um / 1000) as u16;
         }
         self.front_held_um = 0;
         if front < FRONT_KEEP_MM {
             // (Within the unit's noise at the distance: a Sharp reading of 350 mm moves by
             // 20 mm from one measurement to the next.)
-            let borne_out = known && (r - predicted).abs() <= FRONT_NOISE_MM + r / 16;
+            let slack_um = (FRONT_NOISE_MM + (front >> 4) as i32) * 1000;
+            let borne_out = known && (r_um - predicted_um).unsigned_abs() <= slack_um as u32;
             self.front_steady = if borne_out {
                 self.front_steady.saturating_add(1)
             } else {
                 0
             };
-            self.front_wall_um = r * 1000;
+            self.front_wall_um = r_um;
             if !borne_out {
-                self.front_turned_mrad = 0;
+                self.front_turned = 0;
             }
         } else {
             self.front_wall_um = 0;

@@ -60,9 +60,10 @@ struct LoneWay {
     /// Its reading at the way's start and last, mm (0: no way under way).
     first_mm: i32,
     last_mm: i32,
-    /// The way so far, um, and the heading against the held one summed over it, mrad mm.
+    /// The way so far, um, and the heading against the held one times the speed, summed
+    /// over it a tick, mrad mm/s (divided by 1000 / T_S it is mrad mm).
     way_um: i32,
-    theta_mm: i32,
+    theta_v: i32,
 }
 
 /// What the re-anchoring remembers.
@@ -85,6 +86,7 @@ pub(super) struct Anchor {
 impl Robot {
     /// One sample of the check, while driving straight: re-anchors `yaw_goal` on the walls
     /// when they have disagreed with it long enough.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn reanchor(&mut self, side_mm: [u16; 4]) {
         let [v1, v2, h1, h2] = side_mm.map(|x| x as i32);
         let steady = |a: usize, b: usize| {
@@ -164,7 +166,13 @@ impl Robot {
 impl Robot {
     /// One sample of the lone sensors' check, driving straight at `v_mm_s` (see the module
     /// docs): re-anchors `yaw_goal` on a side down to one working sensor.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn lone_anchor(&mut self, side_mm: [u16; 4], v_mm_s: i32) {
+        if self.faulty == [false; 4] {
+            // (The common case, and the step's time is counted: nothing to do.)
+            self.anchor.lone = [LoneWay::default(); 2];
+            return;
+        }
         let theta = self
             .track
             .yaw_mrad
@@ -197,13 +205,14 @@ impl Robot {
             }
             w.last_mm = d;
             w.way_um = w.way_um.saturating_add(ds_um);
-            w.theta_mm = w.theta_mm.saturating_add(theta * ds_um / 1000);
+            // (mrad times mm/s a tick: no division on the chip; at most 2e6 a tick.)
+            w.theta_v = w.theta_v.saturating_add(theta * v_mm_s.clamp(0, 2_000));
             if w.way_um >= LONE_MM * 1000 {
                 // The mean heading against the held one, and what the reading's change says
                 // of the heading against the wall: nose toward the left wall, its reading
                 // falls; toward the right wall, the right one falls.
-                let way_mm = w.way_um / 1000;
-                let mean = w.theta_mm / way_mm;
+                let way_mm = (w.way_um / 1000).max(1);
+                let mean = w.theta_v / (way_mm * (1000 / T_S_MS as i32));
                 let slope = (d - w.first_mm) * 1000 / way_mm;
                 let wall = if k == 0 { mean + slope } else { mean - slope };
                 *w = LoneWay::default();

@@ -219,6 +219,7 @@ impl Robot {
     /// gyro holding the limit instead of the PD law's wish); as the robot rolls at that angle
     /// it moves away and the limit grows. A reading of 38 mm (the sensor's near end) counts
     /// as a body 3 mm off.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn clearance_guard(&self, side_mm: [u16; 4], u: i32, v: u8) -> i32 {
         let near = |a: usize, b: usize| {
             let (x1, x2) = (side_mm[a] as i32, side_mm[b] as i32);
@@ -249,6 +250,7 @@ impl Robot {
     /// counts as no wall this sample, so the other side or the gyro steers. A pair with a
     /// faulty sensor has no angle to compare (the checks copied the partner's reading): its
     /// side counts as no wall while the working sensor's reading is on the move.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
         let mut out = side_mm;
         for (a, b) in [(0, 1), (2, 3)] {
@@ -309,12 +311,18 @@ impl Robot {
         }
     }
 
-    /// One sample of the travel over which each side's lone sensor has read no wall.
+    /// One sample of the travel over which each side's lone sensor has read no wall (um:
+    /// mm/s times ms, no division on the chip).
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn lone_open_track(&mut self, side_mm: [u16; 4]) {
-        let ds = self.v_ref_mm_s.clamp(0, 2_000) * T_S_MS as i32 / 1000;
+        if self.faulty == [false; 4] {
+            self.lone_open_um = [0; 2];
+            return;
+        }
+        let ds_um = self.v_ref_mm_s.clamp(0, 2_000) * T_S_MS as i32;
         for k in 0..2 {
-            self.lone_open_mm[k] = match self.lone_sensor(k) {
-                Some(i) if side_mm[i] >= WALL_MM => self.lone_open_mm[k].saturating_add(ds),
+            self.lone_open_um[k] = match self.lone_sensor(k) {
+                Some(i) if side_mm[i] >= WALL_MM => self.lone_open_um[k].saturating_add(ds_um),
                 _ => 0,
             };
         }
@@ -324,12 +332,13 @@ impl Robot {
     /// `s_mm` but not yet believably: neither over [`LONE_OPEN_MM`] of travel nor since an
     /// edge at the cell's boundary ([`LONE_EDGE_MM`]). One sensor gone blind for a moment
     /// reads an opening where there is a wall; that side is not mapped.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn lone_open_doubtful(&self, side_mm: [u16; 4], s_mm: i32) -> (bool, bool) {
         let doubt = |k: usize| {
             let Some(i) = self.lone_sensor(k) else {
                 return false;
             };
-            let open = self.lone_open_mm[k];
+            let open = self.lone_open_um[k] / 1000;
             // Where the sensor stood when its reading turned, from the last centre: the
             // next cell's boundary is at half a cell.
             let turned_at = s_mm + SENSOR_AHEAD_MM[i] - open;
@@ -490,27 +499,27 @@ mod tests {
         let s = CELL_MM as i32 - DECIDE_BEFORE_MM;
         // It turned to no wall 150 mm ago, the robot 180 mm from the last centre (the
         // sensor at 120): mid-cell, where no wall ends. Not believed.
-        r.lone_open_mm = [0, 150];
+        r.lone_open_um = [0, 150_000];
         assert_eq!(r.lone_open_doubtful(open, s), (false, true));
         // At the boundary (turned 70 mm ago: the sensor stood at 200): believed.
-        r.lone_open_mm = [0, 70];
+        r.lone_open_um = [0, 70_000];
         assert_eq!(r.lone_open_doubtful(open, s), (false, false));
         // Over a long way: believed, wherever it began.
-        r.lone_open_mm = [0, LONE_OPEN_MM];
+        r.lone_open_um = [0, LONE_OPEN_MM * 1000];
         assert_eq!(r.lone_open_doubtful(open, s), (false, false));
         // A wall read, or both sensors working: nothing in doubt.
-        r.lone_open_mm = [0, 100];
+        r.lone_open_um = [0, 100_000];
         assert_eq!(r.lone_open_doubtful([100; 4], s), (false, false));
         r.faulty = [false; 4];
         assert_eq!(r.lone_open_doubtful(open, s), (false, false));
         // The travel is counted while the lone sensor reads no wall, and forgotten at a wall.
         r.faulty = [false, false, false, true];
-        r.lone_open_mm = [0, 0];
+        r.lone_open_um = [0, 0];
         for _ in 0..10 {
             r.lone_open_track(open);
         }
-        assert_eq!(r.lone_open_mm, [0, 60]);
+        assert_eq!(r.lone_open_um, [0, 60_000]);
         r.lone_open_track([100; 4]);
-        assert_eq!(r.lone_open_mm, [0, 0]);
+        assert_eq!(r.lone_open_um, [0, 0]);
     }
 }

@@ -135,6 +135,7 @@ fn allowed_mrad(gap_um: i32) -> i32 {
 
 impl Robot {
     /// Whether one side is tight (a working sensor within [`TIGHT_MM`]) and not both.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn tight(&self, f: &SensorFrame) -> bool {
         let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
         (tight(0) || tight(1)) != (tight(2) || tight(3))
@@ -183,6 +184,7 @@ impl Robot {
 
     /// `Recentre` in its ease step: one tick. Once the ease is over it settles (the spin
     /// back and the drive back are then the next steps).
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn ease_tick(&mut self, f: &SensorFrame, rate: i32) -> (MotorCommand, MotorCommand) {
         let yaw = self.track.yaw_mrad;
         let s_um = self.track.s_um;

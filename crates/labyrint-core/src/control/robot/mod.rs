@@ -21,6 +21,11 @@
 //! | `ease.rs` | easing off a side wall too near to turn beside (placed, or knocked) |
 //! | `anchor.rs` | the heading re-anchored on the walls after a knock |
 //! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
+//!
+//! The larger parts of the step (the ease, the re-centring's steps, the re-anchoring, the
+//! front sensor's check, the odometry) are marked `#[inline(never)]`: inlined into the
+//! firmware's loop they made its code 6 KB larger (100.8 KB, over the 96 KB flash budget);
+//! out of line, 94.8 KB, and the step's worst case 19,441 cycles of its 20,000.
 
 mod anchor;
 mod drive;
@@ -185,8 +190,8 @@ pub struct Robot {
     /// The robot eased off a side wall since its last motion.
     eased: bool,
     /// Per side (left, right), the travel over which its lone sensor (the other faulty) has
-    /// read no wall, mm.
-    lone_open_mm: [i32; 2],
+    /// read no wall, um.
+    lone_open_um: [i32; 2],
 }
 
 impl Robot {
@@ -223,7 +228,7 @@ impl Robot {
             look_wait: 0,
             looked_again: false,
             eased: false,
-            lone_open_mm: [0; 2],
+            lone_open_um: [0; 2],
         }
     }
 
@@ -405,7 +410,7 @@ impl Robot {
         match motion {
             Motion::Forward => {
                 self.track.s_um = 0;
-                self.lone_open_mm = [0; 2];
+                self.lone_open_um = [0; 2];
                 self.decided = false;
                 self.junction.reset();
                 self.anchor.drive_begins();

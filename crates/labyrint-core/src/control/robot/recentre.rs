@@ -253,6 +253,7 @@ impl Robot {
     }
 
     /// `Recentre`: one step of the manoeuvre a tick; the motion asked for once it is done.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn recentre(&mut self, f: &SensorFrame, rate: i32) -> (MotorCommand, MotorCommand) {
         let r = &mut self.recentring;
         let Some(step) = r.steps.get(r.at as usize).copied().flatten() else {
@@ -339,6 +340,7 @@ impl Robot {
     }
 
     /// One tick of a spin or a straight step of the re-centring.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     fn recentre_step(
         &mut self,
         step: Step,

@@ -57,6 +57,7 @@ const EDGE_AGREE_UM: i32 = 20_000;
 impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
     /// the gyro's bias, mrad/s, and the forward travel since the last frame, um.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn update(&mut self, f: &SensorFrame) -> (i32, i32) {
         // Odometry: distance along the track from the encoders' mean.
         let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
@@ -142,6 +143,7 @@ impl Tracking {
     /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
     /// (to where the robot was a sample ago, when the edge was passed, and the travel since):
     /// within 60 mm at once, within 150 mm when the next edge agrees.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
         // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
