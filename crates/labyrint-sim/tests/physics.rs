@@ -114,7 +114,8 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
 }
 
 /// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.48 mm, max 3.80 mm,
-/// none missed, 6 invented.
+/// none missed, 7 invented (6 before the re-centring's heading hold took an integral: one run
+/// takes another way after its start's re-centring).
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -124,7 +125,7 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         rms_doc_mm: 0.5,
         max_doc_mm: 3.85,
         missed_max: 0,
-        invented_max: 6,
+        invented_max: 7,
     });
 }
 

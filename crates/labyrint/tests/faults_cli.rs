@@ -124,7 +124,7 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
         &[
             ("none", 20),
             ("placement", 20),
-            ("ir-garbage", 19),
+            ("ir-garbage", 20),
             ("ir-off", 20),
             ("ir-stuck", 18),
             ("ir-wrong", 20),

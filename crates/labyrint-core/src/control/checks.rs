@@ -130,11 +130,11 @@ pub struct SensorChecks {
 /// The reading to pass on for raw sample `r`, after raw sample `last_raw` and the reading
 /// `passed` (see the module docs).
 fn outlier_checked(r: u16, last_raw: u16, passed: u16) -> u16 {
-    // (The confirmation's slack is the two samples' own: two random values near the
-    // sensor's near end, confirmed with the slack of a far reading passed before, got
-    // through as a wall 60 mm ahead.)
+    // (The confirmation's slack is at most a side reading's, 9 mm: two random values near
+    // the front sensor's near end, confirmed with the 25 mm of a far front reading passed
+    // before, got through as a wall 60 mm ahead.)
     let slack = passed.max(r) / 32;
-    let confirm_slack = last_raw.max(r) / 32;
+    let confirm_slack = passed.max(r).min(SIDE_MAX_MM) / 32;
     if r.abs_diff(passed) <= STEP_MM + slack || r.abs_diff(last_raw) <= CONFIRM_MM + confirm_slack {
         r
     } else {

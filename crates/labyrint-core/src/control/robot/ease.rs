@@ -26,8 +26,7 @@
 //! With no far wall in range there is nothing to take the heading and the gap from, and the
 //! robot goes on as it stands.
 
-use super::io::{backward, forward, stopped};
-use super::recentre::SPIN_DUTY;
+use super::io::{backward, forward, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, D_MM, SIDE_MAX_MM};
@@ -177,9 +176,7 @@ impl Robot {
             spinning: true,
             ..Ease::default()
         };
-        self.recentring =
-            super::recentre::Recentre::ease(self.recentring.ease, self.track.s_um, then);
-        Some(State::Recentre)
+        Some(self.begin_ease(then))
     }
 
     /// `Recentre` in its ease step: one tick. Once the ease is over it settles (the spin

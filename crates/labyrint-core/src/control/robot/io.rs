@@ -64,6 +64,9 @@ impl Default for Params {
     }
 }
 
+/// Duty of the spins on the spot of the re-centring and the ease.
+pub(super) const SPIN_DUTY: u8 = 80;
+
 /// One motor's command: an 8-bit PWM duty and a direction bit.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct MotorCommand {

@@ -12,7 +12,7 @@
 //! Then the turn goes ahead as asked. Each step is a spin or a straight drive by gyro and
 //! encoders; the stall check watches them as it watches every motion.
 
-use super::io::{backward, forward, stopped};
+use super::io::{backward, forward, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
 use crate::control::pd::CENTRED_MM;
@@ -57,8 +57,6 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32) {
 const TO_WALL_MAX_UM: i32 = 220_000;
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
-/// Duty of the spins.
-pub(super) const SPIN_DUTY: u8 = 80;
 
 /// One step of the manoeuvre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -293,6 +291,13 @@ impl Robot {
             r.from_um = self.track.s_um;
         }
         cmds
+    }
+
+    /// Begins the ease off a side wall that `self.recentring.ease` holds
+    /// ([`super::ease`]), then `then` (see [`Recentre::ease`]).
+    pub(super) fn begin_ease(&mut self, then: Option<Motion>) -> State {
+        self.recentring = Recentre::ease(self.recentring.ease, self.track.s_um, then);
+        State::Recentre
     }
 
     /// Straight at [`MOVE_DUTY`] holding `target`, mrad, forward or backward: a duty step
