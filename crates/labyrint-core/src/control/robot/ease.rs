@@ -19,9 +19,11 @@
 //! 4. at a wall ahead it stops, spins to the mirror angle (backward, the front corner is
 //!    the one that swings in) and eases on backward, no farther back than it came (or into
 //!    a known open cell behind);
-//! 5. once off by the whole offset (or once the near wall reads [`CLEAR_MM`]) it spins back to the corridor's heading (the corner by
-//!    the wall moves away as it does) and drives back to where it crept to along the
-//!    corridor; then it decides again, near the centre, where the recentring before a turn fits.
+//! 5. once off by the whole offset (or once the near wall reads [`CLEAR_MM`]) it spins back
+//!    to the corridor's heading (the corner by the wall moves away as it does) and drives
+//!    back to where it crept to along the corridor; then it decides again, near the centre,
+//!    where the re-centring before a turn fits (or, before a turn decided on the move, it
+//!    re-centres for that turn and carries it out).
 //!
 //! With no far wall in range there is nothing to take the heading and the gap from, and the
 //! robot goes on as it stands.
@@ -44,7 +46,7 @@ pub const MEASURE_TICKS: u8 = 40;
 /// off reads 198 on average, 5 mm far; 3 are counted, so that the gap errs small).
 pub const GAP_BIAS_MM: i32 = 3;
 /// Both near sensors reading beyond this, mm, the body is some 50 mm off the wall: there the
-/// recentring's sideways move fits, and the ease ends.
+/// re-centring's sideways move fits, and the ease ends.
 pub const CLEAR_MM: u16 = 55;
 /// What the swinging corner keeps from the wall, um.
 const MARGIN_UM: i32 = 1_000;
