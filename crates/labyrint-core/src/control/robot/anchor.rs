@@ -180,14 +180,10 @@ impl Robot {
             .clamp(-1_000, 1_000);
         let ds_um = v_mm_s.clamp(0, 2_000) * T_S_MS as i32;
         let mut taken = None;
-        for (k, (a, b)) in [(0usize, 1usize), (2, 3)].into_iter().enumerate() {
-            let working = match (self.faulty[a], self.faulty[b]) {
-                (true, false) => b,
-                (false, true) => a,
-                _ => {
-                    self.anchor.lone[k] = LoneWay::default();
-                    continue;
-                }
+        for k in 0..2 {
+            let Some(working) = self.lone_sensor(k) else {
+                self.anchor.lone[k] = LoneWay::default();
+                continue;
             };
             let d = side_mm[working] as i32;
             let w = &mut self.anchor.lone[k];

@@ -254,7 +254,7 @@ impl Robot {
     fn plausible_walls(&self, side_mm: [u16; 4]) -> [u16; 4] {
         let mut out = side_mm;
         for (a, b) in [(0, 1), (2, 3)] {
-            if self.lone_unsettled(a, b) || self.pair_askew(side_mm, a, b) {
+            if self.lone_unsettled(a / 2) || self.pair_askew(side_mm, a, b) {
                 out[a] = SIDE_MAX_MM;
                 out[b] = SIDE_MAX_MM;
             }
@@ -293,8 +293,8 @@ impl Robot {
     /// opinion).
     fn unseen_sides(&self) -> (bool, bool) {
         let (mut l, mut r) = blind(&self.faulty);
-        l |= self.lone_unsettled(0, 1);
-        r |= self.lone_unsettled(2, 3);
+        l |= self.lone_unsettled(0);
+        r |= self.lone_unsettled(1);
         // After a knock, until the robot stands on a centre again, its pose is in doubt: a
         // wall seen askew may be the neighbour's.
         let doubt = self.anchor.knocked;
@@ -302,7 +302,7 @@ impl Robot {
     }
 
     /// The lone sensor of each side (the other faulty), if it has one.
-    fn lone_sensor(&self, k: usize) -> Option<usize> {
+    pub(super) fn lone_sensor(&self, k: usize) -> Option<usize> {
         let (a, b) = (2 * k, 2 * k + 1);
         match (self.faulty[a], self.faulty[b]) {
             (true, false) => Some(b),
@@ -360,14 +360,11 @@ impl Robot {
         )
     }
 
-    /// Whether exactly one sensor of pair `a`, `b` is faulty and the other's reading is not at
-    /// its steady level.
-    fn lone_unsettled(&self, a: usize, b: usize) -> bool {
-        match (self.faulty[a], self.faulty[b]) {
-            (true, false) => !self.junction.settled(b),
-            (false, true) => !self.junction.settled(a),
-            _ => false,
-        }
+    /// Whether side `k` (0 left, 1 right) is down to one sensor whose reading is not at its
+    /// steady level.
+    fn lone_unsettled(&self, k: usize) -> bool {
+        self.lone_sensor(k)
+            .is_some_and(|i| !self.junction.settled(i))
     }
 
     /// On the centre: carry out the pending motion.

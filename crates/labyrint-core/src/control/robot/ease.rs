@@ -28,7 +28,7 @@
 //! With no far wall in range there is nothing to take the heading and the gap from, and the
 //! robot goes on as it stands.
 
-use super::io::{backward, forward, stopped, SPIN_DUTY};
+use super::io::{spin, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::pd::WALL_MM;
 use crate::control::sensor::{SensorFrame, D_MM, SIDE_MAX_MM};
@@ -135,11 +135,17 @@ fn allowed_mrad(gap_um: i32) -> i32 {
 }
 
 impl Robot {
+    /// The sides (left, right) with a working sensor within [`TIGHT_MM`].
+    fn tight_sides(&self, f: &SensorFrame) -> (bool, bool) {
+        let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
+        (tight(0) || tight(1), tight(2) || tight(3))
+    }
+
     /// Whether one side is tight (a working sensor within [`TIGHT_MM`]) and not both.
     #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn tight(&self, f: &SensorFrame) -> bool {
-        let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
-        (tight(0) || tight(1)) != (tight(2) || tight(3))
+        let (l, r) = self.tight_sides(f);
+        l != r
     }
 
     /// At rest on a centre, before reading the walls: if one side is tight (and not both),
@@ -152,8 +158,7 @@ impl Robot {
     /// robot rolled in beside a wall): the ease, then the motion (re-centred first if need
     /// be) instead of a new decision.
     pub(super) fn ease_off_then(&mut self, f: &SensorFrame, then: Option<Motion>) -> Option<State> {
-        let tight = |i: usize| !self.faulty[i] && f.side_mm[i] <= TIGHT_MM;
-        let (l, r) = (tight(0) || tight(1), tight(2) || tight(3));
+        let (l, r) = self.tight_sides(f);
         if l == r {
             return None;
         }
@@ -241,11 +246,7 @@ impl Robot {
                 && (e.spin_sign == 0 || to_go.signum() == e.spin_sign)
             {
                 e.spin_sign = to_go.signum();
-                return if to_go * e.away > 0 {
-                    (backward(SPIN_DUTY), forward(SPIN_DUTY))
-                } else {
-                    (forward(SPIN_DUTY), backward(SPIN_DUTY))
-                };
+                return spin(to_go * e.away > 0, SPIN_DUTY);
             }
             e.settled = e.settled.saturating_add(1);
             if e.settled > 8 && rate.abs() < 60 {
@@ -288,11 +289,7 @@ impl Robot {
                 return (stopped(), stopped());
             }
             // The yaw moves `to_go * away`.
-            return if to_go * e.away > 0 {
-                (backward(SPIN_DUTY), forward(SPIN_DUTY))
-            } else {
-                (forward(SPIN_DUTY), backward(SPIN_DUTY))
-            };
+            return spin(to_go * e.away > 0, SPIN_DUTY);
         }
         // Backward, the rear corner at the angle reaches `100 sin phi - 125 (1 - cos phi)`
         // behind the rear: no farther back than where the robot stood, unless the cell

@@ -64,6 +64,15 @@ impl Default for Params {
     }
 }
 
+/// A spin on the spot at `duty`: the nose to the left (the yaw rising) or to the right.
+pub(super) fn spin(left: bool, duty: u8) -> (MotorCommand, MotorCommand) {
+    if left {
+        (backward(duty), forward(duty))
+    } else {
+        (forward(duty), backward(duty))
+    }
+}
+
 /// Duty of the spins on the spot of the re-centring and the ease.
 pub(super) const SPIN_DUTY: u8 = 80;
 

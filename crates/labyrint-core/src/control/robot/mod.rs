@@ -254,12 +254,6 @@ impl Robot {
         (self.track.yaw_mrad, self.yaw_goal_mrad)
     }
 
-    /// The side sensors the checks last found faulty (`[x_v1, x_v2, x_h1, x_h2]`: dead or
-    /// stuck).
-    pub fn faulty_sensors(&self) -> [bool; 4] {
-        self.faulty
-    }
-
     /// The state.
     pub fn state(&self) -> State {
         self.state

@@ -12,7 +12,7 @@
 //! Then the turn goes ahead as asked. Each step is a spin or a straight drive by gyro and
 //! encoders; the stall check watches them as it watches every motion.
 
-use super::io::{backward, forward, stopped, SPIN_DUTY};
+use super::io::{backward, forward, spin, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
 use crate::control::pd::CENTRED_MM;
@@ -362,10 +362,8 @@ impl Robot {
                 if to_go.abs() < 15 || r.settle > 0 {
                     r.settle = r.settle.saturating_add(1);
                     (stopped(), stopped())
-                } else if to_go > 0 {
-                    (backward(SPIN_DUTY), forward(SPIN_DUTY))
                 } else {
-                    (forward(SPIN_DUTY), backward(SPIN_DUTY))
+                    spin(to_go > 0, SPIN_DUTY)
                 }
             }
             Step::Straight(len, target) => {

@@ -3,7 +3,7 @@
 //! and `manual` (SPEC 1, 4.1).
 
 use super::drive::observe;
-use super::io::{backward, forward, stopped};
+use super::io::{backward, forward, spin, stopped};
 use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry, LOOK_AGAIN_TICKS};
 use crate::control::checks::blind;
 use crate::control::pd::WALL_MM;
@@ -107,8 +107,8 @@ impl Robot {
         match self.manual {
             ManualCommand::Forward(d) => (forward(d), forward(d)),
             ManualCommand::Back(d) => (backward(d), backward(d)),
-            ManualCommand::Left(d) => (backward(d), forward(d)),
-            ManualCommand::Right(d) => (forward(d), backward(d)),
+            ManualCommand::Left(d) => spin(true, d),
+            ManualCommand::Right(d) => spin(false, d),
             ManualCommand::Stop => (stopped(), stopped()),
         }
     }

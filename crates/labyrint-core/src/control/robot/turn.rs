@@ -6,7 +6,7 @@
 //! from turn to turn. The motors stop early by what the spin-down will still turn, and the
 //! robot settles before it decides again.
 
-use super::io::{backward, forward, stopped};
+use super::io::{spin, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::mapping::cell::Turn;
 
@@ -58,11 +58,6 @@ impl Robot {
             }
             return (stopped(), stopped());
         }
-        let d = self.params.turn_duty;
-        if to_go > 0 {
-            (backward(d), forward(d))
-        } else {
-            (forward(d), backward(d))
-        }
+        spin(to_go > 0, self.params.turn_duty)
     }
 }
