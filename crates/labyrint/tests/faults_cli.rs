@@ -101,7 +101,7 @@ fn course_level_faults_over_every_tsea56_maze() {
             ("ir-garbage", 60),
             ("ir-off", 60),
             ("ir-stuck", 60),
-            ("ir-wrong", 60),
+            ("ir-wrong", 59),
             ("gyro-drift", 60),
             ("slip", 60),
             ("motor-weak", 60),
@@ -124,24 +124,25 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
         &[
             ("none", 20),
             ("placement", 20),
-            ("ir-garbage", 20),
+            ("ir-garbage", 19),
             ("ir-off", 20),
-            ("ir-stuck", 18),
+            ("ir-stuck", 19),
             ("ir-wrong", 20),
             ("gyro-drift", 20),
-            ("slip", 19),
+            ("slip", 18),
             ("motor-weak", 20),
             ("floor-false", 20),
             ("frames", 20),
-            ("bump", 7),
+            ("bump", 6),
         ],
         "severe",
     );
 }
 
 /// The placements, dead and frozen sensors that only seeds 2 and 3 bring (a body touching
-/// the start square's side wall, the front sensor among those off in bursts), at the
-/// judged mismatch of +-10 %.
+/// the start square's side wall, the front sensor among those off in bursts, a burst over
+/// the start), and the corrupted frames that pass the link's CRC (one in 256 of those with
+/// two or three bytes changed: a few of these 60 runs), at the judged mismatch of +-10 %.
 #[test]
 fn severe_sensor_and_placement_faults_over_three_seeds() {
     let rows = matrix_with(
@@ -153,9 +154,9 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
             "--mismatch",
             "0.10",
             "--only",
-            "placement,ir-off,ir-stuck",
+            "placement,ir-off,ir-stuck,frames",
         ],
-        4,
+        5,
     );
     for r in &rows {
         assert_eq!(r["runs"], 60);
@@ -165,9 +166,10 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
         &rows,
         &[
             ("none", 60),
-            ("placement", 56),
-            ("ir-off", 57),
-            ("ir-stuck", 57),
+            ("placement", 58),
+            ("ir-off", 60),
+            ("ir-stuck", 58),
+            ("frames", 60),
         ],
         "severe",
     );

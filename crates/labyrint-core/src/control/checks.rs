@@ -67,8 +67,10 @@ const FRONT_STEADY: u8 = 3;
 /// ... within this plus a 16th of the distance, mm.
 const FRONT_NOISE_MM: i32 = 30;
 /// Turning faster than this, the robot spins (the PD law's steering sways it at up to some
-/// 350), and its front sensor sweeps the walls: no wall is remembered, mrad/s.
-pub const SPINNING_MRAD_S: u16 = 600;
+/// 350, and 600 where one sensor of a pair is left: 600 forgot a wall a front sensor's burst
+/// then hid, and the robot drove into it), and its front sensor sweeps the walls: no wall is
+/// remembered, mrad/s. A spin on the spot passes it within its first 0.1 s.
+pub const SPINNING_MRAD_S: u16 = 1_000;
 /// Turned by this since the wall was first read, the robot faces another, mrad.
 pub const TURNED_MRAD: i32 = 250;
 
@@ -88,6 +90,23 @@ pub struct Checked {
 /// Sides with both sensors faulty, (left, right): the map learns nothing of them.
 pub fn blind(faulty: &[bool; 4]) -> (bool, bool) {
     (faulty[0] && faulty[1], faulty[2] && faulty[3])
+}
+
+/// The sides (left, right) a checked frame cannot tell, read where both sensors of each pair
+/// face the same cell's side (on a centre, or where the next cell is read on the move): the
+/// two working sensors of a pair disagree (one reads a wall, one none: one of them is out
+/// for a moment, not yet found dead), or one reads between [`WALL_MM`] and its range's end.
+/// A wall reads some 100 mm from a centred robot and nothing reads 300 (the next wall is
+/// 500 mm off); a reading in between is a robot 100 mm or more off its line (knocked) or
+/// turned, and whether the side is open it cannot say.
+pub fn unsure_sides(faulty: &[bool; 4], f: &SensorFrame) -> (bool, bool) {
+    let unsure = |a: usize, b: usize| {
+        let works = |k: usize| !faulty[k];
+        let wall = |k: usize| f.side_mm[k] < WALL_MM;
+        let between = |k: usize| works(k) && !wall(k) && f.side_mm[k] < SIDE_MAX_MM;
+        (works(a) && works(b) && wall(a) != wall(b)) || between(a) || between(b)
+    };
+    (unsure(0, 1), unsure(2, 3))
 }
 
 /// Whether side sensors `a` and `b` (a pair) both work and both read a wall in `f`: the pair

@@ -90,8 +90,9 @@ pub fn control_step<H: Hardware, L: PcLink>(
     while let Some(b) = hw.pc_byte() {
         link.receive(b, robot);
     }
-    let Some(frame) = hw.sensor_frame() else {
-        // Lost on the link, or late: the next frame's gyro reading stands for both ticks.
+    let Some(frame) = hw.sensor_frame().filter(|f| robot.plausible(f)) else {
+        // Lost on the link, or late, or corrupted past the CRC into what cannot be: the next
+        // frame's gyro reading stands for both ticks.
         robot.frame_missed();
         return None;
     };

@@ -27,7 +27,7 @@
 use avr_device::atmega1284p::Peripherals;
 use core::hint::black_box;
 use core::task::Poll;
-use labyrint_core::control::robot::{Inputs, Params, Robot};
+use labyrint_core::control::robot::{Inputs, Params, Robot, CALIBRATION_SAMPLES};
 use labyrint_core::{
     Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Motion, Observation, Proof,
     SensorFrame, Stop, StopRule, Strategy, Turn,
@@ -251,9 +251,15 @@ fn bench_control(b: &mut Bench) {
     };
     let mut inputs = Inputs {
         frame,
-        start: true,
+        start: false,
         loaded: false,
     };
+    // The gyro's calibration at rest first (not measured): the robot sets off only once it
+    // is done, and the frames measured are to drive.
+    for _ in 0..CALIBRATION_SAMPLES {
+        robot.step(&inputs);
+    }
+    inputs.start = true;
     for i in 0..30u16 {
         inputs.frame.enc_left = i * 11;
         inputs.frame.enc_right = i * 11;

@@ -11,7 +11,7 @@
 use super::io::{duty_for, forward, stopped};
 use super::recentre::OFF_CENTRE_MM;
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
-use crate::control::checks::blind;
+use crate::control::checks::{blind, unsure_sides};
 use crate::control::pd::{apply, pd, WALL_MM};
 use crate::control::sensor::{SensorFrame, D_MM, SIDE_MAX_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
@@ -43,6 +43,11 @@ const TRIM_MAX_DUTY: i32 = 40;
 /// what the walls and the gyro disagree by in a straight corridor.
 pub const PAIR_TOLERANCE_MM: i32 = 20;
 
+/// A pair reading within this of parallel heads square along its wall, mm (0.1 rad).
+const SQUARE_PAIR_MM: i32 = 12;
+/// The gyro within this of the held heading heads square along the corridor, mrad.
+const SQUARE_MRAD: i32 = 100;
+
 impl Robot {
     pub(super) fn drive_state(&self) -> State {
         if self.mission.task() == Task::Explore {
@@ -67,6 +72,18 @@ impl Robot {
         for e in [jl, jr].into_iter().flatten() {
             self.track.wall_edge(e, cell);
         }
+        // The wall ahead puts the robot farther along, if the odometry lags; not past the
+        // reading point of a cell not read yet.
+        let max_s = if self.decided {
+            cell
+        } else {
+            cell - DECIDE_BEFORE_MM
+        };
+        if self.square_on(f.side_mm) {
+            self.track.front_wall(f.front_mm, cell, max_s * 1000);
+        } else {
+            self.track.front_wall_forget();
+        }
         let s = self.track.s_mm();
         self.lone_open_track(f.side_mm);
         // Read the next cell and decide, 70 mm before its centre; a decision the mission left
@@ -77,7 +94,17 @@ impl Robot {
             let (bl, br) = self.unseen_sides();
             let (al, ar) = self.askew_pairs(f.side_mm);
             let (ol, or) = self.lone_open_doubtful(f.side_mm, s);
-            let obs = observe(f, DECIDE_BEFORE_MM, (bl || al || ol, br || ar || or));
+            let (sl, sr) = unsure_sides(&self.faulty, f);
+            let mut obs = observe(
+                f,
+                DECIDE_BEFORE_MM,
+                (bl || al || ol || sl, br || ar || or || sr),
+            );
+            if self.anchor.knocked {
+                // Knocked since the last centre: the robot may stand askew, its front sensor
+                // reading a side wall ahead; it says nothing.
+                ahead_unseen(&mut obs);
+            }
             if self.mission.contradicts(&obs) {
                 // Seen on the move, it contradicts the map: stop on the centre and look
                 // again there (`decide`), before the map changes.
@@ -269,6 +296,27 @@ impl Robot {
         (-(self.params.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
     }
 
+    /// Whether the robot heads square along the corridor, so that its front sensor reads the
+    /// wall across it ([`Tracking::front_wall`]), not a side wall from an angle: not knocked
+    /// since its last centre, each pair that sees a wall reading within
+    /// [`SQUARE_PAIR_MM`] of parallel, and the gyro within [`SQUARE_MRAD`] of the held
+    /// heading. (Knocked 20 degrees, the front sensor read a side wall 400 mm off, and the
+    /// robot took itself a cell ahead.)
+    fn square_on(&self, side_mm: [u16; 4]) -> bool {
+        let parallel = |a: usize, b: usize| {
+            let (x1, x2) = (side_mm[a], side_mm[b]);
+            self.faulty[a]
+                || self.faulty[b]
+                || x1 >= WALL_MM
+                || x2 >= WALL_MM
+                || (x1 as i32 - x2 as i32).abs() <= SQUARE_PAIR_MM
+        };
+        !self.anchor.knocked
+            && parallel(0, 1)
+            && parallel(2, 3)
+            && (self.track.yaw_mrad - self.yaw_goal_mrad).abs() <= SQUARE_MRAD
+    }
+
     /// What a pair's `x_1 - x_2` is at the held heading against the corridor's: `d theta`,
     /// mm (120 mm times mrad / 1000, as 123 / 1024: no division on the chip).
     pub(super) fn held_pair_diff_mm(&self) -> i32 {
@@ -403,6 +451,13 @@ impl Robot {
         };
         (stopped(), stopped())
     }
+}
+
+/// `obs` learns nothing ahead: the front sensor may be looking at a side wall (the robot
+/// askew).
+pub(super) fn ahead_unseen(obs: &mut Observation) {
+    obs.ahead_open = 0;
+    obs.ahead_blocked = false;
 }
 
 /// The cell-level observation from a (checked) frame, the robot's centre `offset` mm before

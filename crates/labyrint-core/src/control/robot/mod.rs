@@ -20,6 +20,7 @@
 //! | `recentre.rs` | moving back to the cell's centre before a turn on the spot |
 //! | `ease.rs` | easing off a side wall too near to turn beside (placed, or knocked) |
 //! | `anchor.rs` | the heading re-anchored on the walls after a knock |
+//! | `plausible.rs` | frames that passed the link's CRC but cannot be true, dropped as lost |
 //! | `stall.rs` | the stall check, `recover` (back off, try again, or fail by name), the heading from the walls at rest |
 //!
 //! The larger parts of the step (the ease, the re-centring's steps, the re-anchoring, the
@@ -31,6 +32,7 @@ mod anchor;
 mod drive;
 mod ease;
 pub mod io;
+mod plausible;
 mod recentre;
 mod stall;
 mod tasks;
@@ -39,6 +41,7 @@ mod turn;
 
 pub use drive::observe;
 pub use io::{Inputs, ManualCommand, MotorCommand, Output, Params, Telemetry};
+pub use tasks::CALIBRATION_SAMPLES;
 
 use crate::control::checks::SensorChecks;
 use crate::control::junction::JunctionDetector;
@@ -192,6 +195,14 @@ pub struct Robot {
     /// Per side (left, right), the travel over which its lone sensor (the other faulty) has
     /// read no wall, um.
     lone_open_um: [i32; 2],
+    /// The start button was pressed; the robot starts once the gyro's bias is measured.
+    start_pressed: bool,
+    /// Where the next straight starts from, past the centre, um: a sideways offset there
+    /// was no room to drive off before a quarter turn, along the corridor after it.
+    along_um: i32,
+    /// Frames dropped as implausible ([`Robot::plausible`]), in all and in a row.
+    implausible_frames: u16,
+    implausible_run: u8,
 }
 
 impl Robot {
@@ -229,6 +240,10 @@ impl Robot {
             looked_again: false,
             eased: false,
             lone_open_um: [0; 2],
+            start_pressed: false,
+            along_um: 0,
+            implausible_frames: 0,
+            implausible_run: 0,
         }
     }
 
@@ -281,6 +296,7 @@ impl Robot {
         if mode != self.mode {
             self.mode = mode;
             self.manual = ManualCommand::Stop;
+            self.start_pressed = false;
             self.state = match mode {
                 Mode::Manual => State::Manual,
                 Mode::Autonomous => State::Idle,
@@ -403,7 +419,7 @@ impl Robot {
         self.eased = false;
         match motion {
             Motion::Forward => {
-                self.track.s_um = 0;
+                self.track.s_um = core::mem::take(&mut self.along_um);
                 self.lone_open_um = [0; 2];
                 self.decided = false;
                 self.junction.reset();
@@ -412,10 +428,12 @@ impl Robot {
             }
             Motion::Turn(t) => self.begin_turn(t),
             Motion::Load => {
+                self.along_um = 0;
                 self.wait_steps = 0;
                 State::PickUp
             }
             Motion::Drop => {
+                self.along_um = 0;
                 self.wait_steps = 0;
                 State::Drop
             }
@@ -446,9 +464,48 @@ mod tests {
         }
     }
 
+    /// A robot that stood still long enough for its gyro's calibration.
+    fn calibrated() -> Robot {
+        let mut r = robot();
+        let inputs = Inputs {
+            frame: corridor_frame(),
+            ..Inputs::default()
+        };
+        for _ in 0..CALIBRATION_SAMPLES {
+            r.step(&inputs);
+        }
+        r
+    }
+
+    #[test]
+    fn a_start_pressed_at_once_waits_for_the_gyro_calibration() {
+        let mut r = robot();
+        let mut inputs = Inputs {
+            frame: corridor_frame(),
+            start: true,
+            ..Inputs::default()
+        };
+        // Pressed for one sample, 0.1 s after power-on: the robot stands, motors off, until
+        // the calibration's samples are in, then sets off.
+        for _ in 0..5 {
+            r.step(&Inputs {
+                start: false,
+                ..inputs
+            });
+        }
+        let o = r.step(&inputs);
+        assert_eq!((o.telemetry.state, o.left.duty), (State::Idle, 0));
+        inputs.start = false;
+        for _ in 6..CALIBRATION_SAMPLES - 1 {
+            let o = r.step(&inputs);
+            assert_eq!((o.telemetry.state, o.left.duty), (State::Idle, 0));
+        }
+        assert_eq!(r.step(&inputs).telemetry.state, State::Decide);
+    }
+
     #[test]
     fn idle_waits_for_the_start_button_with_motors_off() {
-        let mut r = robot();
+        let mut r = calibrated();
         let mut inputs = Inputs {
             frame: corridor_frame(),
             ..Inputs::default()
@@ -504,7 +561,7 @@ mod tests {
 
     #[test]
     fn autonomous_mode_drives_on_without_the_link() {
-        let mut r = robot();
+        let mut r = calibrated();
         let inputs = Inputs {
             frame: corridor_frame(),
             start: true,

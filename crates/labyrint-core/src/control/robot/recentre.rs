@@ -7,7 +7,12 @@
 //!    the 147 mm left beside a robot 53 mm off centre), drives until it has moved the offset
 //!    sideways (forward, or backward into a known open cell behind), and turns back;
 //! 2. along the corridor: to 200 mm from a wall ahead (toward it only before the first cell
-//!    driven: a dark panel reads far), or back by what step 1 drove forward.
+//!    driven: a dark panel reads far), or back by what step 1 drove forward; before the
+//!    first cell driven with the way ahead open, 20 mm forward (placed against the start
+//!    square's back edge, a turning corner would reach the wall behind).
+//!
+//! Where there is no room for step 1 (a wall ahead and behind), the offset is not driven off:
+//! after a quarter turn it lies along the corridor, and the next straight starts from it.
 //!
 //! Then the turn goes ahead as asked. Each step is a spin or a straight drive by gyro and
 //! encoders; the stall check watches them as it watches every motion.
@@ -15,7 +20,7 @@
 use super::io::{backward, forward, spin, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
-use crate::control::pd::CENTRED_MM;
+use crate::control::pd::{CENTRED_MM, WALL_MM};
 use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::Turn;
 use crate::mapping::mission::Motion;
@@ -23,6 +28,8 @@ use crate::mapping::mission::Motion;
 /// Off the centre by more than this (sideways, or along the corridor from a wall ahead), a
 /// robot re-centres before it turns, mm.
 pub const OFF_CENTRE_MM: i32 = 20;
+/// The largest sideways offset the re-centring moves off, mm (see [`Robot::recentre_before`]).
+pub const SIDE_OFF_MAX_MM: i32 = 75;
 /// Rolled in on a centre (a turn decided on the move), the offset one wall alone must give,
 /// mm: a panel that reads 35 % far (`ir-wrong` at `severe`) puts a centred robot 35 mm off.
 pub const ONE_WALL_ROLLED_MM: i32 = 40;
@@ -55,6 +62,11 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32) {
 }
 /// The farthest a move to the wall ahead goes, um (the wall was within 400 mm).
 const TO_WALL_MAX_UM: i32 = 220_000;
+/// Before the first cell driven, with the way ahead open (the front reads at least
+/// [`PLACED_CREEP_FRONT_MM`]), a turn on the spot is begun this far ahead, um (see
+/// [`Robot::recentre_before`]).
+const PLACED_CREEP_UM: i32 = 20_000;
+const PLACED_CREEP_FRONT_MM: i32 = 400;
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
 
@@ -125,16 +137,34 @@ impl Robot {
         if !matches!(motion, Motion::Turn(_)) {
             return None;
         }
+        self.along_um = 0;
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
         let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
+        // A pair of which one sensor alone reads a wall (its partner faulty, or dead or out
+        // in a burst and not found so yet; at rest on a centre both face the same wall): that
+        // one's reading, the offset from one sensor.
+        let lone = |a: usize, b: usize| {
+            let sees = |k: usize| !self.faulty[k] && f.side_mm[k] < WALL_MM;
+            match (sees(a), sees(b)) {
+                (true, false) => Some(f.side_mm[a] as i32),
+                (false, true) => Some(f.side_mm[b] as i32),
+                _ => None,
+            }
+        };
         // Sideways offset, positive toward the left wall.
         let left = ok(0, 1).then(|| CENTRED_MM - (v1 + v2) / 2);
         let right = ok(2, 3).then(|| (h1 + h2) / 2 - CENTRED_MM);
-        // The offset, and whether one wall alone gives it.
+        // The offset, and whether one wall alone gives it; a lone sensor only where no pair
+        // sees a wall.
         let (side, one_wall) = match (left, right) {
             (Some(l), Some(r)) => ((l + r) / 2, false),
             (Some(o), None) | (None, Some(o)) => (o, true),
-            (None, None) => (0, false),
+            (None, None) => match (lone(0, 1), lone(2, 3)) {
+                (Some(l), Some(r)) => ((r - l) / 2, false),
+                (Some(l), None) => (CENTRED_MM - l, true),
+                (None, Some(r)) => (r - CENTRED_MM, true),
+                (None, None) => (0, false),
+            },
         };
         // Rolled in on the centre, the PD law has centred the robot on the walls it passed:
         // one wall's word that it is off counts only beyond what a dark panel gives.
@@ -155,9 +185,25 @@ impl Robot {
         } else {
             0
         };
+        // Placed anywhere in the start square with the way ahead open, nothing tells how far
+        // from the centre along the corridor the robot stands: up to 53 mm back (its body
+        // against the square's back edge, turned 15 degrees), and there a turning corner
+        // (160 mm from the centre) reaches the wall behind. It creeps forward first: at most
+        // 33 mm back then (7 mm to spare), and 73 ahead, where the open cell ahead leaves the
+        // corners room. (Turned, its side sensors read the wall behind: that offset the
+        // odometry takes if the robot turns back, see below.)
+        let creep = first && !wall_ahead && front >= PLACED_CREEP_FRONT_MM;
         let wall_ahead = wall_ahead && along != 0;
-        let side = if side.abs() <= side_limit { 0 } else { side };
-        if side == 0 && along.abs() <= OFF_CENTRE_MM {
+        // A body inside a cell stands at most 100 mm off its centre (then it touches a wall),
+        // and nearer than 58 mm to a wall the ease takes it off (`TIGHT_MM`): an offset beyond
+        // [`SIDE_OFF_MAX_MM`] is a pair read askew (knocked, the heading not yet taken
+        // again), and at the sideways move's smallest angle it would drive 430 mm and more.
+        let side = if side.abs() <= side_limit || side.abs() > SIDE_OFF_MAX_MM {
+            0
+        } else {
+            side
+        };
+        if side == 0 && along.abs() <= OFF_CENTRE_MM && !creep {
             return None;
         }
         let mut steps = [None; 4];
@@ -208,10 +254,22 @@ impl Robot {
                 steps[n + 2] = Some(Step::Spin(yaw));
                 n += 3;
                 driven_um = len * cos_pm / 1000;
+            } else {
+                // No room to move sideways (a wall ahead and one behind: facing a side wall of
+                // the start square, say): after a quarter turn the offset lies along the
+                // corridor, and the odometry takes it instead (toward the old left is ahead
+                // after a left turn, behind after a right one).
+                self.along_um = match motion {
+                    Motion::Turn(Turn::Left) => side * 1000,
+                    Motion::Turn(Turn::Right) => -side * 1000,
+                    _ => 0,
+                };
             }
         }
         steps[n] = Some(if wall_ahead {
             Step::ToWall(yaw)
+        } else if creep {
+            Step::Straight(PLACED_CREEP_UM - driven_um, yaw)
         } else {
             Step::Straight(-driven_um, yaw)
         });

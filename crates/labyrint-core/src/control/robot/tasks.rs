@@ -5,16 +5,24 @@
 use super::drive::observe;
 use super::io::{backward, forward, spin, stopped};
 use super::{Inputs, ManualCommand, MotorCommand, Robot, State, Telemetry, LOOK_AGAIN_TICKS};
-use crate::control::checks::blind;
-use crate::control::pd::WALL_MM;
+use crate::control::checks::{blind, unsure_sides};
 use crate::control::sensor::{SensorFrame, T_S_MS};
 use core::task::Poll;
 
+/// Samples of the gyro at rest before the robot sets off: 2 s. The mean of `n` samples
+/// of a gyro with 5 mrad/s of noise misses its bias by 5 / sqrt(n) mrad/s, and over open
+/// floor (no wall to take the heading from) the heading drifts by that: 1.6 mrad/s after
+/// the 10 samples a start pressed 0.2 s after power-on gave, 0.5 after these.
+pub const CALIBRATION_SAMPLES: i32 = 100;
+
 impl Robot {
-    /// `Idle`: measure the gyro's bias at rest until the start button.
+    /// `Idle`: measure the gyro's bias at rest until the start button, and after it until
+    /// [`CALIBRATION_SAMPLES`] are in (a start pressed at once waits for them).
     pub(super) fn idle(&mut self, inputs: &Inputs) -> (MotorCommand, MotorCommand) {
         self.track.sample_bias(inputs.frame.gyro_mrad_s);
-        if inputs.start {
+        self.start_pressed |= inputs.start;
+        if self.start_pressed && self.track.bias_samples() >= CALIBRATION_SAMPLES {
+            self.start_pressed = false;
             self.track.start();
             self.yaw_goal_mrad = 0;
             self.state = State::Decide;
@@ -52,9 +60,9 @@ impl Robot {
                 // On a centre both sensors of a side face the same neighbour: where they
                 // disagree one of them is wrong (dead, stuck, not yet found so), and that side
                 // is not written into the map.
-                let [v1, v2, h1, h2] = f.side_mm.map(|x| x < WALL_MM);
                 let (bl, br) = blind(&self.faulty);
-                let blind = (bl || v1 != v2, br || h1 != h2);
+                let (ul, ur) = unsure_sides(&self.faulty, f);
+                let blind = (bl || ul, br || ur);
                 let obs = observe(f, 0, blind);
                 // What contradicts the map is looked at again before the map changes: a
                 // second reading after LOOK_AGAIN_TICKS (a glitch, a sensor out for a

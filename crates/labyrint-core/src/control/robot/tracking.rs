@@ -24,6 +24,8 @@ pub(super) struct Tracking {
     /// Distance past the last cell centre, um.
     pub(super) s_um: i32,
     last_enc: Option<(u16, u16)>,
+    /// The last frame's gyro rate, mrad/s.
+    last_gyro: Option<i16>,
     /// Yaw since the start, urad (so that no fraction of a step is lost) and mrad.
     yaw_urad: i32,
     pub(super) yaw_mrad: i32,
@@ -42,6 +44,9 @@ pub(super) struct Tracking {
     /// A front sensor's wall edge whose correction was too big to take from one edge, um,
     /// waiting for the rear sensor of its pair to pass the same edge.
     pending: Option<(i32, Edge)>,
+    /// The wall ahead's last say on `s` ([`Tracking::front_wall`]): how far ahead of the
+    /// odometry it put the robot, um, and in how many samples in a row it agreed.
+    front_fix: (i32, u8),
 }
 
 /// A wall edge corrects `s` at once within this of where the odometry puts it, um ...
@@ -53,6 +58,20 @@ const EDGE_WINDOW_UM: i32 = 60_000;
 /// edge at both sensors of a pair.)
 const EDGE_FAR_UM: i32 = 150_000;
 const EDGE_AGREE_UM: i32 = 20_000;
+
+/// The wall ahead corrects `s` from this near ...
+const FRONT_FIX_MIN_MM: i32 = 100;
+/// ... to this far, mm: the GP2Y0A21 reads a wall within a few millimetres there (10 to
+/// 80 cm is its range, the error growing with the distance).
+const FRONT_FIX_MAX_MM: i32 = 450;
+/// ... when it puts the robot more than this ahead of the odometry ...
+const FRONT_FIX_DEAD_UM: i32 = 15_000;
+/// ... and less than this (beyond, the boundary it reads is not the one it seems) ...
+const FRONT_FIX_WINDOW_UM: i32 = 195_000;
+/// ... in this many samples in a row that agree within [`FRONT_FIX_AGREE_UM`] (a garbage
+/// sample does not).
+const FRONT_FIX_STEADY: u8 = 3;
+const FRONT_FIX_AGREE_UM: i32 = 15_000;
 
 impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
@@ -67,6 +86,7 @@ impl Tracking {
             ),
             None => (0, 0),
         };
+        self.last_gyro = Some(f.gyro_mrad_s);
         let ds = (dl + dr) * UM_PER_TICK as i32 / 2;
         // Saturating: a robot pushed about for ever, or a garbage encoder, never overflows.
         self.s_um = self.s_um.saturating_add(ds);
@@ -82,6 +102,29 @@ impl Tracking {
         self.yaw_urad = self.yaw_urad.saturating_add(step_urad * ticks);
         self.yaw_mrad = self.yaw_urad / 1000;
         (rate, ds)
+    }
+
+    /// Whether each wheel's travel from the last frame to `f` is at most `per_tick` ticks
+    /// for each tick since (lost frames too).
+    pub(super) fn encoders_plausible(&self, f: &SensorFrame, per_tick: i32) -> bool {
+        let Some((l, r)) = self.last_enc else {
+            return true;
+        };
+        let most = per_tick * (1 + self.missed as i32);
+        let dl = f.enc_left.wrapping_sub(l) as i16 as i32;
+        let dr = f.enc_right.wrapping_sub(r) as i16 as i32;
+        dl.abs() <= most && dr.abs() <= most
+    }
+
+    /// How much the gyro's rate in `f` differs from the last frame's, mrad/s (`None` before
+    /// the first frame).
+    pub(super) fn rate_step(&self, f: &SensorFrame) -> Option<i32> {
+        self.last_gyro.map(|g| f.gyro_mrad_s as i32 - g as i32)
+    }
+
+    /// The encoders counted afresh from the next frame (no travel from the last).
+    pub(super) fn recount(&mut self) {
+        self.last_enc = None;
     }
 
     /// A tick without a frame.
@@ -104,6 +147,11 @@ impl Tracking {
         }
         self.bias_sum += gyro_mrad_s as i32;
         self.bias_n += 1;
+    }
+
+    /// How many samples the bias is the mean of.
+    pub(super) fn bias_samples(&self) -> i32 {
+        self.bias_n
     }
 
     /// Standing still (the wheels have not turned for a few ticks) on the way: one more
@@ -137,6 +185,57 @@ impl Tracking {
     /// Distance past the last cell centre, mm.
     pub(super) fn s_mm(&self) -> i32 {
         self.s_um / 1000
+    }
+
+    /// The wall ahead, `front_mm` from the robot's centre (checked), while driving forward: its
+    /// face stands on a cell boundary, 200 mm past a centre, so it says where the robot is
+    /// along the corridor. Where it puts the robot farther along than the odometry does (the
+    /// odometry counted from a centre the robot missed: it drifted across open floor before a
+    /// turn, or was knocked), `s` moves on by a quarter of the difference a sample, and never
+    /// past `max_um` (the reading point of a cell not yet read). Never back: a dark or shiny
+    /// panel reads far, and a far reading would hold the robot back into the wall; a near
+    /// one brakes it early at worst, as the wall ahead does when it stops.
+    #[inline(never)] // out of line on the chip: see `control::robot`
+    pub(super) fn front_wall(&mut self, front_mm: u16, cell_mm: i32, max_um: i32) {
+        let d = front_mm as i32;
+        let ds = self.last_ds_um;
+        if !(FRONT_FIX_MIN_MM..=FRONT_FIX_MAX_MM).contains(&d) || ds <= 0 {
+            self.front_fix = (0, 0);
+            return;
+        }
+        // The reading is some 40 ms old (see `wall_edge`): the robot is nearer by that travel.
+        let lag_um = (ds * EDGE_LAG_Q6) >> 6;
+        // The face on the boundary past the next centre, or past the one just passed.
+        let past_next = (cell_mm * 3 / 2 - d) * 1000 + lag_um;
+        let past_last = past_next - cell_mm * 1000;
+        let ahead_next = past_next - self.s_um;
+        let ahead_last = past_last - self.s_um;
+        let ahead = if ahead_last.abs() < ahead_next.abs() {
+            ahead_last
+        } else {
+            ahead_next
+        };
+        if !(FRONT_FIX_DEAD_UM..FRONT_FIX_WINDOW_UM).contains(&ahead) {
+            self.front_fix = (0, 0);
+            return;
+        }
+        let (last, n) = self.front_fix;
+        let n = if n > 0 && (ahead - last).abs() < FRONT_FIX_AGREE_UM {
+            n.saturating_add(1)
+        } else {
+            1
+        };
+        let mut step = 0;
+        if n >= FRONT_FIX_STEADY {
+            step = (ahead / 4).min(max_um - self.s_um).max(0);
+            self.s_um += step;
+        }
+        self.front_fix = (ahead - step, n);
+    }
+
+    /// The wall ahead's say on `s` is not taken this sample (the robot heads askew).
+    pub(super) fn front_wall_forget(&mut self) {
+        self.front_fix = (0, 0);
     }
 
     /// A wall edge seen by the front or rear sensor of a pair: it stands on the boundary
@@ -244,6 +343,54 @@ mod tests {
             t.still(20);
         }
         assert_eq!(t.rate_mrad_s(&gyro(20)), 0);
+    }
+
+    /// Driving at 6 mm a sample toward a wall the odometry puts 150 mm farther than it is:
+    /// the truth `s` starts at `true_um`, the odometry at `odo_um`; each sample the front
+    /// reads `read(true s)`. Returns the odometry's `s` less the truth's after `n` samples.
+    fn toward_wall(odo_um: i32, true_um: i32, n: i32, read: impl Fn(i32, i32) -> u16) -> i32 {
+        let mut t = Tracking {
+            s_um: odo_um,
+            last_ds_um: 6_000,
+            ..Tracking::default()
+        };
+        let mut truth = true_um;
+        for k in 0..n {
+            t.s_um += 6_000;
+            truth += 6_000;
+            // The wall on the boundary past the next centre: 600 mm from the last centre.
+            t.front_wall(read(600 - truth / 1000, k), 400, 400_000);
+        }
+        t.s_um - truth
+    }
+
+    #[test]
+    fn the_wall_ahead_brings_a_lagging_odometry_on_and_never_back() {
+        // 120 mm behind: within some 20 samples, within the dead band.
+        let err = toward_wall(100_000, 220_000, 20, |d, _| d as u16);
+        assert!(err.abs() <= 16_000, "{err} um off");
+        // 80 mm ahead of the truth (or a dark panel that reads far): left alone.
+        let err = toward_wall(300_000, 220_000, 20, |d, _| d as u16);
+        assert_eq!(err, 80_000);
+        // Garbage every other sample never agrees with itself three times: left alone.
+        let err = toward_wall(100_000, 220_000, 20, |d, k| {
+            if k % 2 == 0 {
+                150
+            } else {
+                d as u16 + 90
+            }
+        });
+        assert_eq!(err, -120_000);
+        // Never past the reading point it is given.
+        let mut t = Tracking {
+            s_um: 200_000,
+            last_ds_um: 6_000,
+            ..Tracking::default()
+        };
+        for _ in 0..20 {
+            t.front_wall(300, 400, 250_000);
+        }
+        assert_eq!(t.s_um, 250_000);
     }
 
     #[test]
