@@ -98,8 +98,8 @@ fn physics_row(row: Row) {
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.55 mm,
-/// max 4.15 mm, 2 edges missed and 9 invented of 55,318.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.56 mm,
+/// max 4.42 mm, 1 edge missed and 6 invented of 55,264.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -107,15 +107,15 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 0.6,
-        max_doc_mm: 4.2,
-        missed_max: 2,
-        invented_max: 9,
+        max_doc_mm: 4.45,
+        missed_max: 1,
+        invented_max: 6,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.48 mm, max 3.80 mm,
-/// none missed, 7 invented (6 before the re-centring's heading hold took an integral: one run
-/// takes another way after its start's re-centring).
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 3.95 mm,
+/// 1 missed, 10 invented (7 before the gyro's 2 s calibration at the start: every mission
+/// sets off 1.8 s later, against IR units free-running from power-on).
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -123,14 +123,14 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         mismatch: 0.05,
         clean_min: 325,
         rms_doc_mm: 0.5,
-        max_doc_mm: 3.85,
-        missed_max: 0,
-        invented_max: 7,
+        max_doc_mm: 4.0,
+        missed_max: 1,
+        invented_max: 10,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.43 mm, max 3.22
-/// mm, 2 edges missed, 3 invented.
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.42 mm, max 3.29
+/// mm, 1 edge missed, 1 invented.
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -139,8 +139,8 @@ fn physics_row_ideal_sensors_ten_percent_mismatch() {
         clean_min: 325,
         rms_doc_mm: 0.5,
         max_doc_mm: 3.3,
-        missed_max: 2,
-        invented_max: 3,
+        missed_max: 1,
+        invented_max: 1,
     });
 }
 
@@ -189,7 +189,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 172.48, "mission time");
+    assert_eq!(total, 174.46, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 142);
 }

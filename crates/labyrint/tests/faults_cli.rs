@@ -167,7 +167,7 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
         &[
             ("none", 60),
             ("placement", 58),
-            ("ir-off", 60),
+            ("ir-off", 59),
             ("ir-stuck", 58),
             ("frames", 60),
         ],

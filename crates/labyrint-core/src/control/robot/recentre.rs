@@ -7,9 +7,7 @@
 //!    the 147 mm left beside a robot 53 mm off centre), drives until it has moved the offset
 //!    sideways (forward, or backward into a known open cell behind), and turns back;
 //! 2. along the corridor: to 200 mm from a wall ahead (toward it only before the first cell
-//!    driven: a dark panel reads far), or back by what step 1 drove forward; before the
-//!    first cell driven with the way ahead open, 20 mm forward (placed against the start
-//!    square's back edge, a turning corner would reach the wall behind).
+//!    driven: a dark panel reads far), or back by what step 1 drove forward.
 //!
 //! Where there is no room for step 1 (a wall ahead and behind), the offset is not driven off:
 //! after a quarter turn it lies along the corridor, and the next straight starts from it.
@@ -62,11 +60,6 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32) {
 }
 /// The farthest a move to the wall ahead goes, um (the wall was within 400 mm).
 const TO_WALL_MAX_UM: i32 = 220_000;
-/// Before the first cell driven, with the way ahead open (the front reads at least
-/// [`PLACED_CREEP_FRONT_MM`]), a turn on the spot is begun this far ahead, um (see
-/// [`Robot::recentre_before`]).
-const PLACED_CREEP_UM: i32 = 20_000;
-const PLACED_CREEP_FRONT_MM: i32 = 400;
 /// Duty of the straight moves.
 const MOVE_DUTY: u8 = 60;
 
@@ -185,14 +178,6 @@ impl Robot {
         } else {
             0
         };
-        // Placed anywhere in the start square with the way ahead open, nothing tells how far
-        // from the centre along the corridor the robot stands: up to 53 mm back (its body
-        // against the square's back edge, turned 15 degrees), and there a turning corner
-        // (160 mm from the centre) reaches the wall behind. It creeps forward first: at most
-        // 33 mm back then (7 mm to spare), and 73 ahead, where the open cell ahead leaves the
-        // corners room. (Turned, its side sensors read the wall behind: that offset the
-        // odometry takes if the robot turns back, see below.)
-        let creep = first && !wall_ahead && front >= PLACED_CREEP_FRONT_MM;
         let wall_ahead = wall_ahead && along != 0;
         // A body inside a cell stands at most 100 mm off its centre (then it touches a wall),
         // and nearer than 58 mm to a wall the ease takes it off (`TIGHT_MM`): an offset beyond
@@ -203,7 +188,7 @@ impl Robot {
         } else {
             side
         };
-        if side == 0 && along.abs() <= OFF_CENTRE_MM && !creep {
+        if side == 0 && along.abs() <= OFF_CENTRE_MM {
             return None;
         }
         let mut steps = [None; 4];
@@ -268,8 +253,6 @@ impl Robot {
         }
         steps[n] = Some(if wall_ahead {
             Step::ToWall(yaw)
-        } else if creep {
-            Step::Straight(PLACED_CREEP_UM - driven_um, yaw)
         } else {
             Step::Straight(-driven_um, yaw)
         });

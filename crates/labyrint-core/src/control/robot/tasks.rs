@@ -67,7 +67,11 @@ impl Robot {
                 // What contradicts the map is looked at again before the map changes: a
                 // second reading after LOOK_AGAIN_TICKS (a glitch, a sensor out for a
                 // moment, has passed by then); the second reading is handed in.
-                if !self.looked_again && self.mission.contradicts(&obs) {
+                // So is a side a working pair cannot tell (a sensor out for a moment, not yet
+                // found so): before the strategy turns to look at it with the front sensor,
+                // a turn on the spot where the robot was placed (off its centre).
+                let unsure = (ul && !bl) || (ur && !br);
+                if !self.looked_again && (unsure || self.mission.contradicts(&obs)) {
                     self.looked_again = true;
                     self.look_wait = LOOK_AGAIN_TICKS;
                     return (stopped(), stopped());
