@@ -10,6 +10,7 @@
 
 use super::io::{duty_for, forward, stopped};
 use super::recentre::OFF_CENTRE_MM;
+use super::tracking::Tracking;
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
 use crate::control::checks::{blind, unsure_sides};
 use crate::control::pd::{apply, pd, WALL_MM};
@@ -79,7 +80,8 @@ impl Robot {
         } else {
             cell - DECIDE_BEFORE_MM
         };
-        if self.square_on(f.side_mm) {
+        // (The range first: the heading's test costs cycles the chip's step has not got.)
+        if Tracking::front_wall_range(f.front_mm) && self.square_on(f.side_mm) {
             self.track.front_wall(f.front_mm, cell, max_s * 1000);
         } else {
             self.track.front_wall_forget();

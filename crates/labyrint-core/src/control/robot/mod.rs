@@ -26,8 +26,8 @@
 //! The larger parts of the step (the ease, the re-centring's steps, the re-anchoring, the
 //! front sensor's check, the odometry) are marked `#[inline(never)]`: inlined into the
 //! firmware's loop they made its code 6 KB larger (100.8 KB, over the 96 KB flash budget);
-//! out of line, 94.8 KB, and the step's worst case 19,430 cycles of its 20,000 (97.5 KB and
-//! 19,933 with the wall ahead's correction and the unsure sides).
+//! out of line, 94.8 KB, and the step's worst case 19,430 cycles of its 20,000 (97.8 KB and
+//! 19,621 with the wall ahead's correction and the unsure sides).
 
 mod anchor;
 mod drive;

@@ -233,6 +233,11 @@ impl Tracking {
         self.front_fix = (ahead - step, n);
     }
 
+    /// Whether a front reading is within the range the wall ahead corrects `s` from.
+    pub(super) fn front_wall_range(front_mm: u16) -> bool {
+        (FRONT_FIX_MIN_MM..=FRONT_FIX_MAX_MM).contains(&(front_mm as i32))
+    }
+
     /// The wall ahead's say on `s` is not taken this sample (the robot heads askew).
     pub(super) fn front_wall_forget(&mut self) {
         self.front_fix = (0, 0);
