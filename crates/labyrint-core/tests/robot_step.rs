@@ -5,7 +5,7 @@
 //! stands still. Seen to fail with the odometry's saturating add made a plain one.
 
 use labyrint_core::control::hal::{control_step, Scripted};
-use labyrint_core::control::robot::{Params, Robot, State};
+use labyrint_core::control::robot::{Params, Robot, State, CALIBRATION_SAMPLES};
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::link::sensor::{sensor_frame, SENSOR_PAYLOAD};
 use labyrint_core::{Mission, SensorFrame, StopRule, Strategy as Explore};
@@ -46,10 +46,29 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
 
     #[test]
-    fn any_input_sequence_is_safe(strategy in 0usize..5, ops in proptest::collection::vec(op(), 0..400)) {
+    fn any_input_sequence_is_safe(
+        strategy in 0usize..5,
+        calibrate in any::<bool>(),
+        ops in proptest::collection::vec(op(), 0..400),
+    ) {
         let s = Explore::ALL[strategy % Explore::ALL.len()];
         let mut robot = Robot::new(Mission::new(s, StopRule::Proven), Params::default());
         let mut link = RemoteLink::new(1);
+        if calibrate {
+            // The gyro calibrated first (2 s at rest), so that a start sets off at once.
+            let still = SensorFrame {
+                side_mm: [100; 4],
+                front_mm: 800,
+                gyro_mrad_s: 3,
+                enc_left: 0,
+                enc_right: 0,
+                on_goal: false,
+            };
+            for _ in 0..CALIBRATION_SAMPLES {
+                let mut hw = Scripted { frame: Some(still), buttons: (false, false), pc: &[], motors: None };
+                control_step(&mut robot, &mut link, &mut hw);
+            }
+        }
         let mut buttons = (false, false);
         let (mut enc_l, mut enc_r) = (0u16, 0u16);
         for op in &ops {
