@@ -22,5 +22,5 @@ pub mod render;
 pub mod rng;
 
 pub use maze::{Maze, Pos, MAX_EXTENT};
-pub use parse::{parse, parse_file, ErrorKind, ParseError};
+pub use parse::{parse, parse_bytes, parse_file, ErrorKind, ParseError};
 pub use rng::Rng;

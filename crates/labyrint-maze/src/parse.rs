@@ -3,6 +3,13 @@
 //!
 //! Every problem is an [`ParseError`] naming the file, the line and the column (both from 1)
 //! and what is wrong; nothing here panics on any input.
+//!
+//! What editors commonly write is read as meant: a UTF-8 byte order mark, Windows line ends,
+//! trailing spaces and tabs, blank lines before the maze (and after it), comment lines
+//! (`;` first) and comments after a row (`#>..G#  ; the goal`). A tab inside a row is an
+//! error with a hint (a tab is no cell: its width depends on the editor), a blank line inside
+//! the maze an error too, and a file with NUL bytes or bytes that are not UTF-8 is "not a
+//! text file".
 
 use crate::maze::{Maze, Pos, MAX_EXTENT};
 use labyrint_core::Heading;
@@ -45,6 +52,12 @@ pub enum ErrorKind {
     Micromouse(String),
     /// The file could not be read.
     Io(String),
+    /// A NUL byte or bytes that are not UTF-8: not a text file at all.
+    NotText,
+    /// A tab inside a maze row.
+    Tab,
+    /// A blank line between maze rows.
+    BlankLine,
 }
 
 impl fmt::Display for ErrorKind {
@@ -74,6 +87,19 @@ impl fmt::Display for ErrorKind {
             ErrorKind::GoalUnreachable => write!(f, "the goal cannot be reached from the start"),
             ErrorKind::Micromouse(m) => write!(f, "micromouse format: {m}"),
             ErrorKind::Io(m) => write!(f, "cannot read: {m}"),
+            ErrorKind::NotText => write!(
+                f,
+                "not a text file (a NUL byte or bytes that are not UTF-8): a maze file is text"
+            ),
+            ErrorKind::Tab => write!(
+                f,
+                "a tab inside a maze row: write one character per cell ('#' blocked, '.' open); \
+                 tabs are not expanded, their width depends on the editor"
+            ),
+            ErrorKind::BlankLine => write!(
+                f,
+                "a blank line inside the maze: the rows of a maze follow each other"
+            ),
         }
     }
 }
@@ -112,8 +138,35 @@ pub fn parse_file(path: &Path) -> Result<Maze, ParseError> {
         col: 1,
         kind: ErrorKind::Io(e.to_string()),
     })?;
-    let text = String::from_utf8_lossy(&bytes);
-    parse(&name, &text)
+    parse_bytes(&name, &bytes)
+}
+
+/// Parses a maze from the bytes of a file (or of standard input); `file` names it in errors.
+///
+/// # Errors
+///
+/// [`ErrorKind::NotText`] at the first byte that is not UTF-8, else as [`parse`].
+pub fn parse_bytes(file: &str, bytes: &[u8]) -> Result<Maze, ParseError> {
+    match std::str::from_utf8(bytes) {
+        Ok(text) => parse(file, text),
+        Err(e) => {
+            let (line, col) = place(&bytes[..e.valid_up_to()]);
+            Err(ParseError {
+                file: file.to_string(),
+                line,
+                col,
+                kind: ErrorKind::NotText,
+            })
+        }
+    }
+}
+
+/// The line and column (from 1) just after `before`.
+fn place(before: &[u8]) -> (usize, usize) {
+    let text = String::from_utf8_lossy(before);
+    let line = text.matches('\n').count() + 1;
+    let col = text.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
 }
 
 /// Parses a maze from `text`; `file` names it in errors.
@@ -122,24 +175,39 @@ pub fn parse_file(path: &Path) -> Result<Maze, ParseError> {
 ///
 /// A [`ParseError`] for the first problem found.
 pub fn parse(file: &str, text: &str) -> Result<Maze, ParseError> {
-    let lines: Vec<(usize, &str)> = text
-        .lines()
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
-        .filter(|(_, l)| !l.starts_with(';'))
-        .collect();
-    // Trailing blank lines are not maze lines.
-    let end = lines
-        .iter()
-        .rposition(|(_, l)| !l.trim().is_empty())
-        .map_or(0, |i| i + 1);
-    let lines = &lines[..end];
     let err = |line: usize, col: usize, kind: ErrorKind| ParseError {
         file: file.to_string(),
         line,
         col,
         kind,
     };
+    if let Some(at) = text.find('\0') {
+        let (line, col) = place(&text.as_bytes()[..at]);
+        return Err(err(line, col, ErrorKind::NotText));
+    }
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let lines: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.strip_suffix('\r').unwrap_or(l)))
+        .filter(|(_, l)| !l.starts_with(';'))
+        // A comment after a row, and trailing spaces and tabs, are no part of it.
+        .map(|(i, l)| (i, l.split(';').next().unwrap_or(l).trim_end()))
+        .collect();
+    // Blank lines before and after the maze are not maze lines.
+    let begin = lines.iter().position(|(_, l)| !l.is_empty());
+    let end = lines
+        .iter()
+        .rposition(|(_, l)| !l.is_empty())
+        .map_or(0, |i| i + 1);
+    let lines = &lines[begin.unwrap_or(end)..end];
+    if let Some(&(line, _)) = lines.iter().find(|(_, l)| l.is_empty()) {
+        return Err(err(line, 1, ErrorKind::BlankLine));
+    }
+    if let Some(&(line, l)) = lines.iter().find(|(_, l)| l.contains('\t')) {
+        let col = l.chars().position(|c| c == '\t').unwrap_or(0) + 1;
+        return Err(err(line, col, ErrorKind::Tab));
+    }
     let Some(&(first_line, first)) = lines.first() else {
         return Err(err(text.lines().count().max(1), 1, ErrorKind::Empty));
     };
@@ -267,6 +335,44 @@ mod tests {
         );
         let fits = format!(">{}G\n", ".".repeat(29));
         assert!(parse("fits", &fits).is_ok());
+    }
+
+    #[test]
+    fn what_editors_write_is_read_as_meant() {
+        let plain = parse("ok", "#####\n#>.G#\n#####\n").unwrap();
+        for text in [
+            "\u{feff}#####\n#>.G#\n#####\n",     // a byte order mark
+            "#####  \n#>.G#\t\n#####\n",         // trailing spaces and a tab
+            "\n  \n#####\n#>.G#\n#####\n",       // blank lines before the maze
+            "#####\n#>.G# ; the goal\n#####;\n", // comments after rows
+            "#####\r\n#>.G#\r\n#####\r\n\r\n",   // Windows line ends
+        ] {
+            assert_eq!(parse("ok", text).as_ref(), Ok(&plain), "{text:?}");
+        }
+        // Columns count from what the editor shows: the mark is invisible.
+        assert_eq!(
+            kind("\u{feff}#>x.G#\n"),
+            (1, 3, ErrorKind::UnknownChar('x'))
+        );
+        // Places stay those of the file, blank and comment lines counted.
+        assert_eq!(
+            kind("\n; c\n#####\n#>x.G\n"),
+            (4, 3, ErrorKind::UnknownChar('x'))
+        );
+    }
+
+    #[test]
+    fn tabs_blank_rows_and_binary_are_named() {
+        assert_eq!(kind("#####\n#>\t.G\n"), (2, 3, ErrorKind::Tab));
+        assert_eq!(kind("#####\n\n#>.G#\n"), (2, 1, ErrorKind::BlankLine));
+        assert_eq!(kind("#####\n#>\0G#\n"), (2, 3, ErrorKind::NotText));
+        let dir = std::env::temp_dir().join(format!("labyrint-parse-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bin = dir.join("garbage.maze");
+        std::fs::write(&bin, b"#####\n#>\xff\xfe.G\n").unwrap();
+        let e = parse_file(&bin).unwrap_err();
+        assert_eq!((e.line, e.col, e.kind), (2, 3, ErrorKind::NotText));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -1,9 +1,11 @@
 //! `labyrint bench`: strategies and stop rules compared over many mazes, in parallel, at
 //! cell level (or, with `--physics`, the mission in the physics simulator).
 
+use crate::common::Format;
 use crate::common::{
     cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
 };
+use crate::options;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_core::{StopRule, Strategy, TimeModel};
@@ -15,13 +17,14 @@ use std::process::ExitCode;
 /// Options of `labyrint bench`.
 #[derive(Args)]
 pub struct BenchArgs {
-    /// Maze files or directories of them.
+    /// Maze files, folders of them (.maze and .txt files, subfolders too) or `-` (standard input).
     #[arg(long, required = true, num_args = 1..)]
     mazes: Vec<PathBuf>,
-    /// Comma-separated strategies (default: all five).
+    /// Comma-separated strategies, repeats merged (default: all five at cell level, best
+    /// with --physics).
     #[arg(long, value_delimiter = ',', value_parser = parse_strategy)]
     strategies: Vec<Strategy>,
-    /// Comma-separated stop rules (default: proven).
+    /// Comma-separated stop rules, repeats merged (default: proven).
     #[arg(long, value_delimiter = ',', value_parser = parse_stop)]
     stop: Vec<StopRule>,
     /// Print one JSON object per run per line instead of the table.
@@ -33,41 +36,51 @@ pub struct BenchArgs {
     /// Run the missions in the physics simulator instead of at cell level.
     #[arg(long)]
     physics: bool,
-    /// Seeds per maze in the physics simulator (seeds 1..=N).
-    #[arg(long, default_value_t = 1)]
-    seeds: u64,
-    /// Motor gain mismatch in the physics simulator.
-    #[arg(long, default_value_t = 0.05)]
-    mismatch: f64,
-    /// Faults and placement of the physics runs.
+    /// Seeds per maze in the physics simulator (seeds 1..=N), 1 to 1000 [default: 1]. With
+    /// --physics only.
+    #[arg(long, value_parser = options::seeds)]
+    seeds: Option<u64>,
+    /// Motor gain mismatch in the physics simulator, 0 to 0.3 [default: 0.05]. With --physics
+    /// only.
+    #[arg(long, value_parser = options::mismatch)]
+    mismatch: Option<f64>,
+    /// Faults and placement of the physics runs (with --physics only).
     #[command(flatten)]
     faults: FaultArgs,
 }
 
 /// Runs `labyrint bench`.
 pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
+    let strategies = options::merged(&args.strategies);
+    let stops = options::merged(&args.stop);
     if args.physics {
         return crate::run_cmd::bench_physics(
             &args.mazes,
-            &args.strategies,
-            &args.stop,
-            args.seeds,
-            args.mismatch,
+            &strategies,
+            &stops,
+            (args.seeds.unwrap_or(1), args.mismatch.unwrap_or(0.05)),
             (args.faults.faults()?, args.faults.ir_timing()),
-            args.json,
+            Format::of(args.json, args.csv),
+        );
+    }
+    if args.seeds.is_some() || args.mismatch.is_some() || args.faults.given() {
+        return Err(
+            "--seeds, --mismatch, --fault, --placement and --ir-timing apply to the physics \
+             simulator: add --physics, or leave them out"
+                .into(),
         );
     }
     let files = maze_files(&args.mazes)?;
     let mazes = load_all(&files)?;
-    let strategies = if args.strategies.is_empty() {
+    let strategies = if strategies.is_empty() {
         Strategy::ALL.to_vec()
     } else {
-        args.strategies
+        strategies
     };
-    let stops = if args.stop.is_empty() {
+    let stops = if stops.is_empty() {
         vec![StopRule::Proven]
     } else {
-        args.stop
+        stops
     };
     let time = TimeModel::DEFAULT;
     let jobs: Vec<(usize, Strategy, StopRule)> = (0..mazes.len())
@@ -97,12 +110,12 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
     let wall = started.elapsed().as_secs_f64();
     if args.json {
         for rep in &reports {
-            println!("{}", serde_json::to_string(rep).map_err(|e| e.to_string())?);
+            outln!("{}", serde_json::to_string(rep).map_err(|e| e.to_string())?);
         }
     } else if args.csv {
-        println!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure");
+        outln!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure");
         for r in &reports {
-            println!(
+            outln!(
                 "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{}",
                 r.maze,
                 r.strategy,
@@ -123,13 +136,13 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
         }
     } else {
         print_table(&reports, &strategies, &stops, mazes.len());
-        println!("{} runs in {wall:.1} s", reports.len());
+        outln!("{} runs in {wall:.1} s", reports.len());
     }
     Ok(ExitCode::SUCCESS)
 }
 
 fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {
-    println!(
+    outln!(
         "{:<11} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}",
         "strategy",
         "stop",
@@ -166,7 +179,7 @@ fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRul
             let visited = done.iter().map(|r| r.cells_visited as f64).sum::<f64>() / n;
             let shortest = 100.0 * runs.iter().filter(|r| r.on_shortest).count() as f64
                 / runs.len().max(1) as f64;
-            println!(
+            outln!(
                 "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2} {:>9.1}",
                 s.name(),
                 stop.name(),

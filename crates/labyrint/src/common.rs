@@ -5,7 +5,7 @@
 
 use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
-use labyrint_maze::{parse, parse_file, Maze};
+use labyrint_maze::{parse, parse_bytes, parse_file, Maze};
 use labyrint_sim::cell::{lower_bound_ms, Run};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::ir::IrTiming;
@@ -19,16 +19,32 @@ pub const DEFAULT_MAZE: &str = include_str!("../mazes/default.maze");
 /// The name the built-in maze goes by in reports.
 pub const DEFAULT_MAZE_NAME: &str = "built-in:default.maze";
 
-/// Loads `file`, or the built-in maze when `None`.
+/// What a maze read from standard input (`-`) is called in reports and errors.
+pub const STDIN_NAME: &str = "<stdin>";
+
+/// Loads `file` (`-`: standard input), or the built-in maze when `None`.
 pub fn load(file: Option<&Path>) -> Result<(String, Maze), String> {
     match file {
-        Some(f) => parse_file(f)
-            .map(|m| (f.display().to_string(), m))
-            .map_err(|e| e.to_string()),
+        Some(f) => read_maze(f),
         None => parse(DEFAULT_MAZE_NAME, DEFAULT_MAZE)
             .map(|m| (DEFAULT_MAZE_NAME.to_string(), m))
             .map_err(|e| e.to_string()),
     }
+}
+
+/// Reads one maze file, `-` being standard input.
+pub fn read_maze(f: &Path) -> Result<(String, Maze), String> {
+    if f == Path::new("-") {
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes)
+            .map_err(|e| format!("{STDIN_NAME}: {e}"))?;
+        return parse_bytes(STDIN_NAME, &bytes)
+            .map(|m| (STDIN_NAME.to_string(), m))
+            .map_err(|e| e.to_string());
+    }
+    parse_file(f)
+        .map(|m| (f.display().to_string(), m))
+        .map_err(|e| e.to_string())
 }
 
 /// A strategy by its command-line name (clap value parser).
@@ -52,20 +68,29 @@ pub struct FaultArgs {
     /// (docs/reliability.md).
     #[arg(long = "fault", value_name = "KIND[=LEVEL]", value_parser = Faults::parse_one)]
     pub faults: Vec<(FaultKind, Level)>,
-    /// The start pose: random in the start square (placement at course level, the default)
-    /// or centre.
-    #[arg(long, default_value = "random", value_parser = ["random", "centre"])]
-    pub placement: String,
+    /// The start pose: random in the start square (placement at course level) or centre
+    /// [default: random].
+    #[arg(long, value_parser = ["random", "centre"])]
+    pub placement: Option<String>,
     /// The IR units' model: datasheet (free-running units measuring every 38.3 +- 9.6 ms, held
-    /// outputs, a beam with a width: the default) or ideal (an exact reading every sample).
-    #[arg(long, default_value = "datasheet", value_parser = ["datasheet", "ideal"])]
-    pub ir_timing: String,
+    /// outputs, a beam with a width) or ideal (an exact reading every sample) [default:
+    /// datasheet].
+    #[arg(long, value_parser = ["datasheet", "ideal"])]
+    pub ir_timing: Option<String>,
 }
 
 impl FaultArgs {
+    /// Whether any of these options was given.
+    pub fn given(&self) -> bool {
+        !self.faults.is_empty() || self.placement.is_some() || self.ir_timing.is_some()
+    }
+
     /// The IR units' model asked for.
     pub fn ir_timing(&self) -> IrTiming {
-        IrTiming::from_name(&self.ir_timing).unwrap_or_default()
+        self.ir_timing
+            .as_deref()
+            .and_then(IrTiming::from_name)
+            .unwrap_or_default()
     }
 
     /// The faults asked for.
@@ -74,13 +99,14 @@ impl FaultArgs {
     ///
     /// If `--placement centre` comes with a placement fault.
     pub fn faults(&self) -> Result<Faults, String> {
-        let mut f = if self.placement == "centre" {
+        let centre = self.placement.as_deref() == Some("centre");
+        let mut f = if centre {
             Faults::NONE
         } else {
             Faults::DEFAULT
         };
         for &(k, l) in &self.faults {
-            if k == FaultKind::Placement && self.placement == "centre" {
+            if k == FaultKind::Placement && centre {
                 return Err(format!(
                     "--fault placement={} contradicts --placement centre",
                     l.name()
@@ -89,6 +115,28 @@ impl FaultArgs {
             f.set(k, Some(l));
         }
         Ok(f)
+    }
+}
+
+/// How a bench prints its runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// The summary table.
+    Table,
+    /// One JSON object per run per line.
+    Json,
+    /// A header and one CSV row per run.
+    Csv,
+}
+
+impl Format {
+    /// From the `--json` and `--csv` flags (clap keeps them apart).
+    pub fn of(json: bool, csv: bool) -> Format {
+        match (json, csv) {
+            (true, _) => Format::Json,
+            (false, true) => Format::Csv,
+            _ => Format::Table,
+        }
     }
 }
 
@@ -127,35 +175,69 @@ pub fn write_mission_svg(
     std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Expands directories into the maze files in them (sorted).
+/// Whether a file found in a folder is taken for a maze: `.maze` (the text format) or
+/// `.txt` (the micromouse classic format, as in the public collections).
+pub fn is_maze_file(p: &Path) -> bool {
+    p.extension().is_some_and(|e| e == "maze" || e == "txt")
+}
+
+/// Expands folders into the maze files in them and their subfolders (sorted, by
+/// [`is_maze_file`]; the others are skipped and counted on standard error). Files named
+/// themselves are taken whatever their names, and `-` is standard input.
 pub fn maze_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, String> {
     let mut files = Vec::new();
     for input in inputs {
         if input.is_dir() {
-            let mut v: Vec<PathBuf> = std::fs::read_dir(input)
-                .map_err(|e| format!("{}: {e}", input.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.is_file())
-                .collect();
-            v.sort();
-            files.extend(v);
+            let mut skipped = Vec::new();
+            let before = files.len();
+            walk(input, &mut files, &mut skipped)?;
+            files[before..].sort();
+            if !skipped.is_empty() {
+                skipped.sort();
+                let shown: Vec<String> = skipped
+                    .iter()
+                    .take(3)
+                    .map(|p| p.display().to_string())
+                    .collect();
+                eprintln!(
+                    "labyrint: {}: skipped {} file{} not ending in .maze or .txt ({}{})",
+                    input.display(),
+                    skipped.len(),
+                    if skipped.len() == 1 { "" } else { "s" },
+                    shown.join(", "),
+                    if skipped.len() > 3 { ", ..." } else { "" }
+                );
+            }
         } else {
             files.push(input.clone());
         }
     }
+    if files.iter().filter(|f| *f == Path::new("-")).count() > 1 {
+        return Err("standard input (-) given twice: it holds one maze".into());
+    }
     Ok(files)
+}
+
+fn walk(dir: &Path, files: &mut Vec<PathBuf>, skipped: &mut Vec<PathBuf>) -> Result<(), String> {
+    for e in std::fs::read_dir(dir).map_err(|e| format!("{}: {e}", dir.display()))? {
+        let p = e.map_err(|e| format!("{}: {e}", dir.display()))?.path();
+        if p.is_dir() {
+            walk(&p, files, skipped)?;
+        } else if is_maze_file(&p) {
+            files.push(p);
+        } else {
+            skipped.push(p);
+        }
+    }
+    Ok(())
 }
 
 /// Loads every maze, failing on the first bad one with its place.
 pub fn load_all(files: &[PathBuf]) -> Result<Vec<(String, Maze)>, String> {
-    files
-        .iter()
-        .map(|f| {
-            parse_file(f)
-                .map(|m| (f.display().to_string(), m))
-                .map_err(|e| e.to_string())
-        })
-        .collect()
+    if files.is_empty() {
+        return Err("no maze files found".into());
+    }
+    files.iter().map(|f| read_maze(f)).collect()
 }
 
 /// One cell-level run, as `explore --json` and `bench --json` print it.
@@ -306,12 +388,12 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
 /// The phases, the total, the delivered route and the wall contacts, as text.
 pub fn print_mission(rep: &PhysicsReport, phase_s: &[f64; 5]) {
     for (p, s) in Phase::ALL.iter().zip(phase_s) {
-        println!("  {:<12} {:>8.1} s", p.name(), s);
+        outln!("  {:<12} {:>8.1} s", p.name(), s);
     }
-    println!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
-    println!(
+    outln!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
+    outln!(
         "{}",
         route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
     );
-    println!("  wall contacts {}", rep.collisions);
+    outln!("  wall contacts {}", rep.collisions);
 }

@@ -10,7 +10,7 @@ use std::process::ExitCode;
 /// Options of `labyrint explore`.
 #[derive(Args)]
 pub struct ExploreArgs {
-    /// Maze file; the built-in maze if left out.
+    /// Maze file (`-`: standard input); the built-in maze if left out.
     #[arg(long)]
     maze: Option<PathBuf>,
     /// wall-left, wall-right, nearest, full or best.
@@ -43,29 +43,34 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
         write_mission_svg(path, &maze, &r.known, &trail, &r.route, &title)?;
     }
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&rep).map_err(|e| e.to_string())?
         );
     } else {
-        println!("{name}: strategy {}, stop rule {}", rep.strategy, rep.stop);
+        outln!("{name}: strategy {}, stop rule {}", rep.strategy, rep.stop);
         for (p, ms) in Phase::ALL.iter().zip(r.phase_ms) {
-            println!("  {:<12} {:>8.1} s", p.name(), ms as f64 / 1000.0);
+            outln!("  {:<12} {:>8.1} s", p.name(), ms as f64 / 1000.0);
         }
-        println!(
+        outln!(
             "  {:<12} {:>8.1} s  (lower bound {:.1} s)",
-            "total", rep.mission_time_s, rep.lower_bound_time_s
+            "total",
+            rep.mission_time_s,
+            rep.lower_bound_time_s
         );
-        println!(
+        outln!(
             "  visited {} of {} open cells, {} moves, {} turns",
-            rep.cells_visited, rep.open_cells, rep.moves, rep.turns
+            rep.cells_visited,
+            rep.open_cells,
+            rep.moves,
+            rep.turns
         );
-        println!(
+        outln!(
             "{}",
             route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
         );
         if let Some(f) = &rep.failure {
-            println!("  FAILED: {f}");
+            outln!("  FAILED: {f}");
         }
     }
     Ok(if rep.completed {

@@ -9,6 +9,7 @@
 //! same maze and seed (over the runs that completed in both).
 
 use crate::common::{load, load_all, maze_files, on_shortest};
+use crate::options;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
@@ -21,11 +22,11 @@ use std::process::ExitCode;
 /// Options of `labyrint faults`.
 #[derive(Args)]
 pub struct FaultsArgs {
-    /// Maze files or directories of them (default: the built-in maze).
+    /// Maze files, folders of them (.maze and .txt files, subfolders too) or `-` (standard input); the built-in maze if left out.
     #[arg(long, num_args = 1..)]
     mazes: Vec<PathBuf>,
     /// Seeds per maze (seeds 1..=N).
-    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    #[arg(long, default_value_t = 3, value_parser = options::seeds)]
     seeds: u64,
     /// Levels: course, severe, or both (comma-separated; default both).
     #[arg(long, value_delimiter = ',', value_parser = Level::parse)]
@@ -34,7 +35,7 @@ pub struct FaultsArgs {
     #[arg(long, value_delimiter = ',', value_parser = FaultKind::parse)]
     only: Vec<FaultKind>,
     /// Motor gain mismatch, 0 to 0.3.
-    #[arg(long, default_value_t = 0.10)]
+    #[arg(long, default_value_t = 0.10, value_parser = options::mismatch)]
     mismatch: f64,
     /// One JSON object per row instead of the table.
     #[arg(long)]
@@ -172,11 +173,11 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
     }
     if args.json {
         for r in &out {
-            println!("{}", serde_json::to_string(r).map_err(|e| e.to_string())?);
+            outln!("{}", serde_json::to_string(r).map_err(|e| e.to_string())?);
         }
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
+    outln!(
         "{:<12} {:<7} {:>5} {:>10} {:>7} {:>10} {:>8} {:>6} {:>6} {:>9}  what",
         "fault",
         "level",
@@ -191,7 +192,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
     );
     let pct = |a: u32, n: u32| 100.0 * a as f64 / n.max(1) as f64;
     for (r, (what, _)) in out.iter().zip(&rows) {
-        println!(
+        outln!(
             "{:<12} {:<7} {:>5} {:>10.1} {:>7.1} {:>10.1} {:>8} {:>6} {:>6} {:>+9.1}  {}",
             r.fault,
             r.level,
@@ -211,15 +212,15 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
         .flat_map(|r| r.failures.iter().map(move |f| (r, f)))
         .collect();
     if !failed.is_empty() {
-        println!("\nfailures (and false proofs):");
+        outln!("\nfailures (and false proofs):");
         for (r, why) in failed.iter().take(40) {
-            println!("  {} {}: {why}", r.fault, r.level);
+            outln!("  {} {}: {why}", r.fault, r.level);
         }
         if failed.len() > 40 {
-            println!("  ... and {} more", failed.len() - 40);
+            outln!("  ... and {} more", failed.len() - 40);
         }
     }
-    println!(
+    outln!(
         "{} physics runs in {:.1} s",
         runs.len(),
         started.elapsed().as_secs_f64()

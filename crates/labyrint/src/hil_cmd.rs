@@ -14,7 +14,7 @@ use std::process::ExitCode;
 /// Options of `labyrint hil`.
 #[derive(Args)]
 pub struct HilArgs {
-    /// Maze file; the built-in maze if left out.
+    /// Maze file (`-`: standard input); the built-in maze if left out.
     #[arg(long)]
     maze: Option<PathBuf>,
     /// The firmware ELF (built by `cargo xtask firmware`).
@@ -26,11 +26,11 @@ pub struct HilArgs {
     /// Seed of the noise, gyro bias and mismatch sign.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Motor gain mismatch.
-    #[arg(long, default_value_t = 0.05)]
+    /// Motor gain mismatch, 0 to 0.3.
+    #[arg(long, default_value_t = 0.05, value_parser = crate::options::mismatch)]
     mismatch: f64,
-    /// Simulated seconds after which the run is stopped.
-    #[arg(long, default_value_t = 900.0)]
+    /// Simulated seconds after which the run is stopped, 1 to 3600.
+    #[arg(long, default_value_t = 900.0, value_parser = crate::options::time_limit)]
     time_limit: f64,
     /// Print one JSON object.
     #[arg(long)]
@@ -93,37 +93,37 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
         frames_dropped_on_chip: h.frames_dropped,
     };
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&rep).map_err(|e| e.to_string())?
         );
     } else {
         let r = &rep.run;
-        println!(
+        outln!(
             "{name}: firmware in simavr (ATmega1284P, 20 MHz), seed {}",
             r.seed
         );
         print_mission(r, &h.physics.phase_s);
-        println!(
+        outln!(
             "  whole tick: max {} cycles ({:.2} ms of 20), {} overruns, {} ticks missed",
             rep.tick_max_cycles,
             rep.tick_max_cycles as f64 / 20_000.0,
             rep.tick_overruns,
             rep.ticks_missed
         );
-        println!(
+        outln!(
             "  step (frame, Robot::step, motors): max {} cycles ({:.2} ms), mean {:.0} cycles",
             rep.cycles_per_step_max,
             rep.cycles_per_step_max as f64 / 20_000.0,
             rep.cycles_per_step_mean
         );
-        println!(
+        outln!(
             "  RAM: static {} B + peak stack {} B = {} B of 16384",
             rep.data_bss_bytes,
             rep.stack_peak_bytes,
             rep.data_bss_bytes + rep.stack_peak_bytes
         );
-        println!(
+        outln!(
             "  simulated {:.1} s in {:.1} s; telemetry of {} steps: {} frames malformed, {} lost (sequence gaps), {} dropped on the chip",
             r.sim_time_s,
             r.sim_wall_s,
@@ -133,7 +133,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
             rep.frames_dropped_on_chip
         );
         if let Some(f) = &r.failure {
-            println!("  FAILED: {f}");
+            outln!("  FAILED: {f}");
         }
     }
     Ok(if rep.run.completed {

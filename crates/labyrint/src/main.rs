@@ -6,12 +6,29 @@
 //! compares exploration strategies over many mazes; `labyrint station` is the ground station
 //! in the browser and `labyrint replay` plays a recorded session back in it. Run `labyrint --help` for the commands.
 
+/// `println!` to standard output, except that a closed pipe ends the program quietly
+/// (status 0, as `head` closing it is no error) and another write error with status 1.
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::out::line(format_args!($($arg)*))
+    };
+}
+
+/// `print!` to standard output, a closed pipe handled as by [`outln!`].
+macro_rules! out {
+    ($($arg:tt)*) => {
+        $crate::out::text(format_args!($($arg)*))
+    };
+}
+
 mod bench_cmd;
 mod common;
 mod explore_cmd;
 mod faults_cmd;
 mod hil_cmd;
 mod maze_cmd;
+mod options;
+mod out;
 mod run_cmd;
 mod station_cmd;
 mod tune_cmd;
@@ -51,6 +68,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    out::quiet_panics();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Maze(cmd) => maze_cmd::run(cmd),
@@ -64,7 +82,10 @@ fn main() -> ExitCode {
         Command::Replay(args) => station_cmd::replay(args),
     };
     match result {
-        Ok(code) => code,
+        Ok(code) => {
+            out::flush();
+            code
+        }
         Err(message) => {
             eprintln!("labyrint: {message}");
             ExitCode::FAILURE

@@ -1,9 +1,9 @@
 //! `labyrint maze`: check, show, render and generate maze files.
 
-use crate::common::load;
+use crate::common::{load, maze_files, read_maze};
 use clap::Subcommand;
+use labyrint_maze::generate;
 use labyrint_maze::render::{self, Svg};
-use labyrint_maze::{generate, parse_file};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -16,13 +16,14 @@ pub enum MazeCommand {
         /// Print one JSON object per good file per line.
         #[arg(long)]
         json: bool,
-        /// Maze files (text format or micromouse classic format).
+        /// Maze files (text format or micromouse classic format), folders of them (searched
+        /// for .maze and .txt files) or `-` for standard input.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
     /// Print a maze with start, goal and the shortest route.
     Show {
-        /// Maze file; the built-in maze if left out.
+        /// Maze file (`-`: standard input); the built-in maze if left out.
         file: Option<PathBuf>,
         /// Print the flood-fill numbers (distance from the start) in every cell.
         #[arg(long)]
@@ -30,7 +31,7 @@ pub enum MazeCommand {
     },
     /// Draw a maze with its shortest route as SVG.
     Render {
-        /// Maze file; the built-in maze if left out.
+        /// Maze file (`-`: standard input); the built-in maze if left out.
         file: Option<PathBuf>,
         /// Output SVG file.
         #[arg(short, long)]
@@ -44,10 +45,11 @@ pub enum MazeCommand {
         /// Seed of the first maze.
         #[arg(long)]
         seed: u64,
-        /// How many mazes (seeds seed, seed + 1, ...).
-        #[arg(long, default_value_t = 1)]
+        /// How many mazes (seeds seed, seed + 1, ...), 1 to 100000.
+        #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         count: u64,
-        /// Directory to write `course-SEED.maze` files into; stdout if left out.
+        /// Folder to write `course-SEED.maze` files into (made if missing), or with one maze
+        /// a file ending in `.maze` or `.txt`; stdout if left out.
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
@@ -66,11 +68,14 @@ struct CheckReport<'a> {
 pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
     match cmd {
         MazeCommand::Check { json, files } => {
+            let files = maze_files(&files)?;
+            if files.is_empty() {
+                return Err("no maze files found".into());
+            }
             let mut bad = 0;
             for f in &files {
-                match parse_file(f) {
-                    Ok(m) => {
-                        let name = f.display().to_string();
+                match read_maze(f) {
+                    Ok((name, m)) => {
                         let report = CheckReport {
                             file: &name,
                             rows: m.rows(),
@@ -79,14 +84,17 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                             shortest_path: m.shortest_path().unwrap_or(0),
                         };
                         if json {
-                            println!(
+                            outln!(
                                 "{}",
                                 serde_json::to_string(&report).map_err(|e| e.to_string())?
                             );
                         } else {
-                            println!(
+                            outln!(
                                 "{name}: ok, {} x {}, {} open cells, shortest path {} moves",
-                                report.rows, report.cols, report.open_cells, report.shortest_path
+                                report.rows,
+                                report.cols,
+                                report.open_cells,
+                                report.shortest_path
                             );
                         }
                     }
@@ -106,14 +114,14 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
             let (name, m) = load(file.as_deref())?;
             let route = m.shortest_route();
             let numbers = flood.then(|| m.distances_from(m.start()));
-            println!(
+            outln!(
                 "{name}: {} x {}, {} open cells",
                 m.rows(),
                 m.cols(),
                 m.open_cells()
             );
-            print!("{}", render::text(&m, &route, numbers.as_deref()));
-            println!(
+            out!("{}", render::text(&m, &route, numbers.as_deref()));
+            outln!(
                 "shortest path: {} moves ({} = start, G = goal, * = route)",
                 route.len().saturating_sub(1),
                 labyrint_maze::maze::heading_char(m.heading())
@@ -141,10 +149,27 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
             count,
             output,
         } => {
-            if let Some(dir) = &output {
+            let Some(last) = seed.checked_add(count - 1) else {
+                return Err(format!(
+                    "--seed {seed} --count {count}: the seeds would pass {}",
+                    u64::MAX
+                ));
+            };
+            // `-o FILE.maze` (or .txt) for one maze is that file; any other name a folder.
+            let one_file = output
+                .as_ref()
+                .filter(|o| o.extension().is_some_and(|e| e == "maze" || e == "txt"));
+            if let Some(file) = one_file {
+                if count != 1 {
+                    return Err(format!(
+                        "-o {}: one file holds one maze; for --count {count} name a folder",
+                        file.display()
+                    ));
+                }
+            } else if let Some(dir) = &output {
                 std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             }
-            for s in seed..seed.saturating_add(count) {
+            for s in seed..=last {
                 let m = generate::course(s);
                 let text = format!(
                     "; generated course-like maze, labyrint maze gen --seed {s}\n; shortest start-goal path: {} cells\n{}",
@@ -153,12 +178,15 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                 );
                 match &output {
                     Some(dir) => {
-                        let path = dir.join(format!("course-{s}.maze"));
+                        let path = match one_file {
+                            Some(f) => f.clone(),
+                            None => dir.join(format!("course-{s}.maze")),
+                        };
                         std::fs::write(&path, text)
                             .map_err(|e| format!("{}: {e}", path.display()))?;
-                        println!("{}", path.display());
+                        outln!("{}", path.display());
                     }
-                    None => print!("{text}"),
+                    None => out!("{text}"),
                 }
             }
             Ok(ExitCode::SUCCESS)

@@ -2,9 +2,11 @@
 
 use crate::common::{
     load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
-    write_mission_svg, FaultArgs, PhysicsReport,
+    write_mission_svg, FaultArgs, Format, PhysicsReport,
 };
+use crate::options;
 use clap::Args;
+use labyrint_core::control::robot::Params;
 use labyrint_core::{StopRule, Strategy};
 use labyrint_sim::physics::faults::Faults;
 use labyrint_sim::physics::ir::IrTiming;
@@ -15,7 +17,7 @@ use std::process::ExitCode;
 /// Options of `labyrint run`.
 #[derive(Args)]
 pub struct RunArgs {
-    /// Maze file; the built-in course-like maze if left out.
+    /// Maze file (`-`: standard input); the built-in course-like maze if left out.
     #[arg(long)]
     maze: Option<PathBuf>,
     /// Seed of the noise, gyro bias and mismatch sign.
@@ -27,20 +29,20 @@ pub struct RunArgs {
     /// proven or explored.
     #[arg(long, default_value = "proven", value_parser = parse_stop)]
     stop: StopRule,
-    /// K_P of the PD law, Q8 (256 = 1 duty step per mm).
-    #[arg(long)]
-    kp: Option<i16>,
-    /// K_D of the PD law, Q8.
-    #[arg(long)]
-    kd: Option<i16>,
-    /// Cruise speed, mm/s.
-    #[arg(long)]
-    speed: Option<u32>,
-    /// Motor gain mismatch, e.g. 0.10 for +-10 %.
-    #[arg(long, default_value_t = 0.05)]
+    /// K_P of the PD law, Q8 (256 = 1 duty step per mm), 0 to 1200.
+    #[arg(long, default_value_t = Params::default().gains.k_p, value_parser = options::kp)]
+    kp: i16,
+    /// K_D of the PD law, Q8, 0 to 2400.
+    #[arg(long, default_value_t = Params::default().gains.k_d, value_parser = options::kd)]
+    kd: i16,
+    /// Cruise speed, mm/s, 50 to 600 (the wheels' speed at full duty).
+    #[arg(long, default_value_t = Params::default().speed_mm_s, value_parser = options::speed)]
+    speed: u32,
+    /// Motor gain mismatch, 0 to 0.3 (0.10: each motor's gain +-10 %).
+    #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
-    /// Sensor and gyro noise scale (1 = default, 0 = none).
-    #[arg(long, default_value_t = 1.0)]
+    /// Sensor and gyro noise scale, 0 to 10 (1: the default noise, 0: none).
+    #[arg(long, default_value_t = 1.0, value_parser = options::noise)]
     noise: f64,
     /// Draw the maze, the driven trajectory and the robot's map into this SVG file.
     #[arg(long)]
@@ -69,15 +71,9 @@ pub fn config(args: &RunArgs) -> Result<Config, String> {
         record: args.svg.is_some(),
         ..Config::default()
     };
-    if let Some(kp) = args.kp {
-        cfg.params.gains.k_p = kp;
-    }
-    if let Some(kd) = args.kd {
-        cfg.params.gains.k_d = kd;
-    }
-    if let Some(v) = args.speed {
-        cfg.params.speed_mm_s = v;
-    }
+    cfg.params.gains.k_p = args.kp;
+    cfg.params.gains.k_d = args.kd;
+    cfg.params.speed_mm_s = args.speed;
     Ok(cfg)
 }
 
@@ -92,12 +88,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
         write_mission_svg(path, &maze, &r.known, &r.trajectory, &r.route, &title)?;
     }
     if args.json {
-        println!(
+        outln!(
             "{}",
             serde_json::to_string(&rep).map_err(|e| e.to_string())?
         );
     } else {
-        println!(
+        outln!(
             "{name}: physics mission, strategy {}, stop rule {}, seed {}, mismatch +-{:.0} %",
             rep.strategy,
             rep.stop,
@@ -109,7 +105,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             .on()
             .map(|(k, l)| format!("{} ({})", k.name(), k.describe(l)))
             .collect();
-        println!(
+        outln!(
             "  faults: {}",
             if faults.is_empty() {
                 "none (centred start)".into()
@@ -118,23 +114,26 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             }
         );
         print_mission(&rep, &r.phase_s);
-        println!(
+        outln!(
             "  lateral error in corridors: RMS {:.1} mm, max {:.1} mm",
             rep.rms_lateral_error_m * 1000.0,
             rep.max_lateral_error_m * 1000.0
         );
-        println!(
+        outln!(
             "  junction edges: {} true, {} detected, {} false, {} missed",
-            rep.junctions_true, rep.junctions_detected, rep.junctions_false, rep.junctions_missed
+            rep.junctions_true,
+            rep.junctions_detected,
+            rep.junctions_false,
+            rep.junctions_missed
         );
-        println!(
+        outln!(
             "  simulated {:.1} s in {:.3} s ({:.0}x real time)",
             rep.sim_time_s,
             rep.sim_wall_s,
             rep.sim_time_s / rep.sim_wall_s.max(1e-9)
         );
         if let Some(f) = &rep.failure {
-            println!("  FAILED: {f}");
+            outln!("  FAILED: {f}");
         }
     }
     Ok(if rep.completed {
@@ -150,10 +149,9 @@ pub fn bench_physics(
     inputs: &[PathBuf],
     strategies: &[Strategy],
     stops: &[StopRule],
-    seeds: u64,
-    mismatch: f64,
+    (seeds, mismatch): (u64, f64),
     (faults, ir_timing): (Faults, IrTiming),
-    json: bool,
+    format: Format,
 ) -> Result<ExitCode, String> {
     use indicatif::{ProgressBar, ProgressStyle};
     use rayon::prelude::*;
@@ -172,7 +170,7 @@ pub fn bench_physics(
     for i in 0..mazes.len() {
         for &s in &strategies {
             for &r in &stops {
-                for seed in 1..=seeds.max(1) {
+                for seed in 1..=seeds {
                     jobs.push((i, s, r, seed));
                 }
             }
@@ -205,13 +203,44 @@ pub fn bench_physics(
         })
         .collect();
     bar.finish_and_clear();
-    if json {
-        for r in &reports {
-            println!("{}", serde_json::to_string(r).map_err(|e| e.to_string())?);
+    match format {
+        Format::Json => {
+            for r in &reports {
+                outln!("{}", serde_json::to_string(r).map_err(|e| e.to_string())?);
+            }
+            return Ok(ExitCode::SUCCESS);
         }
-        return Ok(ExitCode::SUCCESS);
+        Format::Csv => {
+            outln!("maze,seed,strategy,stop,completed,on_shortest,mission_time_s,route_cells,true_shortest_cells,collisions,rms_lateral_error_mm,max_lateral_error_mm,junctions_missed,junctions_false,proven_claimed,false_proof,time_limit,faults,failure");
+            for r in &reports {
+                outln!(
+                    "{},{},{},{},{},{},{:.3},{},{},{},{:.1},{:.1},{},{},{},{},{},{},{}",
+                    r.maze,
+                    r.seed,
+                    r.strategy,
+                    r.stop,
+                    r.completed,
+                    r.on_shortest,
+                    r.mission_time_s,
+                    r.route_cells,
+                    r.true_shortest_cells,
+                    r.collisions,
+                    r.rms_lateral_error_m * 1000.0,
+                    r.max_lateral_error_m * 1000.0,
+                    r.junctions_missed,
+                    r.junctions_false,
+                    r.proven_claimed,
+                    r.false_proof,
+                    r.time_limit,
+                    r.faults.join(" "),
+                    r.failure.as_deref().unwrap_or("").replace(',', ";")
+                );
+            }
+            return Ok(ExitCode::SUCCESS);
+        }
+        Format::Table => {}
     }
-    println!(
+    outln!(
         "{:<11} {:<9} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7}",
         "strategy",
         "stop",
@@ -245,7 +274,7 @@ pub fn bench_physics(
                 .iter()
                 .map(|r| r.max_lateral_error_m)
                 .fold(0.0, f64::max);
-            println!(
+            outln!(
                 "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>8.1} {:>8.1} {:>9} {:>8.1} {:>8.1} {:>7} {:>7}",
                 s.name(),
                 stop.name(),
@@ -262,7 +291,7 @@ pub fn bench_physics(
             );
         }
     }
-    println!(
+    outln!(
         "{} physics runs in {:.1} s",
         reports.len(),
         started.elapsed().as_secs_f64()

@@ -1,6 +1,7 @@
 //! `labyrint station` and `labyrint replay`: the ground station in the browser.
 
 use crate::common::load;
+use crate::options;
 use clap::Args;
 use labyrint_sim::physics::Config;
 use labyrint_station::guard::Guard;
@@ -23,7 +24,7 @@ pub struct StationArgs {
     /// cookie).
     #[arg(long, value_name = "ADDR")]
     listen: Option<String>,
-    /// The simulated robot's maze (default: the built-in maze).
+    /// The simulated robot's maze file (`-`: standard input; default: the built-in maze).
     #[arg(long, conflicts_with = "serial")]
     maze: Option<PathBuf>,
     /// Talk to a real robot on this serial port (e.g. /dev/rfcomm0) instead of simulating one.
@@ -41,9 +42,9 @@ pub struct StationArgs {
     /// Baud rate of --serial.
     #[arg(long, default_value_t = 115_200)]
     baud: u32,
-    /// Simulated time per real time (the simulated robot only).
-    #[arg(long, default_value_t = 1.0)]
-    speed: f64,
+    /// Simulated time per real time (the simulated robot only), 0.1 to 100.
+    #[arg(long, default_value_t = 1.0, value_parser = options::time_scale)]
+    time_scale: f64,
     /// Random seed of the simulation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -63,17 +64,17 @@ pub struct ReplayArgs {
     /// Serve beyond 127.0.0.1 (as for `station --listen`), with a token.
     #[arg(long, value_name = "ADDR")]
     listen: Option<String>,
-    /// Playback speed (2: twice as fast).
-    #[arg(long, default_value_t = 1.0)]
-    speed: f64,
+    /// Playback time per recorded time (2: twice as fast), 0.1 to 100.
+    #[arg(long, default_value_t = 1.0, value_parser = options::time_scale)]
+    time_scale: f64,
 }
 
 fn announce(addr: SocketAddr, token: Option<&str>) {
     match token {
-        Some(t) => println!(
-            "ground station: http://{addr}/?token={t}  (open this URL once; Ctrl-C to stop)"
-        ),
-        None => println!("ground station: http://{addr}/  (Ctrl-C to stop)"),
+        Some(t) => {
+            outln!("ground station: http://{addr}/?token={t}  (open this URL once; Ctrl-C to stop)")
+        }
+        None => outln!("ground station: http://{addr}/  (Ctrl-C to stop)"),
     }
 }
 
@@ -102,9 +103,6 @@ fn listen_on(listen: Option<&str>, port: u16) -> Result<(SocketAddr, Option<Stri
 
 /// Runs `labyrint station`.
 pub fn station(args: StationArgs) -> Result<ExitCode, String> {
-    if !(args.speed > 0.0 && args.speed <= 100.0) {
-        return Err(format!("--speed {}: must be in (0, 100]", args.speed));
-    }
     let (listen, token) = listen_on(args.listen.as_deref(), args.port)?;
     let (name, link) = match &args.serial {
         Some(path) => (
@@ -130,7 +128,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             };
             (
                 format!("simulated robot on {name}"),
-                link::simulated(maze, cfg, args.speed),
+                link::simulated(maze, cfg, args.time_scale),
             )
         }
     };
@@ -140,7 +138,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             .map_or(0, |d| d.as_secs());
         PathBuf::from(format!("labyrint-session-{t}.jsonl"))
     });
-    println!("recording to {}", record.display());
+    outln!("recording to {}", record.display());
     labyrint_station::run(
         link,
         StationMsg::Source {
@@ -181,14 +179,11 @@ fn firmware_link(
 
 /// Runs `labyrint replay`.
 pub fn replay(args: ReplayArgs) -> Result<ExitCode, String> {
-    if !(args.speed > 0.0 && args.speed <= 100.0) {
-        return Err(format!("--speed {}: must be in (0, 100]", args.speed));
-    }
     let (listen, token) = listen_on(args.listen.as_deref(), args.port)?;
     let rec = Recording::read(&args.file)?;
     let name = format!("replay of {} ({})", args.file.display(), rec.header.source);
     labyrint_station::run(
-        labyrint_station::replay(rec, args.speed),
+        labyrint_station::replay(rec, args.time_scale),
         StationMsg::Source { name, replay: true },
         Options {
             listen,

@@ -2,6 +2,7 @@
 //! must be found (SPEC 4.2): RMS and largest lateral error, contacts and mission time.
 
 use crate::common::{load, load_all, maze_files};
+use crate::options;
 use clap::Args;
 use labyrint_sim::physics::{self, Config, PhysicsRun};
 use std::path::PathBuf;
@@ -10,20 +11,20 @@ use std::process::ExitCode;
 /// Options of `labyrint tune`.
 #[derive(Args)]
 pub struct TuneArgs {
-    /// Maze files or directories; the built-in maze if left out.
+    /// Maze files, folders of them (.maze and .txt files, subfolders too) or `-` (standard input); the built-in maze if left out.
     #[arg(long, num_args = 1..)]
     mazes: Vec<PathBuf>,
-    /// Seeds per maze (1..=N).
-    #[arg(long, default_value_t = 3)]
+    /// Seeds per maze (1..=N), 1 to 1000.
+    #[arg(long, default_value_t = 3, value_parser = options::seeds)]
     seeds: u64,
-    /// K_P values to try (Q8), comma-separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [80i16, 160, 320, 480])]
+    /// K_P values to try (Q8, 0 to 1200), comma-separated, repeats merged.
+    #[arg(long, value_delimiter = ',', default_value = "80,160,320,480", value_parser = options::kp)]
     kp: Vec<i16>,
-    /// K_D values to try (Q8), comma-separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [0i16, 300, 600, 1200])]
+    /// K_D values to try (Q8, 0 to 2400), comma-separated, repeats merged.
+    #[arg(long, value_delimiter = ',', default_value = "0,300,600,1200", value_parser = options::kd)]
     kd: Vec<i16>,
-    /// Motor gain mismatch.
-    #[arg(long, default_value_t = 0.10)]
+    /// Motor gain mismatch, 0 to 0.3.
+    #[arg(long, default_value_t = 0.10, value_parser = options::mismatch)]
     mismatch: f64,
 }
 
@@ -35,11 +36,12 @@ pub fn tune(args: TuneArgs) -> Result<ExitCode, String> {
     } else {
         load_all(&maze_files(&args.mazes)?)?
     };
+    let (kps, kds) = (options::merged(&args.kp), options::merged(&args.kd));
     let mut jobs = Vec::new();
-    for &kp in &args.kp {
-        for &kd in &args.kd {
+    for &kp in &kps {
+        for &kd in &kds {
             for m in 0..mazes.len() {
-                for seed in 1..=args.seeds.max(1) {
+                for seed in 1..=args.seeds {
                     jobs.push((kp, kd, m, seed));
                 }
             }
@@ -58,18 +60,24 @@ pub fn tune(args: TuneArgs) -> Result<ExitCode, String> {
             (kp, kd, physics::run(&mazes[m].1, &cfg))
         })
         .collect();
-    println!(
+    outln!(
         "{} mazes x {} seeds, mismatch +-{:.0} %",
         mazes.len(),
         args.seeds,
         args.mismatch * 100.0
     );
-    println!(
+    outln!(
         "{:>6} {:>6} {:>9} {:>8} {:>8} {:>9} {:>8}",
-        "K_P", "K_D", "completed", "rms mm", "max mm", "contacts", "mean s"
+        "K_P",
+        "K_D",
+        "completed",
+        "rms mm",
+        "max mm",
+        "contacts",
+        "mean s"
     );
-    for &kp in &args.kp {
-        for &kd in &args.kd {
+    for &kp in &kps {
+        for &kd in &kds {
             let runs: Vec<&PhysicsRun> = results
                 .iter()
                 .filter(|(p, d, _)| *p == kp && *d == kd)
@@ -78,7 +86,7 @@ pub fn tune(args: TuneArgs) -> Result<ExitCode, String> {
             let n = runs.len().max(1) as f64;
             let rms = (runs.iter().map(|r| r.rms_lateral_m.powi(2)).sum::<f64>() / n).sqrt();
             let max = runs.iter().map(|r| r.max_lateral_m).fold(0.0, f64::max);
-            println!(
+            outln!(
                 "{:>6} {:>6} {:>4}/{:<4} {:>8.1} {:>8.1} {:>9} {:>8.1}",
                 kp,
                 kd,

@@ -6,7 +6,7 @@
 //! `32 / rows_per_step` steps), so that a change reaches the station within that time.
 
 use crate::control::hal::{ChipStats, PcLink};
-use crate::control::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Robot};
+use crate::control::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Params, Robot};
 use crate::control::sensor::T_S_MS;
 use crate::mapping::mission::Phase;
 use crate::{Failure, Task};
@@ -65,15 +65,20 @@ impl RemoteLink {
                 Drive::Right => ManualCommand::Right(speed),
                 Drive::Stop => ManualCommand::Stop,
             }),
-            ToRobot::SetGains { k_p, k_d } => {
+            // Settings out of their ranges are refused (the status frames keep telling the
+            // ones in force), as the command line refuses them.
+            ToRobot::SetGains { k_p, k_d }
+                if Params::K_P.contains(&k_p) && Params::K_D.contains(&k_d) =>
+            {
                 p.gains.k_p = k_p;
                 p.gains.k_d = k_d;
                 robot.set_params(p);
             }
-            ToRobot::SetSpeed { mm_s } => {
+            ToRobot::SetSpeed { mm_s } if Params::SPEED_MM_S.contains(&(mm_s as u32)) => {
                 p.speed_mm_s = mm_s as u32;
                 robot.set_params(p);
             }
+            ToRobot::SetGains { .. } | ToRobot::SetSpeed { .. } => {}
             ToRobot::SetJunction { mm_s } => {
                 p.junction_mm_s = mm_s as u32;
                 robot.set_params(p);
@@ -287,5 +292,51 @@ pub fn failure_code(f: Failure) -> u8 {
         Failure::Route(_) => 6,
         Failure::Stalled { .. } => 7,
         Failure::Inconsistent { .. } => 8,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Mission, StopRule, Strategy};
+
+    fn send(link: &mut RemoteLink, robot: &mut Robot, msg: &ToRobot) {
+        let mut buf = [0u8; MAX_FRAME];
+        let n = encode(msg, 0, &mut buf);
+        for &b in &buf[..n] {
+            link.receive(b, robot);
+        }
+    }
+
+    #[test]
+    fn settings_out_of_range_are_refused() {
+        let mut robot = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        let mut link = RemoteLink::new(1);
+        send(&mut link, &mut robot, &ToRobot::SetSpeed { mm_s: 450 });
+        send(
+            &mut link,
+            &mut robot,
+            &ToRobot::SetGains { k_p: 400, k_d: 700 },
+        );
+        let kept = *robot.params();
+        assert_eq!(
+            (kept.speed_mm_s, kept.gains.k_p, kept.gains.k_d),
+            (450, 400, 700)
+        );
+        for bad in [
+            ToRobot::SetSpeed { mm_s: 20 },
+            ToRobot::SetSpeed { mm_s: 601 },
+            ToRobot::SetGains { k_p: -1, k_d: 700 },
+            ToRobot::SetGains {
+                k_p: 400,
+                k_d: 2401,
+            },
+        ] {
+            send(&mut link, &mut robot, &bad);
+            assert_eq!(*robot.params(), kept, "{bad:?} taken");
+        }
     }
 }

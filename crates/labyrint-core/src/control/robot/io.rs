@@ -48,6 +48,17 @@ pub struct Params {
     pub full_speed_mm_s: u32,
 }
 
+impl Params {
+    /// The cruise speeds a user may set, mm/s. Below 50 mm/s a wall edge changes the side
+    /// readings too slowly for the junction detector's rate threshold (`--speed 20` saw no
+    /// goal); above the wheels' speed at full duty (600 mm/s) the motors cannot follow.
+    pub const SPEED_MM_S: core::ops::RangeInclusive<u32> = 50..=600;
+    /// The K_P a user may set, Q8 (as the station's slider).
+    pub const K_P: core::ops::RangeInclusive<i16> = 0..=1200;
+    /// The K_D a user may set, Q8 (as the station's slider).
+    pub const K_D: core::ops::RangeInclusive<i16> = 0..=2400;
+}
+
 impl Default for Params {
     fn default() -> Self {
         Params {
