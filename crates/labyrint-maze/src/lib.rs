@@ -21,6 +21,6 @@ pub mod parse;
 pub mod render;
 pub mod rng;
 
-pub use maze::{Maze, Pos, MAX_EXTENT};
-pub use parse::{parse, parse_bytes, parse_file, ErrorKind, ParseError};
+pub use maze::{Maze, Places, Pos, MAX_EXTENT};
+pub use parse::{parse, parse_bytes, parse_bytes_unrouted, parse_file, ErrorKind, ParseError};
 pub use rng::Rng;

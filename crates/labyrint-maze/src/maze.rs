@@ -30,6 +30,27 @@ impl Pos {
     }
 }
 
+/// Where a maze's cells stand in the file it was read from: the line of each row, and the
+/// column of cell column `c` as `scale * c + offset` (from 1). No part of what the maze is:
+/// two mazes with the same cells are equal whatever comments or blank lines their files had.
+#[derive(Clone, Debug, Default)]
+pub struct Places {
+    /// The file's line (from 1) of each row.
+    pub row_lines: Vec<usize>,
+    /// File columns per cell column.
+    pub col_scale: usize,
+    /// The file column of cell column 0.
+    pub col_offset: usize,
+}
+
+impl PartialEq for Places {
+    fn eq(&self, _: &Places) -> bool {
+        true
+    }
+}
+
+impl Eq for Places {}
+
 /// A maze: open and blocked cells, a start with an initial heading, and a goal.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Maze {
@@ -39,6 +60,7 @@ pub struct Maze {
     start: Pos,
     heading: Heading,
     goal: Pos,
+    places: Places,
 }
 
 impl Maze {
@@ -68,7 +90,21 @@ impl Maze {
             start,
             heading,
             goal,
+            places: Places::default(),
         }
+    }
+
+    /// The maze with where its cells stand in its file (see [`Places`]).
+    pub fn with_places(mut self, places: Places) -> Maze {
+        self.places = places;
+        self
+    }
+
+    /// The line and column (from 1) of cell `p` in the file the maze was read from, if it
+    /// was read from one.
+    pub fn place(&self, p: Pos) -> Option<(usize, usize)> {
+        let line = *self.places.row_lines.get(p.row)?;
+        (p.col < self.cols).then(|| (line, self.places.col_scale * p.col + self.places.col_offset))
     }
 
     /// Rows of the drawn rectangle.

@@ -126,8 +126,16 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
         .iter()
         .min_by_key(|(p, _, _)| dist[p.row * wc + p.col].unwrap_or(u32::MAX))
         .unwrap_or(&goals[0]);
+    // Whole-cell row r stands on the file's line r + 1 of the maze (a cell row or the post
+    // row between two); whole-cell column c at file column 2c + 3 (a cell's middle, or the
+    // place of the wall between two).
+    let places = crate::maze::Places {
+        row_lines: (0..wr).map(|r| lines[r + 1].0).collect(),
+        col_scale: 2,
+        col_offset: 3,
+    };
     Ok((
-        Maze::from_cells(wr, wc, open, start, Heading::North, goal),
+        Maze::from_cells(wr, wc, open, start, Heading::North, goal).with_places(places),
         (gl, gc),
     ))
 }

@@ -147,8 +147,22 @@ pub fn parse_file(path: &Path) -> Result<Maze, ParseError> {
 ///
 /// [`ErrorKind::NotText`] at the first byte that is not UTF-8, else as [`parse`].
 pub fn parse_bytes(file: &str, bytes: &[u8]) -> Result<Maze, ParseError> {
+    parse_bytes_with(file, bytes, true)
+}
+
+/// As [`parse_bytes`], but a maze whose goal cannot be reached from its start is a maze
+/// too (for drawing it: a picture helps most where there is no route).
+///
+/// # Errors
+///
+/// As [`parse_bytes`], except [`ErrorKind::GoalUnreachable`].
+pub fn parse_bytes_unrouted(file: &str, bytes: &[u8]) -> Result<Maze, ParseError> {
+    parse_bytes_with(file, bytes, false)
+}
+
+fn parse_bytes_with(file: &str, bytes: &[u8], routed: bool) -> Result<Maze, ParseError> {
     match std::str::from_utf8(bytes) {
-        Ok(text) => parse(file, text),
+        Ok(text) => parse_with(file, text, routed),
         Err(e) => {
             let (line, col) = place(&bytes[..e.valid_up_to()]);
             Err(ParseError {
@@ -175,6 +189,10 @@ fn place(before: &[u8]) -> (usize, usize) {
 ///
 /// A [`ParseError`] for the first problem found.
 pub fn parse(file: &str, text: &str) -> Result<Maze, ParseError> {
+    parse_with(file, text, true)
+}
+
+fn parse_with(file: &str, text: &str, routed: bool) -> Result<Maze, ParseError> {
     let err = |line: usize, col: usize, kind: ErrorKind| ParseError {
         file: file.to_string(),
         line,
@@ -221,7 +239,7 @@ pub fn parse(file: &str, text: &str) -> Result<Maze, ParseError> {
     if rows > MAX_EXTENT || cols > MAX_EXTENT {
         return Err(err(first_line, 1, ErrorKind::TooLarge { rows, cols }));
     }
-    if maze.shortest_path().is_none() {
+    if routed && maze.shortest_path().is_none() {
         return Err(err(goal_at.0, goal_at.1, ErrorKind::GoalUnreachable));
     }
     Ok(maze)
@@ -283,7 +301,13 @@ fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineEr
     let last = lines[lines.len() - 1].0;
     let (start, heading, _, _) = start.ok_or((last, 1, ErrorKind::NoStart))?;
     let (goal, gl, gc) = goal.ok_or((last, 1, ErrorKind::NoGoal))?;
-    let maze = Maze::from_cells(lines.len(), width, open, start, heading, goal);
+    let maze = Maze::from_cells(lines.len(), width, open, start, heading, goal).with_places(
+        crate::maze::Places {
+            row_lines: lines.iter().map(|&(l, _)| l).collect(),
+            col_scale: 1,
+            col_offset: 1,
+        },
+    );
     Ok((maze, (gl, gc)))
 }
 
@@ -359,6 +383,21 @@ mod tests {
             kind("\n; c\n#####\n#>x.G\n"),
             (4, 3, ErrorKind::UnknownChar('x'))
         );
+    }
+
+    #[test]
+    fn cells_know_their_place_in_the_file() {
+        let m = parse("t", "; c\n\n#####\n#>.G#  ; goal\n#####\n").unwrap();
+        assert_eq!(m.place(m.start()), Some((4, 2)));
+        assert_eq!(m.place(m.goal()), Some((4, 4)));
+        assert_eq!(m.place(Pos::new(3, 0)), None);
+        let mm = "o---o---o\n| G     |\no   o---o\n| S     |\no---o---o\n";
+        let m = parse("mm", &format!("; a micromouse maze\n{mm}")).unwrap();
+        // S in the middle of micromouse cell (1, 0): line 5, column 3; G at 3:3.
+        assert_eq!(m.place(m.start()), Some((5, 3)));
+        assert_eq!(m.place(m.goal()), Some((3, 3)));
+        // Between the two cells of the lower row: the wall's place, column 5.
+        assert_eq!(m.place(Pos::new(2, 1)), Some((5, 5)));
     }
 
     #[test]

@@ -54,7 +54,7 @@ pub enum ToPc {
         link_lost: bool,
         /// 0, or the failure's code.
         failure: u8,
-        /// Milliseconds since the start button.
+        /// Milliseconds of the mission so far: the phases' sum, so it stops when the mission ends.
         mission_ms: u32,
     },
     /// The controller's terms and the motor duties.

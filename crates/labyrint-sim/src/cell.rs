@@ -155,7 +155,7 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
                 break;
             }
             Err(f) => {
-                out.failure = Some(f.to_string());
+                out.failure = Some(frame.failure_text(&f, maze));
                 break;
             }
         }

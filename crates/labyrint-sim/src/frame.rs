@@ -5,7 +5,7 @@
 //! start heading points north. Used only by simulators and pictures: the robot itself never
 //! knows the maze frame.
 
-use labyrint_core::{Cell, Heading};
+use labyrint_core::{Cell, Failure, Heading};
 use labyrint_maze::{Maze, Pos};
 
 /// The maze-to-map transform of one mission.
@@ -45,6 +45,36 @@ impl Frame {
     }
 }
 
+impl Frame {
+    /// The maze position of a map cell, if it lies on `maze`.
+    pub fn to_maze(&self, c: Cell, maze: &Maze) -> Option<Pos> {
+        (0..maze.rows())
+            .flat_map(|row| (0..maze.cols()).map(move |col| Pos::new(row, col)))
+            .find(|&p| self.to_map(p) == c)
+    }
+
+    /// The text of a failure with the map cell it names put in the maze file's own place
+    /// (`line:column`), which is what a user can find in the file; the robot's own map
+    /// coordinates mean nothing to anyone but the robot.
+    pub fn failure_text(&self, f: &Failure, maze: &Maze) -> String {
+        let text = f.to_string();
+        let Some(cell) = f.cell() else {
+            return text;
+        };
+        let map = format!("map cell ({}, {})", cell.row(), cell.col());
+        match self.to_maze(cell, maze) {
+            Some(p) => {
+                let here = match maze.place(p) {
+                    Some((line, col)) => format!("the maze file's {line}:{col}"),
+                    None => format!("maze row {}, column {} (from 0)", p.row, p.col),
+                };
+                text.replace(&map, &here)
+            }
+            None => text.replace(&map, &format!("{map}, off the maze")),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,5 +89,28 @@ mod tests {
         assert_eq!(f.to_map(Pos::new(2, 1)), Cell::ORIGIN.step(Heading::North));
         // One cell north in the maze is to the robot's right: map east.
         assert_eq!(f.to_map(Pos::new(1, 2)), Cell::ORIGIN.step(Heading::East));
+        assert_eq!(
+            f.to_maze(f.to_map(Pos::new(1, 3)), &m),
+            Some(Pos::new(1, 3))
+        );
+    }
+
+    #[test]
+    fn failures_name_the_maze_files_place() {
+        let m = labyrint_maze::parse("t", "; c\n#####\n#..G#\n#.<.#\n#####\n").unwrap();
+        let f = Frame::of(&m);
+        let stalled = Failure::Stalled {
+            cell: f.to_map(Pos::new(1, 1)),
+            tries: 3,
+        };
+        let text = f.failure_text(&stalled, &m);
+        assert!(
+            text.starts_with("stalled near the maze file's 3:2: "),
+            "{text}"
+        );
+        assert_eq!(
+            f.failure_text(&Failure::GoalNotFound, &m),
+            Failure::GoalNotFound.to_string()
+        );
     }
 }

@@ -27,8 +27,10 @@ use std::path::PathBuf;
 use std::sync::mpsc::channel;
 use std::time::{Duration, Instant};
 
-/// Told the page's address and the token (if one is required) once the server listens.
-pub type OnListen = Box<dyn FnOnce(std::net::SocketAddr, Option<&str>) + Send>;
+/// Told the page's address, the token (if one is required) and where the session is
+/// recorded (if it is) once the server listens.
+pub type OnListen =
+    Box<dyn FnOnce(std::net::SocketAddr, Option<&str>, Option<&std::path::Path>) + Send>;
 
 /// What `labyrint station` and `labyrint replay` were asked for.
 pub struct Options {
@@ -37,7 +39,8 @@ pub struct Options {
     pub listen: std::net::SocketAddr,
     /// The token every request must show (required beyond the loopback).
     pub token: Option<String>,
-    /// Where to record the session (`None`: not recorded; a replay never is).
+    /// Where to record the session (`None`: not recorded; a replay never is). The file, and
+    /// its folder if missing, are made only once the address is bound.
     pub record: Option<PathBuf>,
     /// Called with the page's address (and the token's query, if any) once the server
     /// listens.
@@ -88,10 +91,6 @@ pub fn run(link: Link, source: StationMsg, opts: Options) -> Result<(), String> 
         StationMsg::Source { name, .. } => name.clone(),
         _ => String::new(),
     };
-    let recorder = match &opts.record {
-        Some(p) => Some(Recorder::create(p, &name)?),
-        None => None,
-    };
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()
@@ -102,7 +101,17 @@ pub fn run(link: Link, source: StationMsg, opts: Options) -> Result<(), String> 
             .map_err(|e| format!("{}: {e}", opts.listen))?;
         let addr = listener.local_addr().map_err(|e| e.to_string())?;
         let guard = guard::Guard::new(addr, opts.token.clone())?;
-        (opts.on_listen)(addr, guard.token());
+        // Only now, with the port bound, is anything made on disk.
+        let recorder = match &opts.record {
+            Some(p) => {
+                if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+                }
+                Some(Recorder::create(p, &name)?)
+            }
+            None => None,
+        };
+        (opts.on_listen)(addr, guard.token(), opts.record.as_deref());
         server::serve(listener, link, Hub::new(recorder), source, guard)
             .await
             .map_err(|e| format!("server: {e}"))

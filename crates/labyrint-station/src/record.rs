@@ -9,6 +9,14 @@
 //! `t_ms` counts from the start of the session; `from` is `robot` (a [`ToPc`]) or `station`
 //! (a [`ToRobot`]). Each line is written and flushed as it happens, so a crash of the station
 //! loses at most the line being written.
+//!
+//! A recording keeps every command and what changed of the telemetry ([`Compactor`]): a map
+//! row only when its bytes change, the settings and the link's counts only when they change,
+//! the status when anything but its clock changes; the sensors, the controller and the
+//! status one frame in ten (5 Hz at the robot's 50 Hz) while the motors run and one in fifty
+//! (1 Hz) while they stand; the chip's figures and the heartbeat one in fifty. A whole
+//! default mission is some 1.3 MB (27.5 MB with every frame: `tests/replay.rs`). Format 1 (every frame) and format 2 read alike: a reader
+//! needs no more than the messages it finds.
 
 use labyrint_proto::{ToPc, ToRobot};
 use serde::{Deserialize, Serialize};
@@ -17,8 +25,115 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
-/// The format's version, in the header line.
-pub const FORMAT: u32 = 1;
+/// The format's version, in the header line: 2, the compact recording. [`Recording::read`]
+/// reads [`FORMATS_READ`].
+pub const FORMAT: u32 = 2;
+
+/// The formats [`Recording::read`] reads: 1 (every telemetry frame) and 2 (what changed).
+pub const FORMATS_READ: [u32; 2] = [1, 2];
+
+/// Which telemetry frames a recording keeps (see the module's docs). Frames are counted per
+/// kind, not timed, so that a recording made faster than real time is the same recording.
+#[derive(Clone, Debug, Default)]
+pub struct Compactor {
+    rows: Vec<Option<[u8; 32]>>,
+    last: Vec<(std::mem::Discriminant<ToPc>, ToPc, u32)>,
+    moving: bool,
+}
+
+/// Frames of a decimated kind kept while the motors run: one in this many (5 Hz).
+const EVERY_MOVING: u32 = 10;
+/// ... and while they stand.
+const EVERY_IDLE: u32 = 50;
+
+impl Compactor {
+    /// Whether `msg` goes into the recording.
+    pub fn keep(&mut self, msg: &ToPc) -> bool {
+        if let ToPc::Control {
+            duty_left,
+            duty_right,
+            ..
+        } = *msg
+        {
+            self.moving = duty_left != 0 || duty_right != 0;
+        }
+        if let ToPc::MapRow { row, bytes } = *msg {
+            let r = row as usize;
+            if self.rows.len() <= r {
+                self.rows.resize(r + 1, None);
+            }
+            let changed = self.rows[r] != Some(bytes);
+            self.rows[r] = Some(bytes);
+            return changed;
+        }
+        let kind = std::mem::discriminant(msg);
+        let every = if self.moving {
+            EVERY_MOVING
+        } else {
+            EVERY_IDLE
+        };
+        let i = match self.last.iter().position(|(k, _, _)| *k == kind) {
+            Some(i) => i,
+            None => {
+                self.last.push((kind, *msg, 0));
+                return true;
+            }
+        };
+        let (_, last, skipped) = &mut self.last[i];
+        let changed = match (*last, *msg) {
+            // The clock alone changes every frame.
+            (ToPc::Status { mission_ms: _, .. }, ToPc::Status { .. }) => {
+                without_clock(*last) != without_clock(*msg)
+            }
+            (a, b) => a != b,
+        };
+        let keep = match msg {
+            ToPc::Gains { .. } | ToPc::LinkStats { .. } | ToPc::PhaseTimes { .. } => changed,
+            ToPc::Status { .. } => changed || *skipped + 1 >= every,
+            ToPc::Sensors { .. } | ToPc::Control { .. } => *skipped + 1 >= every,
+            ToPc::Heartbeat { .. } | ToPc::Chip { .. } => *skipped + 1 >= EVERY_IDLE,
+            _ => true,
+        };
+        if keep {
+            *last = *msg;
+            *skipped = 0;
+        } else {
+            *skipped += 1;
+        }
+        keep
+    }
+}
+
+fn without_clock(m: ToPc) -> ToPc {
+    match m {
+        ToPc::Status {
+            mode,
+            task,
+            state,
+            phase,
+            cell,
+            heading,
+            goal,
+            target,
+            link_lost,
+            failure,
+            ..
+        } => ToPc::Status {
+            mode,
+            task,
+            state,
+            phase,
+            cell,
+            heading,
+            goal,
+            target,
+            link_lost,
+            failure,
+            mission_ms: 0,
+        },
+        other => other,
+    }
+}
 
 /// The first line.
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
@@ -65,6 +180,7 @@ pub struct Recorder {
     file: File,
     path: PathBuf,
     started: Instant,
+    compactor: Compactor,
 }
 
 impl Recorder {
@@ -88,6 +204,7 @@ impl Recorder {
             file,
             path: path.into(),
             started: Instant::now(),
+            compactor: Compactor::default(),
         })
     }
 
@@ -101,12 +218,17 @@ impl Recorder {
         self.started.elapsed().as_millis() as u64
     }
 
-    /// Appends one entry, written through to the file.
+    /// Appends one entry, written through to the file, if the [`Compactor`] keeps it.
     ///
     /// # Errors
     ///
     /// If the file cannot be written.
     pub fn write(&mut self, entry: &Entry) -> Result<(), String> {
+        if let Entry::Robot { msg, .. } = entry {
+            if !self.compactor.keep(msg) {
+                return Ok(());
+            }
+        }
         let line = serde_json::to_string(entry).map_err(|e| e.to_string())?;
         writeln!(self.file, "{line}").map_err(|e| format!("{}: {e}", self.path.display()))
     }
@@ -142,11 +264,12 @@ impl Recording {
             }
             None => return Err(format!("{}:1:1: empty file, no header", path.display())),
         };
-        if header.labyrint_recording != FORMAT {
+        if !FORMATS_READ.contains(&header.labyrint_recording) {
             return Err(format!(
-                "{}:1:1: recording format {}, this station reads {FORMAT}",
+                "{}:1:1: recording format {}, this station reads {:?}",
                 path.display(),
-                header.labyrint_recording
+                header.labyrint_recording,
+                FORMATS_READ
             ));
         }
         let mut entries = Vec::new();

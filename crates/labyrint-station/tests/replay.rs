@@ -128,3 +128,78 @@ fn an_old_chip_message_still_reads() {
         }
     );
 }
+
+/// A whole default mission (the built-in maze, default settings, 10 s idle before the start
+/// and 10 s after the end, as a user at the page) records to at most 2 MB, and the replay
+/// rebuilds its map and its last status. Seen to fail with the compactor keeping every
+/// frame (some 25 MB).
+#[test]
+fn a_default_mission_records_compactly() {
+    let maze = labyrint_maze::parse(
+        "default.maze",
+        include_str!("../../labyrint/mazes/default.maze"),
+    )
+    .unwrap();
+    let path = temp("default.jsonl");
+    let mut hub = Hub::new(Some(Recorder::create(&path, "test: default").unwrap()));
+    let mut sim = SimRobot::new(&maze, &Config::default());
+    let (mut enc, mut dec) = (Encoder::default(), Decoder::<ToPc>::new());
+    let mut rx = Vec::new();
+    let (mut ticks, mut all_bytes, mut after) = (0u32, 0usize, 0);
+    let mut done_clock = None;
+    let clock = |h: &Hub| match h.model.status {
+        Some(ToPc::Status { mission_ms, .. }) => Some(mission_ms),
+        _ => None,
+    };
+    while after < 500 {
+        ticks += 1;
+        assert!(ticks < 60_000, "the default mission ends within 20 minutes");
+        if ticks == 500 {
+            enc.push(&ToRobot::StartMission, &mut rx);
+            hub.command(ToRobot::StartMission);
+        }
+        let mut tx = Vec::new();
+        sim.tick(&rx, &mut tx);
+        rx.clear();
+        for m in tx.iter().filter_map(|&b| dec.push(b)) {
+            all_bytes += serde_json::to_string(&m.msg).unwrap().len() + 30;
+            hub.telemetry(m.msg);
+        }
+        if sim.robot().state() == labyrint_core::control::robot::State::Done {
+            after += 1;
+            if after == 5 {
+                done_clock = clock(&hub);
+            }
+        }
+    }
+    // The mission clock stops with the mission: 10 s later it shows what it showed at Done.
+    assert!(done_clock.is_some_and(|c| c > 100_000), "{done_clock:?}");
+    assert_eq!(clock(&hub), done_clock, "the clock ran on after Done");
+    assert!(hub.record_error.is_none());
+    let live_map = *hub.model.map.bytes();
+    assert_eq!(&live_map, sim.robot().mission().map().bytes());
+    drop(hub);
+    let size = std::fs::metadata(&path).unwrap().len();
+    eprintln!(
+        "a default mission, {:.1} s: recording {size} bytes (every frame: some {all_bytes})",
+        ticks as f64 * 0.02
+    );
+    assert!(size <= 2_000_000, "{size} bytes, at most 2 MB");
+    let rec = Recording::read(&path).unwrap();
+    let mut replay = Hub::new(None);
+    for e in &rec.entries {
+        if let labyrint_station::record::Entry::Robot { msg, .. } = e {
+            replay.replayed(*msg);
+        }
+    }
+    assert_eq!(
+        replay.model.map.bytes(),
+        &live_map,
+        "the replay rebuilds the map"
+    );
+    assert_eq!(replay.model.status, hub_status(&rec));
+    assert!(
+        matches!(replay.model.status, Some(ToPc::Status { state, .. }) if state == labyrint_core::control::robot::State::Done as u8),
+        "the replay ends Done"
+    );
+}

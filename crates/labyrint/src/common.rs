@@ -5,13 +5,12 @@
 
 use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
-use labyrint_maze::{parse, parse_bytes, parse_file, Maze};
+use labyrint_maze::{parse, parse_bytes, parse_bytes_unrouted, Maze};
 use labyrint_sim::cell::{lower_bound_ms, Run};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{Config, PhysicsRun};
 use serde::Serialize;
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The built-in default maze: a course-like maze made by `labyrint maze gen --seed 2018`.
@@ -34,16 +33,36 @@ pub fn load(file: Option<&Path>) -> Result<(String, Maze), String> {
 
 /// Reads one maze file, `-` being standard input.
 pub fn read_maze(f: &Path) -> Result<(String, Maze), String> {
-    if f == Path::new("-") {
-        let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes)
-            .map_err(|e| format!("{STDIN_NAME}: {e}"))?;
-        return parse_bytes(STDIN_NAME, &bytes)
-            .map(|m| (STDIN_NAME.to_string(), m))
-            .map_err(|e| e.to_string());
+    read_with(f, parse_bytes)
+}
+
+/// Reads one maze file (`-`: standard input) for a picture: a goal the start cannot reach is
+/// no error here. The built-in maze when `None`.
+pub fn load_unrouted(file: Option<&Path>) -> Result<(String, Maze), String> {
+    match file {
+        Some(f) => read_with(f, parse_bytes_unrouted),
+        None => load(None),
     }
-    parse_file(f)
-        .map(|m| (f.display().to_string(), m))
+}
+
+fn read_with(
+    f: &Path,
+    parse: fn(&str, &[u8]) -> Result<Maze, labyrint_maze::ParseError>,
+) -> Result<(String, Maze), String> {
+    let name = if f == Path::new("-") {
+        STDIN_NAME.to_string()
+    } else {
+        f.display().to_string()
+    };
+    let mut bytes = Vec::new();
+    let read = if f == Path::new("-") {
+        std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes).map(|_| ())
+    } else {
+        std::fs::read(f).map(|b| bytes = b)
+    };
+    read.map_err(|e| format!("{name}:1:1: cannot read: {e}"))?;
+    parse(&name, &bytes)
+        .map(|m| (name, m))
         .map_err(|e| e.to_string())
 }
 
@@ -140,8 +159,11 @@ impl Format {
     }
 }
 
-/// The report line on the delivered route.
+/// The report line on the delivered route (none: nothing delivered).
 pub fn route_line(route_cells: usize, true_shortest: u32, on_shortest: bool) -> String {
+    if route_cells == 0 {
+        return format!("  nothing delivered (true shortest path {true_shortest} cells)");
+    }
     format!(
         "  delivered route {route_cells} cells, true shortest {true_shortest}: {}",
         if on_shortest {
@@ -240,6 +262,35 @@ pub fn load_all(files: &[PathBuf]) -> Result<Vec<(String, Maze)>, String> {
     files.iter().map(|f| read_maze(f)).collect()
 }
 
+/// Seconds rounded to the millisecond (the simulators' resolution), for reports.
+pub fn ms(s: f64) -> f64 {
+    (s * 1000.0).round() / 1000.0
+}
+
+/// Metres rounded to a tenth of a millimetre, for reports.
+pub fn tenth_mm(m: f64) -> f64 {
+    (m * 10_000.0).round() / 10_000.0
+}
+
+/// The course's time limit of a run (TSEA56 2015: at most 10 minutes).
+pub const COURSE_LIMIT_S: f64 = 600.0;
+
+/// Seconds per mission phase, printed as a JSON object in mission order (explore, return,
+/// pickup, deliver, return_home) with the phases' one set of names ([`Phase::name`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Phases(pub [f64; 5]);
+
+impl Serialize for Phases {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(Phase::ALL.len()))?;
+        for (p, &t) in Phase::ALL.iter().zip(&self.0) {
+            m.serialize_entry(p.name(), &ms(t))?;
+        }
+        m.end()
+    }
+}
+
 /// One cell-level run, as `explore --json` and `bench --json` print it.
 #[derive(Serialize)]
 pub struct CellReport {
@@ -251,7 +302,7 @@ pub struct CellReport {
     pub mission_time_s: f64,
     pub explore_time_s: f64,
     pub goal_found_s: Option<f64>,
-    pub phases: BTreeMap<&'static str, f64>,
+    pub phases: Phases,
     pub cells_visited: u32,
     pub moves: u32,
     pub turns: u32,
@@ -260,6 +311,8 @@ pub struct CellReport {
     pub true_shortest_cells: u32,
     pub on_shortest: bool,
     pub lower_bound_time_s: f64,
+    /// The mission took longer than the course's 10 minutes ([`COURSE_LIMIT_S`]).
+    pub over_course_limit: bool,
 }
 
 /// The report of one cell-level run.
@@ -285,12 +338,8 @@ pub fn cell_report(
         failure: r.failure.clone(),
         mission_time_s: r.mission_ms() as f64 / 1000.0,
         explore_time_s: r.phase_ms[0] as f64 / 1000.0,
-        goal_found_s: r.goal_found_ms.map(|ms| ms as f64 / 1000.0),
-        phases: Phase::ALL
-            .iter()
-            .zip(r.phase_ms)
-            .map(|(p, ms)| (p.name(), ms as f64 / 1000.0))
-            .collect(),
+        goal_found_s: r.goal_found_ms.map(|t| t as f64 / 1000.0),
+        phases: Phases(r.phase_ms.map(|ms| ms as f64 / 1000.0)),
         cells_visited: r.cells_visited,
         moves: r.moves,
         turns: r.turns,
@@ -299,6 +348,7 @@ pub fn cell_report(
         true_shortest_cells: true_shortest,
         on_shortest,
         lower_bound_time_s: lower_bound_ms(maze, time) as f64 / 1000.0,
+        over_course_limit: r.mission_ms() as f64 / 1000.0 > COURSE_LIMIT_S,
     }
 }
 
@@ -312,11 +362,28 @@ pub struct PhysicsReport {
     pub completed: bool,
     pub failure: Option<String>,
     pub mission_time_s: f64,
-    pub phases: BTreeMap<&'static str, f64>,
+    pub phases: Phases,
     pub on_shortest: bool,
     pub route_cells: usize,
     pub true_shortest_cells: u32,
+    /// Wall contacts (the older name of `contacts`, kept for the scripts that read it).
     pub collisions: u32,
+    /// Wall contacts.
+    pub contacts: u32,
+    /// The mission took longer than the course's 10 minutes ([`COURSE_LIMIT_S`]).
+    pub over_course_limit: bool,
+    /// K_P of the PD law, Q8.
+    pub k_p: i16,
+    /// K_D of the PD law, Q8.
+    pub k_d: i16,
+    /// Cruise speed, mm/s.
+    pub speed_mm_s: u32,
+    /// Motor gain mismatch (0.10: +-10 %).
+    pub mismatch: f64,
+    /// Sensor and gyro noise scale.
+    pub noise: f64,
+    /// Samples of the lateral error in straight corridors (0: none, and no figures).
+    pub lateral_samples: u64,
     pub rms_lateral_error_m: f64,
     pub max_lateral_error_m: f64,
     pub rms_heading_error_rad: f64,
@@ -355,25 +422,29 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         stop: cfg.stop.name(),
         completed: r.completed,
         failure: r.failure.clone(),
-        mission_time_s: r.mission_s(),
-        phases: Phase::ALL
-            .iter()
-            .zip(r.phase_s)
-            .map(|(p, s)| (p.name(), s))
-            .collect(),
+        mission_time_s: ms(r.mission_s()),
+        phases: Phases(r.phase_s),
         on_shortest: on_shortest(maze, r),
         route_cells,
         true_shortest_cells: shortest,
         collisions: r.collisions,
-        rms_lateral_error_m: r.rms_lateral_m,
-        max_lateral_error_m: r.max_lateral_m,
-        rms_heading_error_rad: r.rms_heading_rad,
+        contacts: r.collisions,
+        over_course_limit: r.mission_s() > COURSE_LIMIT_S,
+        k_p: cfg.params.gains.k_p,
+        k_d: cfg.params.gains.k_d,
+        speed_mm_s: cfg.params.speed_mm_s,
+        mismatch: cfg.mismatch,
+        noise: cfg.noise,
+        lateral_samples: r.lateral_samples,
+        rms_lateral_error_m: tenth_mm(r.rms_lateral_m),
+        max_lateral_error_m: tenth_mm(r.max_lateral_m),
+        rms_heading_error_rad: (r.rms_heading_rad * 10_000.0).round() / 10_000.0,
         junctions_true: r.junctions_true,
         junctions_detected: r.junctions_detected,
         junctions_false: r.junctions_false,
         junctions_missed: r.junctions_missed,
-        sim_wall_s: r.sim_wall_s,
-        sim_time_s: r.sim_s,
+        sim_wall_s: ms(r.sim_wall_s),
+        sim_time_s: ms(r.sim_s),
         faults: cfg
             .faults
             .on()
@@ -385,15 +456,25 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
     }
 }
 
-/// The phases, the total, the delivered route and the wall contacts, as text.
+/// The phases, the total, the delivered route and the contacts, as text: no route line
+/// when nothing was delivered.
 pub fn print_mission(rep: &PhysicsReport, phase_s: &[f64; 5]) {
     for (p, s) in Phase::ALL.iter().zip(phase_s) {
         outln!("  {:<12} {:>8.1} s", p.name(), s);
     }
-    outln!("  {:<12} {:>8.1} s", "total", rep.mission_time_s);
+    outln!(
+        "  {:<12} {:>8.1} s{}",
+        "total",
+        rep.mission_time_s,
+        if rep.over_course_limit {
+            "  OVER the course's 10-minute limit"
+        } else {
+            ""
+        }
+    );
     outln!(
         "{}",
         route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
     );
-    outln!("  wall contacts {}", rep.collisions);
+    outln!("  contacts {}", rep.contacts);
 }

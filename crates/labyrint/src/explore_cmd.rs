@@ -33,15 +33,17 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
     let time = TimeModel::DEFAULT;
     let r = run(&maze, args.strategy, args.stop, &time);
     let rep = cell_report(&name, &maze, args.strategy, args.stop, &r, &time);
-    if let Some(path) = &args.svg {
+    // The picture is written first, but a failure to write it is told after the report:
+    // the mission's result is never lost for a bad path.
+    let picture = args.svg.as_ref().map(|path| {
         let trail: Vec<(f64, f64)> = r
             .path
             .iter()
             .map(|p| (p.col as f64 + 0.5, p.row as f64 + 0.5))
             .collect();
         let title = format!("{name}: {} / {}", rep.strategy, rep.stop);
-        write_mission_svg(path, &maze, &r.known, &trail, &r.route, &title)?;
-    }
+        write_mission_svg(path, &maze, &r.known, &trail, &r.route, &title)
+    });
     if args.json {
         outln!(
             "{}",
@@ -69,9 +71,15 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
             "{}",
             route_line(rep.route_cells, rep.true_shortest_cells, rep.on_shortest)
         );
+        if rep.over_course_limit {
+            outln!("  OVER the course's 10-minute limit");
+        }
         if let Some(f) = &rep.failure {
             outln!("  FAILED: {f}");
         }
+    }
+    if let Some(Err(e)) = picture {
+        return Err(format!("the picture was not written: {e}"));
     }
     Ok(if rep.completed {
         ExitCode::SUCCESS

@@ -1,6 +1,6 @@
 //! `labyrint maze`: check, show, render and generate maze files.
 
-use crate::common::{load, maze_files, read_maze};
+use crate::common::{load_unrouted, maze_files, read_maze};
 use clap::Subcommand;
 use labyrint_maze::generate;
 use labyrint_maze::render::{self, Svg};
@@ -53,6 +53,19 @@ pub enum MazeCommand {
         #[arg(short, long)]
         output: Option<PathBuf>,
     },
+}
+
+/// Why a maze that parsed has no route, in the file's places.
+fn no_route(m: &labyrint_maze::Maze) -> String {
+    let at = |p| match m.place(p) {
+        Some((l, c)) => format!(" at {l}:{c}"),
+        None => String::new(),
+    };
+    format!(
+        "the goal{} cannot be reached from the start{}",
+        at(m.goal()),
+        at(m.start())
+    )
 }
 
 #[derive(Serialize)]
@@ -111,7 +124,7 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
             Ok(ExitCode::SUCCESS)
         }
         MazeCommand::Show { file, flood } => {
-            let (name, m) = load(file.as_deref())?;
+            let (name, m) = load_unrouted(file.as_deref())?;
             let route = m.shortest_route();
             let numbers = flood.then(|| m.distances_from(m.start()));
             outln!(
@@ -121,6 +134,14 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                 m.open_cells()
             );
             out!("{}", render::text(&m, &route, numbers.as_deref()));
+            if route.is_empty() {
+                outln!(
+                    "no route: {} ({} = start, G = goal)",
+                    no_route(&m),
+                    labyrint_maze::maze::heading_char(m.heading())
+                );
+                return Ok(ExitCode::FAILURE);
+            }
             outln!(
                 "shortest path: {} moves ({} = start, G = goal, * = route)",
                 route.len().saturating_sub(1),
@@ -133,8 +154,11 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
             output,
             flood,
         } => {
-            let (name, m) = load(file.as_deref())?;
+            let (name, m) = load_unrouted(file.as_deref())?;
             let route = m.shortest_route();
+            if route.is_empty() {
+                eprintln!("labyrint: {name}: drawn without a route: {}", no_route(&m));
+            }
             let mut svg = Svg::new(&m);
             if flood {
                 svg = svg.numbers(&m.distances_from(m.start()));

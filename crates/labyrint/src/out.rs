@@ -17,7 +17,7 @@ pub fn text(args: Arguments) {
     handle(std::io::stdout().lock().write_fmt(args));
 }
 
-/// Flushes standard output before the program ends, a closed pipe handled as by [`line`].
+/// Flushes standard output before the program ends, a closed pipe handled as by [`line()`].
 pub fn flush() {
     handle(std::io::stdout().lock().flush());
 }

@@ -83,10 +83,12 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let cfg = config(&args)?;
     let r = physics::run(&maze, &cfg);
     let rep = physics_report(&name, &maze, &cfg, &r);
-    if let Some(path) = &args.svg {
+    // The picture is written first, but a failure to write it is told after the report:
+    // the mission's result is never lost for a bad path.
+    let picture = args.svg.as_ref().map(|path| {
         let title = format!("{name}: physics run, {} / {}", rep.strategy, rep.stop);
-        write_mission_svg(path, &maze, &r.known, &r.trajectory, &r.route, &title)?;
-    }
+        write_mission_svg(path, &maze, &r.known, &r.trajectory, &r.route, &title)
+    });
     if args.json {
         outln!(
             "{}",
@@ -94,11 +96,18 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
         );
     } else {
         outln!(
-            "{name}: physics mission, strategy {}, stop rule {}, seed {}, mismatch +-{:.0} %",
+            "{name}: physics mission, strategy {}, stop rule {}, seed {}",
             rep.strategy,
             rep.stop,
             rep.seed,
-            cfg.mismatch * 100.0
+        );
+        outln!(
+            "  K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
+            rep.k_p,
+            rep.k_d,
+            rep.speed_mm_s,
+            rep.mismatch * 100.0,
+            rep.noise
         );
         let faults: Vec<_> = cfg
             .faults
@@ -114,11 +123,15 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             }
         );
         print_mission(&rep, &r.phase_s);
-        outln!(
-            "  lateral error in corridors: RMS {:.1} mm, max {:.1} mm",
-            rep.rms_lateral_error_m * 1000.0,
-            rep.max_lateral_error_m * 1000.0
-        );
+        if rep.lateral_samples > 0 {
+            outln!(
+                "  lateral error in corridors: RMS {:.1} mm, max {:.1} mm",
+                rep.rms_lateral_error_m * 1000.0,
+                rep.max_lateral_error_m * 1000.0
+            );
+        } else {
+            outln!("  lateral error in corridors: not measured (no straight corridor driven)");
+        }
         outln!(
             "  junction edges: {} true, {} detected, {} false, {} missed",
             rep.junctions_true,
@@ -135,6 +148,9 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
         if let Some(f) = &rep.failure {
             outln!("  FAILED: {f}");
         }
+    }
+    if let Some(Err(e)) = picture {
+        return Err(format!("the picture was not written: {e}"));
     }
     Ok(if rep.completed {
         ExitCode::SUCCESS

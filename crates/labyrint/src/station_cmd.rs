@@ -48,10 +48,14 @@ pub struct StationArgs {
     /// Random seed of the simulation.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Where to record the session (default: `labyrint-session-UNIXTIME.jsonl` here).
+    /// Where to record the session (default: `labyrint-recordings/labyrint-session-UNIXTIME.jsonl`
+    /// here, the folder made once the port is bound).
     #[arg(long)]
     record: Option<PathBuf>,
 }
+
+/// The folder, in the current directory, that sessions are recorded into by default.
+pub const RECORDINGS: &str = "labyrint-recordings";
 
 /// `labyrint replay`.
 #[derive(Args)]
@@ -69,7 +73,10 @@ pub struct ReplayArgs {
     time_scale: f64,
 }
 
-fn announce(addr: SocketAddr, token: Option<&str>) {
+fn announce(addr: SocketAddr, token: Option<&str>, record: Option<&std::path::Path>) {
+    if let Some(r) = record {
+        outln!("recording to {}", r.display());
+    }
     match token {
         Some(t) => {
             outln!("ground station: http://{addr}/?token={t}  (open this URL once; Ctrl-C to stop)")
@@ -136,9 +143,8 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
         let t = SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_secs());
-        PathBuf::from(format!("labyrint-session-{t}.jsonl"))
+        PathBuf::from(RECORDINGS).join(format!("labyrint-session-{t}.jsonl"))
     });
-    outln!("recording to {}", record.display());
     labyrint_station::run(
         link,
         StationMsg::Source {

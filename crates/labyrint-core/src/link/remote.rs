@@ -150,6 +150,13 @@ impl PcLink for RemoteLink {
             .iter()
             .position(|&p| p == mission.phase())
             .unwrap_or(0) as u8;
+        // The phase clock: from the start button until the mission is over.
+        let running = self.started_at.is_some()
+            && !matches!(t.state, crate::State::Done | crate::State::Failed);
+        if running {
+            let p = &mut self.phase_ms[phase as usize % 5];
+            *p = p.saturating_add(T_S_MS);
+        }
         self.frame(
             &ToPc::Status {
                 mode: (t.mode == Mode::Manual) as u8,
@@ -162,17 +169,11 @@ impl PcLink for RemoteLink {
                 target: mission.target().map_or(NO_CELL, |c| c.index() as u16),
                 link_lost: t.link_lost,
                 failure: t.failure.map_or(0, failure_code),
-                mission_ms: self.started_at.map_or(0, |s| (now - s) * T_S_MS),
+                // The phases' sum: it stops with the mission, as the phase clock does.
+                mission_ms: self.phase_ms.iter().fold(0u32, |a, &b| a.saturating_add(b)),
             },
             &mut send,
         );
-        // The phase clock: from the start button until the mission is over.
-        let running = self.started_at.is_some()
-            && !matches!(t.state, crate::State::Done | crate::State::Failed);
-        if running {
-            let p = &mut self.phase_ms[phase as usize % 5];
-            *p = p.saturating_add(T_S_MS);
-        }
         if phase != self.last_phase || now % 25 == 15 {
             self.last_phase = phase;
             let [explore_ms, return_ms, pickup_ms, deliver_ms, home_ms] = self.phase_ms;

@@ -46,6 +46,19 @@ pub enum Failure {
     },
 }
 
+impl Failure {
+    /// The map cell the failure names, if it names one (the text says `map cell (row, col)`):
+    /// a simulator that knows the maze puts it into the maze file's own places.
+    pub const fn cell(&self) -> Option<Cell> {
+        match self {
+            Failure::Loop { cell, .. } | Failure::Stalled { cell, .. } | Failure::NoRoute(cell) => {
+                Some(*cell)
+            }
+            _ => None,
+        }
+    }
+}
+
 impl core::fmt::Display for Failure {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {

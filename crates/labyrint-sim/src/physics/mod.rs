@@ -104,6 +104,9 @@ pub struct PhysicsRun {
     pub rms_lateral_m: f64,
     /// Largest such offset, m.
     pub max_lateral_m: f64,
+    /// Samples the two figures above are taken over (0: no straight corridor was driven,
+    /// and there are no figures).
+    pub lateral_samples: u64,
     /// RMS heading error in the same samples, rad.
     pub rms_heading_rad: f64,
     /// Wall edges passed by a side sensor while driving straight (ground truth).
@@ -448,7 +451,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
         }
         world.advance(cmds);
     }
-    let failure = robot.failure().map(|f| f.to_string());
+    let failure = robot.failure().map(|f| frame.failure_text(&f, maze));
     let mut mission = robot.into_mission();
     let (claimed, false_proof) = claim(maze, &frame, &mut mission);
     let map = mission.map();

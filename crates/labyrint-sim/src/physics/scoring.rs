@@ -90,6 +90,7 @@ impl Scoring {
     /// The figures into the run's result.
     pub(crate) fn finish(&self, out: &mut PhysicsRun) {
         out.max_lateral_m = self.max_lateral_m;
+        out.lateral_samples = self.lateral_n;
         if self.lateral_n > 0 {
             out.rms_lateral_m = (self.lateral_sq / self.lateral_n as f64).sqrt();
             out.rms_heading_rad = (self.heading_sq / self.lateral_n as f64).sqrt();
