@@ -54,6 +54,11 @@ fn read_with(
     } else {
         f.display().to_string()
     };
+    if f.is_dir() {
+        return Err(format!(
+            "{name}: a folder, not a maze file (bench, faults, tune and maze check take folders)"
+        ));
+    }
     let mut bytes = Vec::new();
     let read = if f == Path::new("-") {
         std::io::Read::read_to_end(&mut std::io::stdin().lock(), &mut bytes).map(|_| ())

@@ -39,8 +39,8 @@ pub struct StationArgs {
         default_value = "firmware/target/avr-none/release/labyrint-firmware.elf"
     )]
     elf: PathBuf,
-    /// Baud rate of --serial.
-    #[arg(long, default_value_t = 115_200)]
+    /// Baud rate of --serial, 300 to 4000000.
+    #[arg(long, default_value_t = 115_200, value_parser = clap::value_parser!(u32).range(300..=4_000_000))]
     baud: u32,
     /// Simulated time per real time (the simulated robot only), 0.1 to 100.
     #[arg(long, default_value_t = 1.0, value_parser = options::time_scale)]
