@@ -36,17 +36,18 @@ pub struct StationArgs {
     /// The firmware ELF for --hil.
     #[arg(
         long,
+        requires = "hil",
         default_value = "firmware/target/avr-none/release/labyrint-firmware.elf"
     )]
     elf: PathBuf,
     /// Baud rate of --serial, 300 to 4000000.
-    #[arg(long, default_value_t = 115_200, value_parser = clap::value_parser!(u32).range(300..=4_000_000))]
+    #[arg(long, requires = "serial", default_value_t = 115_200, value_parser = clap::value_parser!(u32).range(300..=4_000_000))]
     baud: u32,
     /// Simulated time per real time (the simulated robot only), 0.1 to 100.
-    #[arg(long, default_value_t = 1.0, value_parser = options::time_scale)]
+    #[arg(long, conflicts_with_all = ["serial", "hil"], default_value_t = 1.0, value_parser = options::time_scale)]
     time_scale: f64,
-    /// Random seed of the simulation.
-    #[arg(long, default_value_t = 1)]
+    /// Random seed of the simulation (not with --serial).
+    #[arg(long, conflicts_with = "serial", default_value_t = 1)]
     seed: u64,
     /// Where to record the session (default: `labyrint-recordings/labyrint-session-UNIXTIME.jsonl`
     /// here, the folder made once the port is bound).

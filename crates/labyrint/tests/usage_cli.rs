@@ -144,6 +144,17 @@ fn options_out_of_place_are_refused_and_repeats_merged() {
         assert!(!out.status.success(), "{extra:?} taken without --physics");
         assert!(text(&out.stderr).contains("add --physics"), "{extra:?}");
     }
+    // The station's options for one kind of robot are refused with another.
+    refused(
+        &["station", "--serial", "/dev/null", "--seed", "3"],
+        "--seed",
+    );
+    refused(
+        &["station", "--serial", "/dev/null", "--time-scale", "2"],
+        "--time-scale",
+    );
+    refused(&["station", "--baud", "9600"], "--serial");
+    refused(&["station", "--elf", "x.elf"], "--hil");
     let out = labyrint(&["bench", "--mazes", tsea, "--strategies", "best,best"]);
     assert!(out.status.success());
     let table = text(&out.stdout);
