@@ -11,7 +11,7 @@
 //! in the south wall with the start cell below it, and finally the whole picture turned by a
 //! random quarter turn so that the entrance may face any side.
 
-use crate::maze::{Maze, Pos};
+use crate::maze::{Maze, Pos, Start};
 use crate::rng::Rng;
 use labyrint_core::{Heading, Turn};
 
@@ -21,6 +21,45 @@ pub fn course(seed: u64) -> Maze {
     // Enclosure side: odd, 7..=15 cells.
     let h = 2 * rng.range(3, 7) as usize + 1;
     let w = 2 * rng.range(3, 7) as usize + 1;
+    let inner = lattice(&mut rng, h, w, true);
+    let idx = |r: usize, c: usize| r * w + c;
+    // Entrance in the south wall, at a corridor column of the bottom row.
+    let bottom: Vec<usize> = (0..w).filter(|&c| inner[idx(h - 1, c)]).collect();
+    let entrance = bottom[rng.below(bottom.len() as u64) as usize];
+    // Whole picture: wall ring, enclosure, start row, a blocked row under the start.
+    let (rows, cols) = (h + 4, w + 2);
+    let mut open = vec![false; rows * cols];
+    for r in 0..h {
+        for c in 0..w {
+            open[(r + 1) * cols + c + 1] = inner[idx(r, c)];
+        }
+    }
+    open[(h + 1) * cols + entrance + 1] = true;
+    let start = Pos::new(h + 2, entrance + 1);
+    let probe = Maze::from_cells(rows, cols, open.clone(), start, Heading::North, start);
+    // Goal: a random cell among the farthest third of the enclosure.
+    let dist = probe.distances_from(start);
+    let mut far: Vec<(u32, Pos)> = (1..=h)
+        .flat_map(|r| (1..=w).map(move |c| Pos::new(r, c)))
+        .filter_map(|p| dist[p.row * cols + p.col].map(|d| (d, p)))
+        .collect();
+    far.sort();
+    let third = far.len() - far.len() / 3;
+    let goal = far[third + rng.below((far.len() - third) as u64) as usize].1;
+    let maze = Maze::from_cells(rows, cols, open, start, Heading::North, goal);
+    let turn = match rng.below(4) {
+        0 => Turn::Straight,
+        1 => Turn::Right,
+        2 => Turn::Around,
+        _ => Turn::Left,
+    };
+    rotate(&maze, turn)
+}
+
+/// A depth-first lattice maze on an `h` x `w` enclosure (corridor cells on even coordinates,
+/// wall cells between), a share of its inner walls knocked out to make loops, and, if `room`,
+/// perhaps one rectangular room cleared. Row-major, `true` open.
+fn lattice(rng: &mut Rng, h: usize, w: usize, room: bool) -> Vec<bool> {
     let mut inner = vec![false; h * w];
     let idx = |r: usize, c: usize| r * w + c;
     // Depth-first lattice maze on the even coordinates.
@@ -59,7 +98,7 @@ pub fn course(seed: u64) -> Maze {
         }
     }
     // Sometimes an open room.
-    if rng.chance(0.5) {
+    if room && rng.chance(0.5) {
         let rh = rng.range(2, 4) as usize;
         let rw = rng.range(2, 4) as usize;
         let r0 = rng.below((h - rh) as u64 + 1) as usize;
@@ -70,37 +109,81 @@ pub fn course(seed: u64) -> Maze {
             }
         }
     }
-    // Entrance in the south wall, at a corridor column of the bottom row.
-    let bottom: Vec<usize> = (0..w).filter(|&c| inner[idx(h - 1, c)]).collect();
-    let entrance = bottom[rng.below(bottom.len() as u64) as usize];
-    // Whole picture: wall ring, enclosure, start row, a blocked row under the start.
-    let (rows, cols) = (h + 4, w + 2);
+    inner
+}
+
+/// Generates a contest course for `seed` that follows the rules (`crate::rules::tsea56`): an
+/// enclosure of 7 to 15 cells a side with one-cell corridors and loops (no room), the goal
+/// inside, and three numbered start squares outside it on three of its four sides, each
+/// behind its own entrance with walls on its three other sides. Start 1 is the main start.
+pub fn contest(seed: u64) -> Maze {
+    let mut rng = Rng::new(seed ^ 0x0063_6f6e_7465_7374);
+    let h = 2 * rng.range(3, 7) as usize + 1;
+    let w = 2 * rng.range(3, 7) as usize + 1;
+    let inner = lattice(&mut rng, h, w, false);
+    // The picture: the enclosure at (2, 2), its wall ring, and a ring of start places.
+    let (rows, cols) = (h + 4, w + 4);
     let mut open = vec![false; rows * cols];
     for r in 0..h {
         for c in 0..w {
-            open[(r + 1) * cols + c + 1] = inner[idx(r, c)];
+            open[(r + 2) * cols + c + 2] = inner[r * w + c];
         }
     }
-    open[(h + 1) * cols + entrance + 1] = true;
-    let start = Pos::new(h + 2, entrance + 1);
-    let probe = Maze::from_cells(rows, cols, open.clone(), start, Heading::North, start);
-    // Goal: a random cell among the farthest third of the enclosure.
-    let dist = probe.distances_from(start);
-    let mut far: Vec<(u32, Pos)> = (1..=h)
-        .flat_map(|r| (1..=w).map(move |c| Pos::new(r, c)))
-        .filter_map(|p| dist[p.row * cols + p.col].map(|d| (d, p)))
+    let mut sides = Heading::ALL;
+    rng.shuffle(&mut sides);
+    let mut starts = Vec::new();
+    for (i, &side) in sides[..3].iter().enumerate() {
+        // The corridor cells of the enclosure's line on that side.
+        let edge: Vec<Pos> = match side {
+            Heading::North => (0..w).map(|c| Pos::new(2, c + 2)).collect(),
+            Heading::South => (0..w).map(|c| Pos::new(h + 1, c + 2)).collect(),
+            Heading::West => (0..h).map(|r| Pos::new(r + 2, 2)).collect(),
+            Heading::East => (0..h).map(|r| Pos::new(r + 2, w + 1)).collect(),
+        };
+        let edge: Vec<Pos> = edge
+            .into_iter()
+            .filter(|p| open[p.row * cols + p.col])
+            .collect();
+        let cell = edge[rng.below(edge.len() as u64) as usize];
+        let Some(gap) = cell.step(side) else { continue };
+        let Some(square) = gap.step(side) else {
+            continue;
+        };
+        open[gap.row * cols + gap.col] = true;
+        starts.push(Start {
+            number: i as u8 + 1,
+            pos: square,
+            heading: side.reversed(),
+        });
+    }
+    // The goal: a random cell among the third of the enclosure farthest from its nearest
+    // start.
+    let first = starts[0];
+    let probe = Maze::from_cells(
+        rows,
+        cols,
+        open.clone(),
+        first.pos,
+        first.heading,
+        first.pos,
+    )
+    .with_starts(starts.clone());
+    let dists: Vec<Vec<Option<u32>>> = starts.iter().map(|s| probe.distances_from(s.pos)).collect();
+    let mut far: Vec<(u32, Pos)> = (2..h + 2)
+        .flat_map(|r| (2..w + 2).map(move |c| Pos::new(r, c)))
+        .filter_map(|p| {
+            dists
+                .iter()
+                .map(|d| d[p.row * cols + p.col])
+                .collect::<Option<Vec<u32>>>()
+                .and_then(|d| d.into_iter().min())
+                .map(|d| (d, p))
+        })
         .collect();
     far.sort();
     let third = far.len() - far.len() / 3;
     let goal = far[third + rng.below((far.len() - third) as u64) as usize].1;
-    let maze = Maze::from_cells(rows, cols, open, start, Heading::North, goal);
-    let turn = match rng.below(4) {
-        0 => Turn::Straight,
-        1 => Turn::Right,
-        2 => Turn::Around,
-        _ => Turn::Left,
-    };
-    rotate(&maze, turn)
+    Maze::from_cells(rows, cols, open, first.pos, first.heading, goal).with_starts(starts)
 }
 
 /// The maze turned clockwise by `turn` (the start heading turns with it).
@@ -130,6 +213,16 @@ fn rotate_right(m: &Maze) -> Maze {
         map(m.start()),
         m.heading().turned(Turn::Right),
         map(m.goal()),
+    )
+    .with_starts(
+        m.starts()
+            .iter()
+            .map(|s| Start {
+                pos: map(s.pos),
+                heading: s.heading.turned(Turn::Right),
+                ..*s
+            })
+            .collect(),
     )
 }
 
@@ -164,6 +257,27 @@ mod tests {
         }
         assert_eq!(course(5), course(5));
         assert_ne!(course(5), course(6));
+    }
+
+    #[test]
+    fn contest_courses_follow_the_rules() {
+        for seed in 0..300 {
+            let m = contest(seed);
+            let back = crate::parse("gen", &m.to_text()).expect("a contest course parses");
+            assert_eq!(back, m, "seed {seed}: text round trip");
+            assert_eq!(
+                crate::rules::tsea56(&m),
+                vec![],
+                "seed {seed}:\n{}",
+                m.to_text()
+            );
+            for n in 1..=3 {
+                let run = m.from_start(n).unwrap();
+                assert!(run.shortest_path().unwrap() >= 3, "seed {seed} start {n}");
+            }
+        }
+        assert_eq!(contest(5), contest(5));
+        assert_ne!(contest(5), contest(6));
     }
 
     #[test]

@@ -20,7 +20,8 @@ pub mod micromouse;
 pub mod parse;
 pub mod render;
 pub mod rng;
+pub mod rules;
 
-pub use maze::{Maze, Places, Pos, MAX_EXTENT};
+pub use maze::{Maze, Places, Pos, Start, MAX_EXTENT};
 pub use parse::{parse, parse_bytes, parse_bytes_unrouted, parse_file, ErrorKind, ParseError};
 pub use rng::Rng;

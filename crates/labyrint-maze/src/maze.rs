@@ -51,7 +51,20 @@ impl PartialEq for Places {
 
 impl Eq for Places {}
 
-/// A maze: open and blocked cells, a start with an initial heading, and a goal.
+/// A numbered start square (`1`, `2`, `3` in the text format): a cell with three walls,
+/// whose heading points out of its one opening.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Start {
+    /// Its number, 1 to 3.
+    pub number: u8,
+    /// Its cell.
+    pub pos: Pos,
+    /// Toward its one open neighbour.
+    pub heading: Heading,
+}
+
+/// A maze: open and blocked cells, a start with an initial heading, and a goal; and perhaps
+/// numbered start squares for the three runs of a contest.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Maze {
     rows: usize,
@@ -60,6 +73,7 @@ pub struct Maze {
     start: Pos,
     heading: Heading,
     goal: Pos,
+    starts: Vec<Start>,
     places: Places,
 }
 
@@ -90,8 +104,34 @@ impl Maze {
             start,
             heading,
             goal,
+            starts: Vec::new(),
             places: Places::default(),
         }
+    }
+
+    /// The maze with these numbered start squares (each made open).
+    pub fn with_starts(mut self, starts: Vec<Start>) -> Maze {
+        for s in &starts {
+            if s.pos.row < self.rows && s.pos.col < self.cols {
+                self.open[s.pos.row * self.cols + s.pos.col] = true;
+            }
+        }
+        self.starts = starts;
+        self
+    }
+
+    /// The numbered start squares, in number order (none in most files).
+    pub fn starts(&self) -> &[Start] {
+        &self.starts
+    }
+
+    /// The maze as a robot put on numbered start `number` finds it: that square its start.
+    pub fn from_start(&self, number: u8) -> Option<Maze> {
+        let s = self.starts.iter().find(|s| s.number == number)?;
+        let mut m = self.clone();
+        m.start = s.pos;
+        m.heading = s.heading;
+        Some(m)
     }
 
     /// The maze with where its cells stand in its file (see [`Places`]).
@@ -235,15 +275,25 @@ impl Maze {
         for r in 0..self.rows {
             for c in 0..self.cols {
                 let p = Pos::new(r, c);
-                s.push(if p == self.start {
-                    heading_char(self.heading)
-                } else if p == self.goal {
-                    'G'
-                } else if self.is_open(p) {
-                    '.'
-                } else {
-                    '#'
+                let numbered = self.starts.iter().find(|s| s.pos == p);
+                // A main start that is numbered start 1 is written as the `1` (the file
+                // reads it back as its start).
+                let main_is_first = self.starts.first().is_some_and(|s| {
+                    s.pos == self.start && s.heading == self.heading && s.number == 1
                 });
+                s.push(
+                    if let Some(n) = numbered.filter(|_| p != self.start || main_is_first) {
+                        (b'0' + n.number) as char
+                    } else if p == self.start {
+                        heading_char(self.heading)
+                    } else if p == self.goal {
+                        'G'
+                    } else if self.is_open(p) {
+                        '.'
+                    } else {
+                        '#'
+                    },
+                );
             }
             s.push('\n');
         }

@@ -58,6 +58,14 @@ pub enum ErrorKind {
     Tab,
     /// A blank line between maze rows.
     BlankLine,
+    /// A start number other than 1, 2 and 3.
+    StartNumber(char),
+    /// A second numbered start of this number; the first was at this line and column.
+    TwoNumbered(u8, usize, usize),
+    /// A numbered start with this many open neighbours (a start square has one: three walls).
+    StartOpenings(u8, usize),
+    /// The goal cannot be reached from this numbered start.
+    StartUnreachable(u8),
 }
 
 impl fmt::Display for ErrorKind {
@@ -65,7 +73,7 @@ impl fmt::Display for ErrorKind {
         match self {
             ErrorKind::UnknownChar(c) => write!(
                 f,
-                "unknown character {c:?}: use '#' blocked, '.' open, 'G' goal, or a start '^' '>' 'v' '<' 'S'"
+                "unknown character {c:?}: use '#' blocked, '.' open, 'G' goal, a start '^' '>' 'v' '<' 'S', or a numbered start '1' '2' '3'"
             ),
             ErrorKind::NoStart => write!(f, "no start cell: mark one with '^', '>', 'v', '<' or 'S'"),
             ErrorKind::TwoStarts(l, c) => {
@@ -96,6 +104,22 @@ impl fmt::Display for ErrorKind {
                 "a tab inside a maze row: write one character per cell ('#' blocked, '.' open); \
                  tabs are not expanded, their width depends on the editor"
             ),
+            ErrorKind::StartNumber(c) => write!(
+                f,
+                "start number {c:?}: the numbered starts are '1', '2' and '3'"
+            ),
+            ErrorKind::TwoNumbered(n, l, c) => write!(
+                f,
+                "a second start {n} (the first is at {l}:{c}); number each start once"
+            ),
+            ErrorKind::StartOpenings(n, k) => write!(
+                f,
+                "start {n} has {k} open neighbours: a start square has three walls and one \
+                 opening, which gives its heading"
+            ),
+            ErrorKind::StartUnreachable(n) => {
+                write!(f, "the goal cannot be reached from start {n}")
+            }
             ErrorKind::BlankLine => write!(
                 f,
                 "a blank line inside the maze: the rows of a maze follow each other"
@@ -229,9 +253,10 @@ fn parse_with(file: &str, text: &str, routed: bool) -> Result<Maze, ParseError> 
     let Some(&(first_line, first)) = lines.first() else {
         return Err(err(text.lines().count().max(1), 1, ErrorKind::Empty));
     };
-    let (maze, goal_at) = if first.starts_with('o') {
-        crate::micromouse::parse_lines(lines)
-            .map_err(|(l, c, m)| err(l, c, ErrorKind::Micromouse(m)))?
+    let (maze, goal_at, start_places) = if first.starts_with('o') {
+        let (m, g) = crate::micromouse::parse_lines(lines)
+            .map_err(|(l, c, m)| err(l, c, ErrorKind::Micromouse(m)))?;
+        (m, g, Vec::new())
     } else {
         parse_cells(lines).map_err(|(l, c, k)| err(l, c, k))?
     };
@@ -242,17 +267,28 @@ fn parse_with(file: &str, text: &str, routed: bool) -> Result<Maze, ParseError> 
     if routed && maze.shortest_path().is_none() {
         return Err(err(goal_at.0, goal_at.1, ErrorKind::GoalUnreachable));
     }
+    if routed {
+        for (n, l, c) in start_places {
+            if maze.from_start(n).and_then(|m| m.shortest_path()).is_none() {
+                return Err(err(l, c, ErrorKind::StartUnreachable(n)));
+            }
+        }
+    }
     Ok(maze)
 }
 
 type LineError = (usize, usize, ErrorKind);
 
 /// The text format of SPEC 6. Returns the maze and the line and column of its goal.
-fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineError> {
+/// The places (number, line, column) of a maze's numbered starts.
+type StartPlaces = Vec<(u8, usize, usize)>;
+
+fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize), StartPlaces), LineError> {
     let width = lines[0].1.chars().count();
     let mut open = Vec::with_capacity(width * lines.len());
     let mut start: Option<(Pos, Heading, usize, usize)> = None;
     let mut goal: Option<(Pos, usize, usize)> = None;
+    let mut numbered: Vec<(u8, Pos, usize, usize)> = Vec::new();
     for (row, &(line, text)) in lines.iter().enumerate() {
         let found = text.chars().count();
         if found != width {
@@ -285,6 +321,16 @@ fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineEr
                     open.push(true);
                     continue;
                 }
+                '1'..='3' => {
+                    let n = ch as u8 - b'0';
+                    if let Some(&(_, _, l, c)) = numbered.iter().find(|s| s.0 == n) {
+                        return Err((at.0, at.1, ErrorKind::TwoNumbered(n, l, c)));
+                    }
+                    numbered.push((n, pos, at.0, at.1));
+                    open.push(true);
+                    continue;
+                }
+                '0' | '4'..='9' => return Err((at.0, at.1, ErrorKind::StartNumber(ch))),
                 '^' | 'S' => Heading::North,
                 '>' => Heading::East,
                 'v' => Heading::South,
@@ -298,17 +344,45 @@ fn parse_cells(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), LineEr
             open.push(true);
         }
     }
+    // A numbered start's heading: out of its one opening.
+    numbered.sort_by_key(|s| s.0);
+    let rows = lines.len();
+    let is_open = |p: Pos| open[p.row * width + p.col];
+    let mut starts = Vec::with_capacity(numbered.len());
+    for &(n, pos, l, c) in &numbered {
+        let ways: Vec<Heading> = Heading::ALL
+            .into_iter()
+            .filter(|&h| {
+                pos.step(h)
+                    .is_some_and(|q| q.row < rows && q.col < width && is_open(q))
+            })
+            .collect();
+        if ways.len() != 1 {
+            return Err((l, c, ErrorKind::StartOpenings(n, ways.len())));
+        }
+        starts.push(crate::maze::Start {
+            number: n,
+            pos,
+            heading: ways[0],
+        });
+    }
     let last = lines[lines.len() - 1].0;
-    let (start, heading, _, _) = start.ok_or((last, 1, ErrorKind::NoStart))?;
+    // Without a start of its own the maze starts on its first numbered start.
+    let (start, heading) = match (start, starts.first()) {
+        (Some((p, h, _, _)), _) => (p, h),
+        (None, Some(s)) => (s.pos, s.heading),
+        (None, None) => return Err((last, 1, ErrorKind::NoStart)),
+    };
     let (goal, gl, gc) = goal.ok_or((last, 1, ErrorKind::NoGoal))?;
-    let maze = Maze::from_cells(lines.len(), width, open, start, heading, goal).with_places(
-        crate::maze::Places {
+    let maze = Maze::from_cells(rows, width, open, start, heading, goal)
+        .with_starts(starts)
+        .with_places(crate::maze::Places {
             row_lines: lines.iter().map(|&(l, _)| l).collect(),
             col_scale: 1,
             col_offset: 1,
-        },
-    );
-    Ok((maze, (gl, gc)))
+        });
+    let places = numbered.iter().map(|&(n, _, l, c)| (n, l, c)).collect();
+    Ok((maze, (gl, gc), places))
 }
 
 #[cfg(test)]
@@ -382,6 +456,69 @@ mod tests {
         assert_eq!(
             kind("\n; c\n#####\n#>x.G\n"),
             (4, 3, ErrorKind::UnknownChar('x'))
+        );
+    }
+
+    #[test]
+    fn numbered_starts_take_their_heading_from_their_opening() {
+        let text = "##1##\n#...#\n3.G.#\n#...#\n###2#\n";
+        let m = parse("t", text).unwrap();
+        let got: Vec<(u8, Pos, Heading)> = m
+            .starts()
+            .iter()
+            .map(|s| (s.number, s.pos, s.heading))
+            .collect();
+        assert_eq!(
+            got,
+            vec![
+                (1, Pos::new(0, 2), Heading::South),
+                (2, Pos::new(4, 3), Heading::North),
+                (3, Pos::new(2, 0), Heading::East),
+            ]
+        );
+        // No start of its own: it starts on start 1; each start is a maze of its own.
+        assert_eq!((m.start(), m.heading()), (Pos::new(0, 2), Heading::South));
+        let two = m.from_start(2).unwrap();
+        assert_eq!(
+            (two.start(), two.heading()),
+            (Pos::new(4, 3), Heading::North)
+        );
+        assert_eq!(two.shortest_path(), Some(3));
+        assert!(m.from_start(4).is_none());
+        // Written back as read.
+        assert_eq!(m.to_text(), text);
+        assert_eq!(parse("again", &m.to_text()).unwrap(), m);
+        // A main start beside numbered ones stays the main start.
+        let m = parse("t", "##1##\n#>..#\n#.G.#\n#####\n").unwrap();
+        assert_eq!((m.start(), m.heading()), (Pos::new(1, 1), Heading::East));
+        assert_eq!(m.starts().len(), 1);
+    }
+
+    #[test]
+    fn numbered_start_errors_name_their_place() {
+        assert_eq!(
+            kind("##2##\n#...#\n#.G.#\n##2##\n"),
+            (4, 3, ErrorKind::TwoNumbered(2, 1, 3))
+        );
+        assert_eq!(
+            kind("#12##\n#...#\n#.G.#\n"),
+            (1, 2, ErrorKind::StartOpenings(1, 2))
+        );
+        assert_eq!(
+            kind("##4##\n#...#\n#.G.#\n"),
+            (1, 3, ErrorKind::StartNumber('4'))
+        );
+        assert_eq!(
+            kind("##0##\n#...#\n#.G.#\n"),
+            (1, 3, ErrorKind::StartNumber('0'))
+        );
+        assert_eq!(
+            kind("#1###\n#####\n#.G.#\n"),
+            (1, 2, ErrorKind::StartOpenings(1, 0))
+        );
+        assert_eq!(
+            kind("#1#3#\n#.#.#\n#G###\n"),
+            (1, 4, ErrorKind::StartUnreachable(3))
         );
     }
 

@@ -14,8 +14,14 @@ pub fn text(maze: &Maze, route: &[Pos], numbers: Option<&[Option<u32>]>) -> Stri
     for r in 0..maze.rows() {
         for c in 0..maze.cols() {
             let p = Pos::new(r, c);
+            let numbered = maze
+                .starts()
+                .iter()
+                .find(|s| s.pos == p && p != maze.start());
             let mark = if p == maze.start() {
                 heading_char(maze.heading())
+            } else if let Some(s) = numbered {
+                (b'0' + s.number) as char
             } else if p == maze.goal() {
                 'G'
             } else if on_route.contains(&p) {
@@ -113,6 +119,49 @@ impl<'a> Svg<'a> {
             .map(|p| (p.col as f64 + 0.5, p.row as f64 + 0.5))
             .collect();
         self.polyline(&pts, color, width);
+        self
+    }
+
+    /// A route through cell centres, dashed (a route that may not exist: the optimistic one).
+    pub fn dashed(mut self, route: &[Pos], color: &str, width: f64) -> Self {
+        if route.len() < 2 {
+            return self;
+        }
+        let mut pts = String::new();
+        for p in route {
+            let _ = write!(
+                pts,
+                "{:.1},{:.1} ",
+                (p.col as f64 + 0.5) * CELL,
+                (p.row as f64 + 0.5) * CELL
+            );
+        }
+        let _ = writeln!(
+            self.body,
+            r#"<polyline points="{}" fill="none" stroke="{color}" stroke-width="{width}" stroke-dasharray="{:.1} {:.1}" stroke-linejoin="round" stroke-opacity="0.9"/>"#,
+            pts.trim_end(),
+            CELL / 4.0,
+            CELL / 6.0
+        );
+        self
+    }
+
+    /// Cells outlined in `color`, each with its label (e.g. an unexplored cell and its
+    /// optimistic detour).
+    pub fn labels(mut self, cells: &[(Pos, String)], color: &str) -> Self {
+        for (p, text) in cells {
+            let text = text.replace('&', "&amp;").replace('<', "&lt;");
+            let _ = writeln!(
+                self.body,
+                r##"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="{color}" stroke-width="1.5"/><text x="{}" y="{}" font-size="9" text-anchor="middle" fill="{color}" font-family="monospace" font-weight="bold">{text}</text>"##,
+                p.col as f64 * CELL + 1.5,
+                p.row as f64 * CELL + 1.5,
+                CELL - 3.0,
+                CELL - 3.0,
+                (p.col as f64 + 0.5) * CELL,
+                (p.row as f64 + 0.62) * CELL
+            );
+        }
         self
     }
 

@@ -67,6 +67,9 @@ pub struct Run {
     pub path: Vec<Pos>,
     /// For each maze cell (row-major), whether the robot knew it at the end.
     pub known: Vec<bool>,
+    /// What the robot knew of each maze cell at the moment it stopped exploring (`None`:
+    /// it never did), for the picture of its proof ([`crate::proof`]).
+    pub at_stop: Option<Vec<crate::proof::Seen>>,
 }
 
 impl Run {
@@ -99,6 +102,7 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
         route: Vec::new(),
         path: vec![pos],
         known: Vec::new(),
+        at_stop: None,
     };
     let slot = |p: Phase| Phase::ALL.iter().position(|&q| q == p).unwrap_or(0);
     for _ in 0..STEP_LIMIT {
@@ -113,6 +117,7 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
             tallies[slot(current)].stop(time);
             if current == Phase::Explore {
                 out.cells_visited = mission.visited().len() as u32;
+                out.at_stop = Some(frame.seen(maze, mission.map()));
             }
             if phase == Phase::Deliver {
                 out.route.push(pos);

@@ -5,7 +5,8 @@
 //! start heading points north. Used only by simulators and pictures: the robot itself never
 //! knows the maze frame.
 
-use labyrint_core::{Cell, Failure, Heading};
+use crate::proof::Seen;
+use labyrint_core::{Cell, Failure, Heading, Knowledge, Map};
 use labyrint_maze::{Maze, Pos};
 
 /// The maze-to-map transform of one mission.
@@ -51,6 +52,18 @@ impl Frame {
         (0..maze.rows())
             .flat_map(|row| (0..maze.cols()).map(move |col| Pos::new(row, col)))
             .find(|&p| self.to_map(p) == c)
+    }
+
+    /// What `map` knows of each of `maze`'s cells (row-major).
+    pub fn seen(&self, maze: &Maze, map: &Map) -> Vec<Seen> {
+        (0..maze.rows())
+            .flat_map(|r| (0..maze.cols()).map(move |c| Pos::new(r, c)))
+            .map(|p| match map.knowledge(self.to_map(p)) {
+                Knowledge::Open => Seen::Open,
+                Knowledge::Blocked => Seen::Blocked,
+                _ => Seen::Unexplored,
+            })
+            .collect()
     }
 
     /// The text of a failure with the map cell it names put in the maze file's own place

@@ -15,3 +15,4 @@
 pub mod cell;
 pub mod frame;
 pub mod physics;
+pub mod proof;

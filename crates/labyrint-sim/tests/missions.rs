@@ -213,3 +213,32 @@ fn a_decision_spread_over_slices_is_the_decision_in_one_go() {
     }
     assert!(chip_split > 0, "no decision took more than two calls");
 }
+
+/// The proof drawn (`labyrint_sim::proof`): for every proven mission of `best` and `nearest`
+/// over `tsea56/`, `generated/` and `micromouse/`, what the robot knew when it stopped has a
+/// known route as long as the true shortest path, and no unexplored cell with an optimistic
+/// detour shorter. Seen to fail with the snapshot taken when the goal is first seen.
+#[test]
+fn the_proof_at_the_stop_holds_in_the_picture() {
+    let time = TimeModel::DEFAULT;
+    let mut checked = 0;
+    for folder in ["tsea56", "generated", "micromouse"] {
+        for (name, maze) in mazes(folder) {
+            for s in [Strategy::Best, Strategy::Nearest] {
+                let r = run(&maze, s, StopRule::Proven, &time);
+                assert!(r.completed, "{name}");
+                let seen = r.at_stop.clone().expect("exploring stopped");
+                let p = labyrint_sim::proof::ProofPicture::new(&maze, seen);
+                let shortest = maze.shortest_path().unwrap();
+                assert_eq!(p.known_len(), Some(shortest), "{name} {s:?}: known route");
+                assert!(p.proven(), "{name} {s:?}: a detour shorter than the route");
+                assert!(
+                    p.detours.iter().flatten().all(|&d| d >= shortest),
+                    "{name} {s:?}"
+                );
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 700, "{checked} missions");
+}

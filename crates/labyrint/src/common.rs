@@ -10,6 +10,7 @@ use labyrint_sim::cell::{lower_bound_ms, Run};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{Config, PhysicsRun};
+use labyrint_sim::proof::{ProofPicture, Seen};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -179,8 +180,23 @@ pub fn route_line(route_cells: usize, true_shortest: u32, on_shortest: bool) -> 
     )
 }
 
-/// Writes the picture of a mission: the maze, the cells the robot never knew greyed
-/// (`known` is row-major), the path it drove (blue) and the delivered route (red).
+/// What a mission picture shows.
+pub struct MissionPicture<'a> {
+    /// For each maze cell (row-major), whether the robot knew it at the end.
+    pub known: &'a [bool],
+    /// The path driven, cell units.
+    pub trail: &'a [(f64, f64)],
+    /// The delivered route.
+    pub route: &'a [labyrint_maze::Pos],
+    /// What the robot knew when it stopped exploring, for the proof.
+    pub at_stop: Option<&'a [Seen]>,
+}
+
+/// Writes the picture of a mission: the maze, the cells the robot never knew greyed, the
+/// path it drove (blue), the delivered route (red), and the proof at the moment it stopped
+/// exploring ([`ProofPicture`]): the optimistic route (unexplored cells taken as open,
+/// dashed green) and each cell unexplored then outlined in orange with its optimistic
+/// detour, no shorter than the route when the proof holds.
 ///
 /// # Errors
 ///
@@ -188,18 +204,42 @@ pub fn route_line(route_cells: usize, true_shortest: u32, on_shortest: bool) -> 
 pub fn write_mission_svg(
     path: &std::path::Path,
     maze: &Maze,
-    known: &[bool],
-    trail: &[(f64, f64)],
-    route: &[labyrint_maze::Pos],
+    pic: &MissionPicture,
     title: &str,
 ) -> Result<(), String> {
     let cols = maze.cols();
-    let svg = Svg::new(maze)
-        .fog(|p| known.get(p.row * cols + p.col).copied().unwrap_or(true))
-        .trail(trail, "#1f6feb", 2.0)
-        .route(route, "#d1242f", 4.0)
-        .finish(title);
-    std::fs::write(path, svg).map_err(|e| format!("{}: {e}", path.display()))
+    let mut svg = Svg::new(maze)
+        .fog(|p| pic.known.get(p.row * cols + p.col).copied().unwrap_or(true))
+        .trail(pic.trail, "#1f6feb", 2.0)
+        .route(pic.route, "#d1242f", 4.0);
+    let mut title = title.to_string();
+    if let Some(seen) = pic.at_stop {
+        let proof = ProofPicture::new(maze, seen.to_vec());
+        let labels: Vec<(labyrint_maze::Pos, String)> = proof
+            .detours
+            .iter()
+            .enumerate()
+            .filter_map(|(i, d)| {
+                d.map(|d| (labyrint_maze::Pos::new(i / cols, i % cols), d.to_string()))
+            })
+            .collect();
+        svg = svg
+            .dashed(&proof.optimistic, "#1a7f37", 2.5)
+            .labels(&labels, "#bc4c00");
+        title.push_str(&match (proof.known_len(), proof.optimistic_len()) {
+            (Some(k), Some(o)) => {
+                format!(
+                "; at the stop: known route {k} moves, optimistic {o}, {} unexplored cells, the \
+                 shortest detour through one {}{}",
+                labels.len(),
+                proof.detours.iter().flatten().min().map_or("-".into(), |d| d.to_string()),
+                if proof.proven() { ": proven" } else { ": not a proof" }
+            )
+            }
+            _ => "; at the stop: no known route".into(),
+        });
+    }
+    std::fs::write(path, svg.finish(&title)).map_err(|e| format!("{}: {e}", path.display()))
 }
 
 /// Whether a file found in a folder is taken for a maze: `.maze` (the text format) or

@@ -1,6 +1,8 @@
 //! `labyrint explore`: one mission at cell level, its phases and the route it delivered.
 
-use crate::common::{cell_report, load, parse_stop, parse_strategy, route_line, write_mission_svg};
+use crate::common::{
+    cell_report, load, parse_stop, parse_strategy, route_line, write_mission_svg, MissionPicture,
+};
 use clap::Args;
 use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_sim::cell::run;
@@ -42,7 +44,13 @@ pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
             .map(|p| (p.col as f64 + 0.5, p.row as f64 + 0.5))
             .collect();
         let title = format!("{name}: {} / {}", rep.strategy, rep.stop);
-        write_mission_svg(path, &maze, &r.known, &trail, &r.route, &title)
+        let pic = MissionPicture {
+            known: &r.known,
+            trail: &trail,
+            route: &r.route,
+            at_stop: r.at_stop.as_deref(),
+        };
+        write_mission_svg(path, &maze, &pic, &title)
     });
     if args.json {
         outln!(

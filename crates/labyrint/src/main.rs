@@ -23,6 +23,7 @@ macro_rules! out {
 
 mod bench_cmd;
 mod common;
+mod contest_cmd;
 mod explore_cmd;
 mod faults_cmd;
 mod hil_cmd;
@@ -59,6 +60,8 @@ enum Command {
     Explore(explore_cmd::ExploreArgs),
     /// Compare exploration strategies over many mazes (cell level, in parallel).
     Bench(bench_cmd::BenchArgs),
+    /// Competition day: one mission from each numbered start, 10 minutes a run, the total.
+    Contest(contest_cmd::ContestArgs),
     /// The fault matrix: every fault at course and severe level, against a clean run.
     Faults(faults_cmd::FaultsArgs),
     /// The ground station in the browser: live map, sensors, manual driving, tuning.
@@ -78,6 +81,7 @@ fn main() -> ExitCode {
         Command::Explore(args) => explore_cmd::explore(args),
         Command::Bench(args) => bench_cmd::bench(args),
         Command::Faults(args) => faults_cmd::faults(args),
+        Command::Contest(args) => contest_cmd::contest(args),
         Command::Station(args) => station_cmd::station(args),
         Command::Replay(args) => station_cmd::replay(args),
     };

@@ -16,6 +16,11 @@ pub enum MazeCommand {
         /// Print one JSON object per good file per line.
         #[arg(long)]
         json: bool,
+        /// Also check the course's rules (tsea56: three start squares outside an enclosure
+        /// of at most 15 x 15 cells, the goal inside, one-cell corridors); a file that breaks
+        /// one is bad.
+        #[arg(long, value_name = "SET", value_parser = labyrint_maze::rules::RULE_SETS)]
+        rules: Option<String>,
         /// Maze files (text format or micromouse classic format), folders of them (searched
         /// for .maze and .txt files) or `-` for standard input.
         #[arg(required = true)]
@@ -45,6 +50,10 @@ pub enum MazeCommand {
         /// Seed of the first maze.
         #[arg(long)]
         seed: u64,
+        /// Contest courses that follow the rules (`maze check --rules tsea56`): three
+        /// numbered start squares outside the enclosure, one-cell corridors, loops.
+        #[arg(long)]
+        course: bool,
         /// How many mazes (seeds seed, seed + 1, ...), 1 to 100000.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         count: u64,
@@ -75,12 +84,41 @@ struct CheckReport<'a> {
     cols: usize,
     open_cells: usize,
     shortest_path: u32,
+    /// The numbered start squares.
+    starts: Vec<StartReport>,
+    /// The rules broken, with `--rules` (empty: none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rules_broken: Option<Vec<String>>,
+}
+
+#[derive(Serialize)]
+struct StartReport {
+    number: u8,
+    line: usize,
+    column: usize,
+    heading: &'static str,
+    shortest_path: u32,
+}
+
+fn heading_name(h: labyrint_core::Heading) -> &'static str {
+    match h {
+        labyrint_core::Heading::North => "north",
+        labyrint_core::Heading::East => "east",
+        labyrint_core::Heading::South => "south",
+        labyrint_core::Heading::West => "west",
+    }
+}
+
+/// Where in the file a cell is, as `LINE:COLUMN: ` (empty when not known).
+fn at(m: &labyrint_maze::Maze, p: Option<labyrint_maze::Pos>) -> String {
+    p.and_then(|p| m.place(p))
+        .map_or(String::new(), |(l, c)| format!("{l}:{c}: "))
 }
 
 /// Runs a `labyrint maze` subcommand.
 pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
     match cmd {
-        MazeCommand::Check { json, files } => {
+        MazeCommand::Check { json, rules, files } => {
             let files = maze_files(&files)?;
             if files.is_empty() {
                 return Err("no maze files found".into());
@@ -89,21 +127,71 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
             for f in &files {
                 match read_maze(f) {
                     Ok((name, m)) => {
+                        let broken = match &rules {
+                            Some(set) => Some(labyrint_maze::rules::check(&m, set)?),
+                            None => None,
+                        };
                         let report = CheckReport {
                             file: &name,
                             rows: m.rows(),
                             cols: m.cols(),
                             open_cells: m.open_cells(),
                             shortest_path: m.shortest_path().unwrap_or(0),
+                            starts: m
+                                .starts()
+                                .iter()
+                                .map(|s| {
+                                    let (line, column) = m.place(s.pos).unwrap_or((0, 0));
+                                    StartReport {
+                                        number: s.number,
+                                        line,
+                                        column,
+                                        heading: heading_name(s.heading),
+                                        shortest_path: m
+                                            .from_start(s.number)
+                                            .and_then(|r| r.shortest_path())
+                                            .unwrap_or(0),
+                                    }
+                                })
+                                .collect(),
+                            rules_broken: broken.as_ref().map(|b| {
+                                b.iter().map(|v| format!("{}{v}", at(&m, v.at))).collect()
+                            }),
                         };
+                        if let Some(b) = broken.as_ref().filter(|b| !b.is_empty()) {
+                            for v in b {
+                                match v.at.and_then(|p| m.place(p)) {
+                                    Some((l, c)) => eprintln!("{name}:{l}:{c}: {v}"),
+                                    None => eprintln!("{name}: {v}"),
+                                }
+                            }
+                            bad += 1;
+                        }
                         if json {
                             outln!(
                                 "{}",
                                 serde_json::to_string(&report).map_err(|e| e.to_string())?
                             );
                         } else {
+                            let starts = if report.starts.is_empty() {
+                                String::new()
+                            } else {
+                                let each: Vec<String> = report
+                                    .starts
+                                    .iter()
+                                    .map(|s| format!("{} ({} moves)", s.number, s.shortest_path))
+                                    .collect();
+                                format!(", starts {}", each.join(", "))
+                            };
+                            let verdict = match (&report.rules_broken, &rules) {
+                                (Some(b), Some(set)) if b.is_empty() => {
+                                    format!(", follows the {set} rules")
+                                }
+                                (Some(b), _) => format!(", breaks {} rules", b.len()),
+                                _ => String::new(),
+                            };
                             outln!(
-                                "{name}: ok, {} x {}, {} open cells, shortest path {} moves",
+                                "{name}: ok, {} x {}, {} open cells, shortest path {} moves{starts}{verdict}",
                                 report.rows,
                                 report.cols,
                                 report.open_cells,
@@ -170,6 +258,7 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
         }
         MazeCommand::Gen {
             seed,
+            course,
             count,
             output,
         } => {
@@ -194,9 +283,18 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                 std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             }
             for s in seed..=last {
-                let m = generate::course(s);
+                let (m, kind, what, flag) = if course {
+                    (
+                        generate::contest(s),
+                        "contest",
+                        "contest course",
+                        " --course",
+                    )
+                } else {
+                    (generate::course(s), "course", "course-like maze", "")
+                };
                 let text = format!(
-                    "; generated course-like maze, labyrint maze gen --seed {s}\n; shortest start-goal path: {} cells\n{}",
+                    "; generated {what}, labyrint maze gen{flag} --seed {s}\n; shortest start-goal path: {} cells\n{}",
                     m.shortest_path().unwrap_or(0),
                     m.to_text()
                 );
@@ -204,7 +302,7 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                     Some(dir) => {
                         let path = match one_file {
                             Some(f) => f.clone(),
-                            None => dir.join(format!("course-{s}.maze")),
+                            None => dir.join(format!("{kind}-{s}.maze")),
                         };
                         std::fs::write(&path, text)
                             .map_err(|e| format!("{}: {e}", path.display()))?;

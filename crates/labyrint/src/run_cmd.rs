@@ -2,7 +2,7 @@
 
 use crate::common::{
     load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
-    write_mission_svg, FaultArgs, Format, PhysicsReport,
+    write_mission_svg, FaultArgs, Format, MissionPicture, PhysicsReport,
 };
 use crate::options;
 use clap::Args;
@@ -87,7 +87,13 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     // the mission's result is never lost for a bad path.
     let picture = args.svg.as_ref().map(|path| {
         let title = format!("{name}: physics run, {} / {}", rep.strategy, rep.stop);
-        write_mission_svg(path, &maze, &r.known, &r.trajectory, &r.route, &title)
+        let pic = MissionPicture {
+            known: &r.known,
+            trail: &r.trajectory,
+            route: &r.route,
+            at_stop: r.at_stop.as_deref(),
+        };
+        write_mission_svg(path, &maze, &pic, &title)
     });
     if args.json {
         outln!(

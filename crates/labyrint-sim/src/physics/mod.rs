@@ -104,6 +104,9 @@ pub struct PhysicsRun {
     pub rms_lateral_m: f64,
     /// Largest such offset, m.
     pub max_lateral_m: f64,
+    /// What the robot knew of each maze cell at the moment it stopped exploring (`None`:
+    /// it never did), for the picture of its proof ([`crate::proof`]).
+    pub at_stop: Option<Vec<crate::proof::Seen>>,
     /// Samples the two figures above are taken over (0: no straight corridor was driven,
     /// and there are no figures).
     pub lateral_samples: u64,
@@ -426,6 +429,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
     let mut link = RemoteLink::new(1);
     let mut cmds = Default::default();
+    let mut at_stop = None;
     loop {
         let mut hw = SimHardware {
             world: &mut world,
@@ -441,6 +445,9 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
             continue;
         };
         cmds = hw.cmds;
+        if at_stop.is_none() && robot.mission().phase() != Phase::Explore {
+            at_stop = Some(frame.seen(maze, robot.mission().map()));
+        }
         let over = world.report(Report {
             state: robot.state(),
             phase: robot.mission().phase(),
@@ -458,6 +465,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let mut out = world.finish(failure, |p| !map.is_unexplored(frame.to_map(p)));
     out.proven_claimed = claimed;
     out.false_proof = false_proof;
+    out.at_stop = at_stop;
     out
 }
 
