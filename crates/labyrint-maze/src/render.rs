@@ -201,10 +201,20 @@ impl<'a> Svg<'a> {
         let l = (cx - fx * 6.0 + fy * 7.0, cy - fy * 6.0 - fx * 7.0);
         let r = (cx - fx * 6.0 - fy * 7.0, cy - fy * 6.0 + fx * 7.0);
         let title = title.replace('&', "&amp;").replace('<', "&lt;");
+        let mut starts = String::new();
+        for st in self.maze.starts().iter().filter(|st| st.pos != s) {
+            let _ = writeln!(
+                starts,
+                r##"<text x="{:.1}" y="{:.1}" font-size="13" text-anchor="middle" fill="#0969da" font-family="sans-serif" font-weight="bold">{}</text>"##,
+                (st.pos.col as f64 + 0.5) * CELL,
+                (st.pos.row as f64 + 0.72) * CELL,
+                st.number
+            );
+        }
         format!(
             r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}">
 <title>{title}</title>
-{}<rect x="{}" y="{}" width="{}" height="{}" fill="#111" stroke="#e2b100" stroke-width="2"/>
+{}{starts}<rect x="{}" y="{}" width="{}" height="{}" fill="#111" stroke="#e2b100" stroke-width="2"/>
 <polygon points="{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" fill="#1a7f37"/>
 </svg>
 "##,

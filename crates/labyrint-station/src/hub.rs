@@ -1,7 +1,7 @@
 //! The station's model of the robot, fed by telemetry, and what it tells the pages.
 
 use crate::record::{Entry, Recorder};
-use labyrint_core::{Cell, FillMode, Flood, Map, Stop};
+use labyrint_core::{Cell, FillMode, Flood, Knowledge, Map, Stop};
 use labyrint_proto::{Stats, ToPc, ToRobot, NO_CELL};
 use serde::Serialize;
 
@@ -22,6 +22,19 @@ pub enum StationMsg {
         dropped: u32,
         /// Frames lost, by sequence numbers.
         lost: u32,
+    },
+    /// The proof as it stands (SPEC 4.5), once the goal is known: the shortest start-goal
+    /// route through known-open cells, the shortest with unexplored cells taken as open, and
+    /// each unexplored cell on some optimistic path with its optimistic detour (the length
+    /// of the shortest start-goal path through it). Proven when the two routes are equally
+    /// long: no detour is then shorter than the known route.
+    Proof {
+        /// Map cells of the known route, start first (empty: none yet).
+        known: Vec<u16>,
+        /// Map cells of the optimistic route, start first.
+        optimistic: Vec<u16>,
+        /// (map cell, detour) of each unexplored cell an optimistic path reaches.
+        detours: Vec<(u16, u16)>,
     },
     /// What this station shows.
     Source {
@@ -122,6 +135,30 @@ impl Model {
         Some((here, Cell::from_index(dest)))
     }
 
+    /// The proof as it stands, once the robot knows its goal (see [`StationMsg::Proof`]).
+    pub fn proof(&self) -> Option<StationMsg> {
+        let Some(ToPc::Status { goal, .. }) = self.status else {
+            return None;
+        };
+        if goal == NO_CELL {
+            return None;
+        }
+        let (start, goal) = (Cell::ORIGIN, Cell::from_index(goal));
+        let known = |c: Cell| self.map.knowledge(c) == Knowledge::Open;
+        let optimistic = |c: Cell| self.map.knowledge(c) != Knowledge::Blocked;
+        let from_start = Self::torus_distances(start, &optimistic);
+        let from_goal = Self::torus_distances(goal, &optimistic);
+        let detours = (0..1024u16)
+            .filter(|&i| self.map.knowledge(Cell::from_index(i)) == Knowledge::Unexplored)
+            .filter_map(|i| Some((i, from_start[i as usize]? + from_goal[i as usize]?)))
+            .collect();
+        Some(StationMsg::Proof {
+            known: Self::torus_path(start, goal, &known),
+            optimistic: Self::torus_path(start, goal, &optimistic),
+            detours,
+        })
+    }
+
     /// The shortest route through known cells from the robot to its destination.
     pub fn plan(&self) -> Vec<u16> {
         let Some((here, dest)) = self.destination() else {
@@ -147,6 +184,52 @@ impl Model {
             },
         );
         cells
+    }
+
+    /// Breadth-first distances on the map's torus from `from` through the cells `pass` lets
+    /// through.
+    fn torus_distances(from: Cell, pass: &dyn Fn(Cell) -> bool) -> Vec<Option<u16>> {
+        let mut d = vec![None; 1024];
+        if !pass(from) {
+            return d;
+        }
+        d[from.index()] = Some(0);
+        let mut q = std::collections::VecDeque::from([from]);
+        while let Some(c) = q.pop_front() {
+            let here = d[c.index()].unwrap_or(0);
+            for h in labyrint_core::Heading::ALL {
+                let n = c.step(h);
+                if d[n.index()].is_none() && pass(n) {
+                    d[n.index()] = Some(here + 1);
+                    q.push_back(n);
+                }
+            }
+        }
+        d
+    }
+
+    /// A shortest path on the torus from `a` to `b` through the cells `pass` lets through, as map
+    /// cell indices (empty if none).
+    fn torus_path(a: Cell, b: Cell, pass: &dyn Fn(Cell) -> bool) -> Vec<u16> {
+        let to_b = Self::torus_distances(b, pass);
+        let Some(mut left) = to_b[a.index()] else {
+            return Vec::new();
+        };
+        let mut out = vec![a.index() as u16];
+        let mut c = a;
+        while left > 0 {
+            let Some(n) = labyrint_core::Heading::ALL
+                .into_iter()
+                .map(|h| c.step(h))
+                .find(|n| to_b[n.index()] == Some(left - 1))
+            else {
+                break;
+            };
+            out.push(n.index() as u16);
+            c = n;
+            left -= 1;
+        }
+        out
     }
 
     /// Everything a page that just connected needs, as messages.
@@ -176,6 +259,7 @@ impl Model {
         out.push(PageMsg::Station(StationMsg::Route {
             cells: self.route.clone(),
         }));
+        out.extend(self.proof().map(PageMsg::Station));
         out
     }
 }
@@ -241,6 +325,9 @@ impl Hub {
                 out.push(PageMsg::Station(StationMsg::Route {
                     cells: self.model.route.clone(),
                 }));
+                if let Some(p) = self.model.proof() {
+                    out.push(PageMsg::Station(p));
+                }
             }
         }
         out

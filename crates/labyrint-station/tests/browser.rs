@@ -228,6 +228,17 @@ async fn station_in_headless_chromium() {
     )
     .await;
 
+    // The proof, live, once the goal is found: the toggle beside the flood numbers.
+    click(&c, "proof").await;
+    wait_for(
+        &c,
+        "return !!window.labyrint.st.proof \
+         && document.getElementById('proofinfo').textContent.startsWith('proof: ')",
+        90,
+        "the proof drawn once the goal is known",
+    )
+    .await;
+
     // A picture of the station during the mission.
     tokio::time::sleep(Duration::from_secs(4)).await;
     let png = c.screenshot().await.unwrap();

@@ -176,6 +176,21 @@ fn a_default_mission_records_compactly() {
     assert!(done_clock.is_some_and(|c| c > 100_000), "{done_clock:?}");
     assert_eq!(clock(&hub), done_clock, "the clock ran on after Done");
     assert!(hub.record_error.is_none());
+    // The proof the page shows: at the end, a known route of the true length (24 moves from
+    // start 1), the optimistic route no shorter, and no unexplored cell's detour shorter.
+    match hub.model.proof() {
+        Some(labyrint_station::hub::StationMsg::Proof {
+            known,
+            optimistic,
+            detours,
+        }) => {
+            assert_eq!(known.len(), 25, "known route");
+            assert_eq!(optimistic.len(), 25, "optimistic route");
+            assert!(!detours.is_empty());
+            assert!(detours.iter().all(|&(_, d)| d >= 24), "{detours:?}");
+        }
+        other => panic!("no proof: {other:?}"),
+    }
     let live_map = *hub.model.map.bytes();
     assert_eq!(&live_map, sim.robot().mission().map().bytes());
     drop(hub);
