@@ -276,11 +276,12 @@ impl Maze {
             for c in 0..self.cols {
                 let p = Pos::new(r, c);
                 let numbered = self.starts.iter().find(|s| s.pos == p);
-                // A main start that is numbered start 1 is written as the `1` (the file
-                // reads it back as its start).
-                let main_is_first = self.starts.first().is_some_and(|s| {
-                    s.pos == self.start && s.heading == self.heading && s.number == 1
-                });
+                // A main start that is the first numbered start is written as its number
+                // (a file without a start of its own starts on its first numbered one).
+                let main_is_first = self
+                    .starts
+                    .first()
+                    .is_some_and(|s| s.pos == self.start && s.heading == self.heading);
                 s.push(
                     if let Some(n) = numbered.filter(|_| p != self.start || main_is_first) {
                         (b'0' + n.number) as char

@@ -488,6 +488,9 @@ mod tests {
         // Written back as read.
         assert_eq!(m.to_text(), text);
         assert_eq!(parse("again", &m.to_text()).unwrap(), m);
+        // Only a 2: the maze starts on it, and is written back so (found by fuzzing).
+        let m = parse("t", "2G\n").unwrap();
+        assert_eq!(parse("again", &m.to_text()).unwrap(), m);
         // A main start beside numbered ones stays the main start.
         let m = parse("t", "##1##\n#>..#\n#.G.#\n#####\n").unwrap();
         assert_eq!((m.start(), m.heading()), (Pos::new(1, 1), Heading::East));

@@ -304,3 +304,18 @@ fn a_failed_mission_ends_in_the_failed_state_with_motors_off() {
     assert!(r.transitions.iter().any(|&(_, to)| to == State::Failed));
     assert_eq!(r.collisions, 0);
 }
+
+/// The proof drawn from a physics mission (what `run --svg` shows): on the first twenty
+/// `tsea56/` mazes, what the robot knew when it stopped exploring has a known route as long
+/// as the true shortest path and no unexplored cell with an optimistic detour shorter.
+#[test]
+fn the_proof_at_the_stop_of_physics_missions() {
+    for i in 0..20 {
+        let maze = parse_file(&corpus().join(format!("tsea56/tsea56-{i:03}.maze"))).unwrap();
+        let r = run(&maze, &Config::default());
+        assert!(r.completed && r.proven_claimed, "tsea56-{i:03}");
+        let p = labyrint_sim::proof::ProofPicture::new(&maze, r.at_stop.expect("stopped"));
+        assert_eq!(p.known_len(), maze.shortest_path(), "tsea56-{i:03}");
+        assert!(p.proven(), "tsea56-{i:03}");
+    }
+}
