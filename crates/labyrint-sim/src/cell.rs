@@ -54,6 +54,8 @@ pub struct Run {
     pub phase_ms: [u64; 5],
     /// Cells driven, all phases.
     pub moves: u32,
+    /// Cells driven in each phase, in [`Phase::ALL`] order.
+    pub phase_moves: [u32; 5],
     /// Turns on the spot (of 90 or 180 degrees), all phases.
     pub turns: u32,
     /// Distinct cells stood in by the end of exploration.
@@ -96,6 +98,7 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
         failure: None,
         phase_ms: [0; 5],
         moves: 0,
+        phase_moves: [0; 5],
         turns: 0,
         cells_visited: 0,
         goal_found_ms: None,
@@ -139,6 +142,7 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
                 }
                 tally.forward();
                 out.moves += 1;
+                out.phase_moves[slot(phase)] += 1;
                 out.path.push(pos);
                 if phase == Phase::Deliver {
                     out.route.push(pos);

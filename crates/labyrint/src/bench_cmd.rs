@@ -6,6 +6,7 @@ use crate::common::{
     cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
 };
 use crate::options;
+use crate::peer::Peer;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_core::{StopRule, Strategy, TimeModel};
@@ -44,6 +45,13 @@ pub struct BenchArgs {
     /// only.
     #[arg(long, value_parser = options::mismatch)]
     mismatch: Option<f64>,
+    /// A peer's per-maze figures to print beside ours (cell level): a CSV with a `maze`
+    /// column and `--peer-column` (e.g. ../shared/peers/kerikun11-search.csv).
+    #[arg(long, value_name = "FILE.csv", conflicts_with = "physics")]
+    peer: Option<PathBuf>,
+    /// The peer CSV's column to compare with our search_return_moves / 2.
+    #[arg(long, default_value = "total_steps", requires = "peer")]
+    peer_column: String,
     /// Faults and placement of the physics runs (with --physics only).
     #[command(flatten)]
     faults: FaultArgs,
@@ -70,6 +78,10 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
                 .into(),
         );
     }
+    let peer = match &args.peer {
+        Some(f) => Some(Peer::read(f, &args.peer_column)?),
+        None => None,
+    };
     let files = maze_files(&args.mazes)?;
     let mazes = load_all(&files)?;
     let strategies = if strategies.is_empty() {
@@ -101,7 +113,13 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
         .par_iter()
         .map(|&(i, s, r)| {
             let (name, maze) = &mazes[i];
-            let rep = cell_report(name, maze, s, r, &run(maze, s, r, &time), &time);
+            let mut rep = cell_report(name, maze, s, r, &run(maze, s, r, &time), &time);
+            if let Some(p) = &peer {
+                rep.peer_steps = p.figure(name);
+                rep.ratio = rep.peer_steps.filter(|&n| n > 0).map(|n| {
+                    (rep.search_return_moves as f64 / 2.0 / n as f64 * 1000.0).round() / 1000.0
+                });
+            }
             bar.inc(1);
             rep
         })
@@ -113,10 +131,10 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             outln!("{}", serde_json::to_string(rep).map_err(|e| e.to_string())?);
         }
     } else if args.csv {
-        outln!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure");
+        outln!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure,search_return_moves,peer_steps,ratio");
         for r in &reports {
             outln!(
-                "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{},{},{},{}",
                 r.maze,
                 r.strategy,
                 r.stop,
@@ -131,14 +149,61 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
                 r.turns,
                 r.route_cells,
                 r.true_shortest_cells,
-                r.failure.as_deref().unwrap_or("").replace(',', ";")
+                r.failure.as_deref().unwrap_or("").replace(',', ";"),
+                r.search_return_moves,
+                r.peer_steps.map_or(String::new(), |n| n.to_string()),
+                r.ratio.map_or(String::new(), |x| x.to_string())
             );
         }
     } else {
         print_table(&reports, &strategies, &stops, mazes.len());
+        if let Some(p) = &peer {
+            print_peer(&reports, &strategies, &stops, p);
+        }
         outln!("{} runs in {wall:.1} s", reports.len());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Beside the peer: per strategy and stop rule, the mean of our search_return_moves / 2 and
+/// of the peer's figure over the mazes both have, and their ratio.
+fn print_peer(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule], peer: &Peer) {
+    outln!(
+        "{:<11} {:<9} {:>7} {:>14} {:>12} {:>7}",
+        "strategy",
+        "stop",
+        "mazes",
+        "search+ret /2",
+        "peer",
+        "ratio"
+    );
+    for &stop in stops {
+        for &s in strategies {
+            let both: Vec<(f64, f64)> = reports
+                .iter()
+                .filter(|r| r.strategy == s.name() && r.stop == stop.name() && r.completed)
+                .filter_map(|r| Some((r.search_return_moves as f64 / 2.0, r.peer_steps? as f64)))
+                .collect();
+            let n = both.len().max(1) as f64;
+            let ours = both.iter().map(|b| b.0).sum::<f64>() / n;
+            let theirs = both.iter().map(|b| b.1).sum::<f64>() / n;
+            outln!(
+                "{:<11} {:<9} {:>7} {:>14.1} {:>12.1} {:>7.3}",
+                s.name(),
+                stop.name(),
+                both.len(),
+                ours,
+                theirs,
+                if theirs > 0.0 { ours / theirs } else { 0.0 }
+            );
+        }
+    }
+    outln!(
+        "(peer: {}, {} mazes; ours: whole-cell moves exploring and returning, halved: one \
+         micromouse cell is two whole cells)",
+        peer.column,
+        peer.len()
+    );
 }
 
 fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {

@@ -350,6 +350,15 @@ pub struct CellReport {
     pub phases: Phases,
     pub cells_visited: u32,
     pub moves: u32,
+    /// Whole-cell moves while exploring and returning to the start (what a micromouse
+    /// search run counts, in whole cells: two to a micromouse cell).
+    pub search_return_moves: u32,
+    /// A peer's figure for this maze (`bench --peer`), in its own units.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peer_steps: Option<u32>,
+    /// `search_return_moves / 2` over `peer_steps`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ratio: Option<f64>,
     pub turns: u32,
     pub open_cells: usize,
     pub route_cells: usize,
@@ -387,6 +396,9 @@ pub fn cell_report(
         phases: Phases(r.phase_ms.map(|ms| ms as f64 / 1000.0)),
         cells_visited: r.cells_visited,
         moves: r.moves,
+        search_return_moves: r.phase_moves[0] + r.phase_moves[1],
+        peer_steps: None,
+        ratio: None,
         turns: r.turns,
         open_cells: maze.open_cells(),
         route_cells,

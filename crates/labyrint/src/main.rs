@@ -30,6 +30,7 @@ mod hil_cmd;
 mod maze_cmd;
 mod options;
 mod out;
+mod peer;
 mod run_cmd;
 mod station_cmd;
 mod tune_cmd;

@@ -355,3 +355,73 @@ fn a_taken_port_leaves_nothing_behind() {
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().collect();
     assert!(left.is_empty(), "{left:?}");
 }
+
+#[test]
+fn the_peer_is_printed_beside_ours() {
+    let mm = corpus().join("micromouse");
+    let peer = corpus().join("../peers/kerikun11-search.csv");
+    assert!(peer.is_file(), "peer figures missing at {}", peer.display());
+    let out = labyrint(&[
+        "bench",
+        "--mazes",
+        mm.to_str().unwrap(),
+        "--strategies",
+        "best",
+        "--peer",
+        peer.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let runs: Vec<serde_json::Value> = text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(runs.len(), 260);
+    for r in &runs {
+        let ours = r["search_return_moves"].as_f64().unwrap();
+        let theirs = r["peer_steps"]
+            .as_f64()
+            .expect("every maze has a peer figure");
+        let ratio = r["ratio"].as_f64().unwrap();
+        assert!((ratio - ours / 2.0 / theirs).abs() < 0.001, "{r}");
+        // Our exploring and return, as the peers' README counts it.
+        let moves = r["moves"].as_f64().unwrap() - 2.0 * r["route_cells"].as_f64().unwrap();
+        assert_eq!(ours, moves, "{r}");
+    }
+    let out = labyrint(&[
+        "bench",
+        "--mazes",
+        mm.to_str().unwrap(),
+        "--peer",
+        peer.to_str().unwrap(),
+    ]);
+    let table = text(&out.stdout);
+    assert!(
+        table.contains("search+ret /2") && table.contains("321.6"),
+        "{table}"
+    );
+    // A bad CSV is refused with its line.
+    let dir = temp("peer");
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "maze,total_steps\n13ye,many\n").unwrap();
+    let out = labyrint(&[
+        "bench",
+        "--mazes",
+        mm.to_str().unwrap(),
+        "--peer",
+        bad.to_str().unwrap(),
+    ]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("bad.csv:2: total_steps \"many\" is not a whole number"));
+    refused(
+        &[
+            "bench",
+            "--physics",
+            "--mazes",
+            mm.to_str().unwrap(),
+            "--peer",
+            bad.to_str().unwrap(),
+        ],
+        "--physics",
+    );
+}
