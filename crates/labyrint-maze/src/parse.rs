@@ -526,6 +526,14 @@ mod tests {
     }
 
     #[test]
+    fn a_micromouse_start_and_goal_in_one_cell_is_an_error() {
+        // Found by fuzzing: the maze had its start on its goal and wrote no `G` back.
+        let (line, col, k) = kind("o   o\n SG\no   o\n");
+        assert_eq!((line, col), (2, 3));
+        assert!(matches!(k, ErrorKind::Micromouse(m) if m.contains("the start's cell")));
+    }
+
+    #[test]
     fn cells_know_their_place_in_the_file() {
         let m = parse("t", "; c\n\n#####\n#>.G#  ; goal\n#####\n").unwrap();
         assert_eq!(m.place(m.start()), Some((4, 2)));
