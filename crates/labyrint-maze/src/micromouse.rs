@@ -117,7 +117,11 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
     }
     let start = start.unwrap_or(Pos::new(wr - 1, 0));
     if let Some(&(_, l, c)) = goals.iter().find(|g| g.0 == start) {
-        return Err((l, c, "the goal 'G' in the start's cell: they are two cells".into()));
+        return Err((
+            l,
+            c,
+            "the goal 'G' in the start's cell: they are two cells".into(),
+        ));
     }
     let Some(&(first_goal, _, _)) = goals.first() else {
         let (l, _) = lines[lines.len() - 1];

@@ -82,10 +82,23 @@ impl core::fmt::Display for Failure {
             Failure::NoRoute(c) => write!(f, "no known route to map cell ({}, {})", c.row(), c.col()),
             Failure::Flood(e) => write!(f, "{e}"),
             Failure::Route(e) => write!(f, "{e}"),
-            Failure::Inconsistent { contradictions } => write!(
-                f,
-                "the map contradicted itself {contradictions} times: the robot is lost, no route can be claimed the shortest"
-            ),
+            Failure::Inconsistent { contradictions } => {
+                use crate::mapping::mission::{CLAIM_CONTRADICTIONS, MAX_CONTRADICTIONS};
+                let n = *contradictions;
+                let times = Times(n);
+                if n > CLAIM_CONTRADICTIONS {
+                    write!(
+                        f,
+                        "the map contradicted itself {times}{}: the robot is lost, no route can be claimed the shortest",
+                        if n > MAX_CONTRADICTIONS { "" } else { " by the time the stop rule was met" }
+                    )
+                } else {
+                    write!(
+                        f,
+                        "after the claim the known map had no route home or to the goal (it had contradicted itself {times}): the robot is lost, the claim is taken back"
+                    )
+                }
+            }
             Failure::Stalled { cell, tries } => write!(
                 f,
                 "stalled near map cell ({}, {}): motors driven, wheels still, {tries} tries of backing off failed",
@@ -98,6 +111,19 @@ impl core::fmt::Display for Failure {
 
 impl core::error::Error for Failure {}
 
+/// "once", "twice", "N times".
+struct Times(u16);
+
+impl core::fmt::Display for Times {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self.0 {
+            1 => write!(f, "once"),
+            2 => write!(f, "twice"),
+            n => write!(f, "{n} times"),
+        }
+    }
+}
+
 impl From<FloodError> for Failure {
     fn from(e: FloodError) -> Self {
         Failure::Flood(e)
@@ -107,5 +133,25 @@ impl From<FloodError> for Failure {
 impl From<RouteError> for Failure {
     fn from(e: RouteError) -> Self {
         Failure::Route(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    extern crate std;
+    use super::*;
+    use std::string::ToString;
+
+    #[test]
+    fn an_inconsistent_map_says_which_way_it_was() {
+        let text = |n| Failure::Inconsistent { contradictions: n }.to_string();
+        assert!(
+            text(1).starts_with("after the claim the known map had no route home"),
+            "{}",
+            text(1)
+        );
+        assert!(text(1).contains("contradicted itself once"));
+        assert!(text(5).contains("itself 5 times by the time the stop rule was met"));
+        assert!(text(9).starts_with("the map contradicted itself 9 times: the robot is lost"));
     }
 }
