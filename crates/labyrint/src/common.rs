@@ -513,6 +513,18 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
     }
 }
 
+/// The settings a physics run was made with, as the reports name them.
+pub fn settings(cfg: &Config) -> String {
+    format!(
+        "K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
+        cfg.params.gains.k_p,
+        cfg.params.gains.k_d,
+        cfg.params.speed_mm_s,
+        cfg.mismatch * 100.0,
+        cfg.noise
+    )
+}
+
 /// The phases, the total, the delivered route and the contacts, as text: no route line
 /// when nothing was delivered.
 pub fn print_mission(rep: &PhysicsReport, phase_s: &[f64; 5]) {

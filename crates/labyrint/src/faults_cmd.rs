@@ -71,9 +71,6 @@ pub struct Row {
 
 /// Runs `labyrint faults`.
 pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
-    if !(0.0..=0.3).contains(&args.mismatch) {
-        return Err(format!("--mismatch {}: must be in 0..=0.3", args.mismatch));
-    }
     let mazes = if args.mazes.is_empty() {
         vec![load(None)?]
     } else {
@@ -177,6 +174,16 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
         }
         return Ok(ExitCode::SUCCESS);
     }
+    let cfg = Config {
+        mismatch: args.mismatch,
+        ..Config::default()
+    };
+    outln!(
+        "fault matrix: {} mazes x seeds 1..={}, {}",
+        mazes.len(),
+        args.seeds,
+        crate::common::settings(&cfg)
+    );
     outln!(
         "{:<12} {:<7} {:>5} {:>10} {:>7} {:>10} {:>8} {:>6} {:>6} {:>9}  what",
         "fault",

@@ -103,6 +103,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
             "{name}: firmware in simavr (ATmega1284P, 20 MHz), seed {}",
             r.seed
         );
+        outln!("  {}", crate::common::settings(&cfg));
         print_mission(r, &h.physics.phase_s);
         outln!(
             "  whole tick: max {} cycles ({:.2} ms of 20), {} overruns, {} ticks missed",

@@ -107,14 +107,7 @@ pub fn run(args: RunArgs) -> Result<ExitCode, String> {
             rep.stop,
             rep.seed,
         );
-        outln!(
-            "  K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
-            rep.k_p,
-            rep.k_d,
-            rep.speed_mm_s,
-            rep.mismatch * 100.0,
-            rep.noise
-        );
+        outln!("  {}", crate::common::settings(&cfg));
         let faults: Vec<_> = cfg
             .faults
             .on()
@@ -262,6 +255,14 @@ pub fn bench_physics(
         }
         Format::Table => {}
     }
+    outln!(
+        "physics bench: {} mazes x seeds 1..={seeds}, {}",
+        mazes.len(),
+        crate::common::settings(&Config {
+            mismatch,
+            ..Config::default()
+        })
+    );
     outln!(
         "{:<11} {:<9} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7}",
         "strategy",
