@@ -161,8 +161,9 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
                 row.failures.push(why);
             }
         }
+        // Rounded to what the times resolve (ms in some 200 s: 0.001 %).
         row.mean_overhead_pct = if n_over > 0 {
-            over / n_over as f64
+            (over / n_over as f64 * 1000.0).round() / 1000.0
         } else {
             0.0
         };

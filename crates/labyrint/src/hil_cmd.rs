@@ -81,7 +81,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
     let rep = HilReport {
         run: physics_report(&name, &maze, &cfg, &h.physics),
         cycles_per_step_max: h.cycles_per_step_max,
-        cycles_per_step_mean: h.cycles_per_step_mean,
+        cycles_per_step_mean: h.cycles_per_step_mean.round(),
         stack_peak_bytes: h.stack_peak_bytes(statics),
         data_bss_bytes: statics,
         status_frames: h.status_frames,
