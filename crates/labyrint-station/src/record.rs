@@ -260,7 +260,15 @@ impl Recording {
         let header: Header = match lines.next() {
             Some((n, line)) => {
                 let line = line.map_err(|e| format!("{}:{}: {e}", path.display(), n + 1))?;
-                serde_json::from_str(&line).map_err(|e| at(n, &e))?
+                serde_json::from_str(&line).map_err(|e| {
+                    format!(
+                        "{}:{}:{}: not a station recording (its first line is no recording \
+                         header: {e})",
+                        path.display(),
+                        n + 1,
+                        e.column()
+                    )
+                })?
             }
             None => return Err(format!("{}:1:1: empty file, no header", path.display())),
         };

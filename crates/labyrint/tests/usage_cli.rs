@@ -336,6 +336,14 @@ fn reports_say_what_happened() {
 }
 
 #[test]
+fn a_maze_file_is_no_recording() {
+    let maze = Path::new(env!("CARGO_MANIFEST_DIR")).join("mazes/default.maze");
+    let out = labyrint(&["replay", maze.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(text(&out.stderr).contains("default.maze:1:1: not a station recording"));
+}
+
+#[test]
 fn a_taken_port_leaves_nothing_behind() {
     let taken = std::net::TcpListener::bind("127.0.0.1:0").unwrap();
     let port = taken.local_addr().unwrap().port().to_string();
