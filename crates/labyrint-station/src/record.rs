@@ -104,35 +104,12 @@ impl Compactor {
     }
 }
 
-fn without_clock(m: ToPc) -> ToPc {
-    match m {
-        ToPc::Status {
-            mode,
-            task,
-            state,
-            phase,
-            cell,
-            heading,
-            goal,
-            target,
-            link_lost,
-            failure,
-            ..
-        } => ToPc::Status {
-            mode,
-            task,
-            state,
-            phase,
-            cell,
-            heading,
-            goal,
-            target,
-            link_lost,
-            failure,
-            mission_ms: 0,
-        },
-        other => other,
+/// The message with a status's clock set to 0 (the clock alone changes every frame).
+fn without_clock(mut m: ToPc) -> ToPc {
+    if let ToPc::Status { mission_ms, .. } = &mut m {
+        *mission_ms = 0;
     }
+    m
 }
 
 /// The first line.

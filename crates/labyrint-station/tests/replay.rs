@@ -62,12 +62,7 @@ fn replay_rebuilds_the_map_of_the_run() {
 
     let rec = Recording::read(&path).unwrap();
     assert_eq!(rec.header.source, "test: tiny");
-    let mut replay = Hub::new(None);
-    for e in &rec.entries {
-        if let labyrint_station::record::Entry::Robot { msg, .. } = e {
-            replay.replayed(*msg);
-        }
-    }
+    let replay = replayed(&rec);
     assert_eq!(
         replay.model.map.bytes(),
         &robot_map,
@@ -92,6 +87,17 @@ fn replay_rebuilds_the_map_of_the_run() {
         err.starts_with(&format!("{}:6:", bad.display())),
         "names the line: {err}"
     );
+}
+
+/// A hub fed the robot's messages of `rec`, as `labyrint replay` feeds its pages.
+fn replayed(rec: &Recording) -> Hub {
+    let mut replay = Hub::new(None);
+    for e in &rec.entries {
+        if let labyrint_station::record::Entry::Robot { msg, .. } = e {
+            replay.replayed(*msg);
+        }
+    }
+    replay
 }
 
 fn hub_status(rec: &Recording) -> Option<ToPc> {
@@ -201,12 +207,7 @@ fn a_default_mission_records_compactly() {
     );
     assert!(size <= 2_000_000, "{size} bytes, at most 2 MB");
     let rec = Recording::read(&path).unwrap();
-    let mut replay = Hub::new(None);
-    for e in &rec.entries {
-        if let labyrint_station::record::Entry::Robot { msg, .. } = e {
-            replay.replayed(*msg);
-        }
-    }
+    let replay = replayed(&rec);
     assert_eq!(
         replay.model.map.bytes(),
         &live_map,

@@ -16,12 +16,16 @@ pub const TIME_SCALE: RangeInclusive<f64> = 0.1..=100.0;
 /// Simulated seconds before a HIL run is stopped (`--time-limit`).
 pub const TIME_LIMIT_S: RangeInclusive<f64> = 1.0..=3600.0;
 
-/// A clap value parser for a number in `range`, named in the error.
-fn real(s: &str, range: RangeInclusive<f64>) -> Result<f64, String> {
-    let v: f64 = s
+/// `s` as a number in `range`, or what is wrong with it (`what`: "a number", "a whole
+/// number"); NaN is in no range.
+fn in_range<T>(s: &str, range: RangeInclusive<T>, what: &str) -> Result<T, String>
+where
+    T: std::str::FromStr + PartialOrd + std::fmt::Display,
+{
+    let v: T = s
         .trim()
         .parse()
-        .map_err(|_| format!("{s:?} is not a number"))?;
+        .map_err(|_| format!("{s:?} is not {what}"))?;
     if range.contains(&v) {
         Ok(v)
     } else {
@@ -31,6 +35,11 @@ fn real(s: &str, range: RangeInclusive<f64>) -> Result<f64, String> {
             range.end()
         ))
     }
+}
+
+/// A number in `range`.
+fn real(s: &str, range: RangeInclusive<f64>) -> Result<f64, String> {
+    in_range(s, range, "a number")
 }
 
 /// `--mismatch`, in [`MISMATCH`].
@@ -79,19 +88,7 @@ pub fn kd(s: &str) -> Result<i16, String> {
 
 /// A whole number in `range`.
 fn int(s: &str, range: RangeInclusive<i64>) -> Result<i64, String> {
-    let v: i64 = s
-        .trim()
-        .parse()
-        .map_err(|_| format!("{s:?} is not a whole number"))?;
-    if range.contains(&v) {
-        Ok(v)
-    } else {
-        Err(format!(
-            "{v} is out of range: {} to {}",
-            range.start(),
-            range.end()
-        ))
-    }
+    in_range(s, range, "a whole number")
 }
 
 /// `items` without repeats, in their first order (`--strategies best,best` is `best`).
