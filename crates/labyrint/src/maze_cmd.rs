@@ -191,7 +191,12 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                                 _ => String::new(),
                             };
                             outln!(
-                                "{name}: ok, {} x {}, {} open cells, shortest path {} moves{starts}{verdict}",
+                                "{name}: {}, {} x {}, {} open cells, shortest path {} moves{starts}{verdict}",
+                                if report.rules_broken.as_ref().is_some_and(|b| !b.is_empty()) {
+                                    "reads"
+                                } else {
+                                    "ok"
+                                },
                                 report.rows,
                                 report.cols,
                                 report.open_cells,
