@@ -4,6 +4,17 @@ use crate::mapping::cell::Cell;
 use crate::mapping::flood::FloodError;
 use crate::mapping::route::RouteError;
 
+/// Contradictions the mission lives with (each sends its cell back to unexplored, see
+/// [`crate::mapping::observe::Observation::apply`]); one more and it fails with [`Failure::Inconsistent`]: so many
+/// mean the robot is lost, not that a sensor glitched.
+pub const MAX_CONTRADICTIONS: u16 = 8;
+
+/// Contradictions past which the mission makes no claim when its stop rule is met: it fails
+/// with [`Failure::Inconsistent`] instead. A glitching sensor gives one or two a run (each
+/// cell is looked at again); more mean the pose was wrong for a while, and a map written
+/// then may hold a wrong wall that was never seen again.
+pub const CLAIM_CONTRADICTIONS: u16 = 4;
+
 /// Why a mission failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
@@ -83,7 +94,6 @@ impl core::fmt::Display for Failure {
             Failure::Flood(e) => write!(f, "{e}"),
             Failure::Route(e) => write!(f, "{e}"),
             Failure::Inconsistent { contradictions } => {
-                use crate::mapping::mission::{CLAIM_CONTRADICTIONS, MAX_CONTRADICTIONS};
                 let n = *contradictions;
                 let times = Times(n);
                 if n > CLAIM_CONTRADICTIONS {

@@ -30,16 +30,7 @@ use core::task::Poll;
 /// of the tick.
 pub const SLICE_POPS: u16 = 80;
 
-/// Contradictions the mission lives with (each sends its cell back to unexplored, see
-/// [`Observation::apply`]); one more and it fails with [`Failure::Inconsistent`]: so many
-/// mean the robot is lost, not that a sensor glitched.
-pub const MAX_CONTRADICTIONS: u16 = 8;
-
-/// Contradictions past which the mission makes no claim when its stop rule is met: it fails
-/// with [`Failure::Inconsistent`] instead. A glitching sensor gives one or two a run (each
-/// cell is looked at again); more mean the pose was wrong for a while, and a map written
-/// then may hold a wrong wall that was never seen again.
-pub const CLAIM_CONTRADICTIONS: u16 = 4;
+pub use crate::mapping::failure::{CLAIM_CONTRADICTIONS, MAX_CONTRADICTIONS};
 
 /// The task, the middle level of the seed's state machine (SPEC 4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
