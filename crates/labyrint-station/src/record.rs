@@ -15,7 +15,7 @@
 //! the status when anything but its clock changes; the sensors, the controller and the
 //! status one frame in ten (5 Hz at the robot's 50 Hz) while the motors run and one in fifty
 //! (1 Hz) while they stand; the chip's figures and the heartbeat one in fifty. A whole
-//! default mission is some 1.3 MB (27.5 MB with every frame: `tests/replay.rs`). Format 1 (every frame) and format 2 read alike: a reader
+//! default mission is some 1.4 MB (28.4 MB with every frame: `tests/replay.rs`). Format 1 (every frame) and format 2 read alike: a reader
 //! needs no more than the messages it finds.
 
 use labyrint_proto::{ToPc, ToRobot};
