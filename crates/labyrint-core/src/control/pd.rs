@@ -16,12 +16,13 @@
 //! side's sum is replaced by twice the centred distance [`CENTRED_MM`] and its difference by
 //! the other side's, so one wall still centres the robot; with no wall at all `u = 0`.
 
-use crate::control::sensor::SIDE_OFFSET_MM;
+use crate::control::sensor::Geometry;
 
 /// A side reading below this is a wall, mm.
 pub const WALL_MM: u16 = 200;
-/// A side sensor's distance to the wall when the robot is centred in a 400 mm corridor.
-pub const CENTRED_MM: i32 = 200 - SIDE_OFFSET_MM as i32;
+/// A side sensor's distance to the wall when the default robot is centred in a 400 mm
+/// corridor ([`Geometry::centred_mm`] for another).
+pub const CENTRED_MM: i32 = Geometry::DEFAULT.centred_mm();
 
 /// Gains of the PD law, Q8 (256 = 1.0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,16 +54,18 @@ pub struct PdTerms {
     pub walls: (bool, bool),
 }
 
-/// Evaluates the PD law for base duty `v` and side readings `[x_v1, x_v2, x_h1, x_h2]`.
-pub fn pd(v: u8, side_mm: [u16; 4], gains: Gains) -> PdTerms {
+/// Evaluates the PD law for base duty `v` and side readings `[x_v1, x_v2, x_h1, x_h2]` of
+/// a robot of geometry `geo`.
+pub fn pd(v: u8, side_mm: [u16; 4], gains: Gains, geo: Geometry) -> PdTerms {
+    let centred = geo.centred_mm();
     let [v1, v2, h1, h2] = side_mm.map(|x| x as i32);
     let left = side_mm[0] < WALL_MM && side_mm[1] < WALL_MM;
     let right = side_mm[2] < WALL_MM && side_mm[3] < WALL_MM;
     let u_max = v as i32 / 2;
     let (e_x, e_theta) = match (left, right) {
         (true, true) => ((v1 + v2) - (h1 + h2), (v1 - v2) + (h1 - h2)),
-        (true, false) => ((v1 + v2) - 2 * CENTRED_MM, 2 * (v1 - v2)),
-        (false, true) => (2 * CENTRED_MM - (h1 + h2), 2 * (h1 - h2)),
+        (true, false) => ((v1 + v2) - 2 * centred, 2 * (v1 - v2)),
+        (false, true) => (2 * centred - (h1 + h2), 2 * (h1 - h2)),
         (false, false) => (0, 0),
     };
     let raw = (gains.k_p as i32 * e_x + gains.k_d as i32 * e_theta) >> 8;
@@ -102,9 +105,9 @@ mod tests {
     #[test]
     fn centred_robot_needs_no_steering_whatever_its_rotation() {
         let g = Gains::default();
-        assert_eq!(pd(120, [100, 100, 100, 100], g).u, 0);
+        assert_eq!(pd(120, [100, 100, 100, 100], g, Geometry::DEFAULT).u, 0);
         // Rotated nose-left by a little: front-left nearer, front-right (x_h2) farther.
-        let t = pd(120, [95, 105, 95, 105], g);
+        let t = pd(120, [95, 105, 95, 105], g, Geometry::DEFAULT);
         assert_eq!(t.e_x, 0);
         assert_eq!(t.e_theta, -20);
         assert!(t.u < 0, "turn back right: {t:?}");
@@ -114,10 +117,10 @@ mod tests {
     fn off_centre_steers_back_and_saturates() {
         let g = Gains::default();
         // Closer to the right wall: left sums larger, steer left (u > 0).
-        let t = pd(120, [130, 130, 70, 70], g);
+        let t = pd(120, [130, 130, 70, 70], g, Geometry::DEFAULT);
         assert_eq!(t.e_x, 120);
         assert!(t.u > 0);
-        let t = pd(100, [290, 290, 10, 10], Gains { k_p: 2000, k_d: 0 });
+        let t = pd(100, [290, 290, 10, 10], Gains { k_p: 2000, k_d: 0 }, Geometry::DEFAULT);
         assert_eq!(t.u, 50, "u_max = v / 2");
         assert_eq!(apply(100, t.u), (50, 150));
         assert_eq!(apply(250, 40), (210, 255), "no overflow");
@@ -127,10 +130,10 @@ mod tests {
     #[test]
     fn one_wall_still_centres() {
         let g = Gains::default();
-        let t = pd(120, [130, 130, 300, 300], g);
+        let t = pd(120, [130, 130, 300, 300], g, Geometry::DEFAULT);
         assert_eq!(t.walls, (true, false));
         assert_eq!(t.e_x, 60);
         assert!(t.u > 0);
-        assert_eq!(pd(120, [300; 4], g).u, 0);
+        assert_eq!(pd(120, [300; 4], g, Geometry::DEFAULT).u, 0);
     }
 }

@@ -32,6 +32,53 @@ pub const FRONT_MAX_MM: u16 = 800;
 /// Encoder resolution: micrometres of wheel travel per tick (60 mm wheel, 360 ticks a turn).
 pub const UM_PER_TICK: u32 = 524;
 
+/// The robot's own geometry, as its description gives it (`robots/*.toml`): what the control
+/// module needs to know of the body it drives. The constants above are the default robot's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Geometry {
+    /// Spacing `d` of the two side sensors on each side, mm (the seed's `d`).
+    pub d_mm: u16,
+    /// Distance from the robot's centre line to a side sensor's face, mm.
+    pub side_offset_mm: u16,
+    /// Encoder resolution: micrometres of wheel travel per tick.
+    pub um_per_tick: u16,
+}
+
+impl Geometry {
+    /// The default robot's: `d` = [`D_MM`], [`SIDE_OFFSET_MM`], [`UM_PER_TICK`].
+    pub const DEFAULT: Geometry = Geometry {
+        d_mm: D_MM as u16,
+        side_offset_mm: SIDE_OFFSET_MM as u16,
+        um_per_tick: UM_PER_TICK as u16,
+    };
+    /// The side sensor spacings the control law is made for, mm: at least 40 mm (below it the
+    /// pair's difference is lost in the readings' noise), at most 240 mm (the pair must see
+    /// one 400 mm cell's wall at once).
+    pub const D_MM: core::ops::RangeInclusive<u16> = 40..=240;
+    /// The side offsets it is made for, mm: a centred sensor must read at least 50 mm (the
+    /// side sensors read from 40 mm).
+    pub const SIDE_OFFSET_MM: core::ops::RangeInclusive<u16> = 30..=150;
+    /// The encoder resolutions it is made for, um per tick.
+    pub const UM_PER_TICK: core::ops::RangeInclusive<u16> = 50..=5000;
+
+    /// Half the sensor spacing, mm: how far before and behind the centre a side sensor sits.
+    pub const fn half_d_mm(self) -> i32 {
+        self.d_mm as i32 / 2
+    }
+
+    /// A side sensor's distance to the wall when the robot is centred in a 400 mm corridor,
+    /// mm.
+    pub const fn centred_mm(self) -> i32 {
+        200 - self.side_offset_mm as i32
+    }
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry::DEFAULT
+    }
+}
+
 /// One frame from the sensor module.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SensorFrame {

@@ -79,18 +79,27 @@ impl TimeModel {
     }
 }
 
-/// Integer square root.
+/// Integer square root: the largest `r` with `r * r <= n`.
+///
+/// Digit by digit (two bits of `n` a step), without a division: the chip has no divider, and
+/// the 64-bit division Newton's method needs is a 2.8 KB library routine in its flash and
+/// thousands of cycles a step (the braking curve takes a root every tick).
 pub fn isqrt(n: u64) -> u64 {
-    if n < 2 {
-        return n;
+    let mut bit = 1u64 << 62;
+    while bit > n {
+        bit >>= 2;
     }
-    let mut x = n;
-    let mut y = x.div_ceil(2);
-    while y < x {
-        x = y;
-        y = (x + n / x) / 2;
+    let (mut rem, mut root) = (n, 0u64);
+    while bit != 0 {
+        if rem >= root + bit {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
     }
-    x
+    root
 }
 
 /// Adds up the time of a sequence of motions: straight cells are merged into runs.
@@ -146,6 +155,21 @@ impl Tally {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn isqrt_is_the_floor_of_the_root() {
+        let mut n = 1u64;
+        for k in 0..200_000u64 {
+            let r = isqrt(k);
+            assert!(r * r <= k && (r + 1) * (r + 1) > k, "{k}: {r}");
+            let m = n.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            n = m;
+            let big = m >> 2;
+            let r = isqrt(big);
+            assert!(r * r <= big && (r + 1).checked_mul(r + 1).is_none_or(|s| s > big));
+        }
+        assert_eq!(isqrt(u64::MAX), u32::MAX as u64);
+    }
 
     #[test]
     fn runs_follow_the_trapezoid() {

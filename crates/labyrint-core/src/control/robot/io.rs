@@ -2,6 +2,7 @@
 //! buttons, the settings a user tunes, the motor commands and the telemetry.
 
 use crate::control::junction::DEFAULT_THRESHOLD_MM_S;
+use crate::control::sensor::Geometry;
 use crate::control::pd::{Gains, PdTerms};
 use crate::control::robot::{Mode, State};
 use crate::control::sensor::SensorFrame;
@@ -46,6 +47,8 @@ pub struct Params {
     pub dead_duty: u8,
     /// Wheel speed at full duty, mm/s (feed-forward).
     pub full_speed_mm_s: u32,
+    /// The robot's sensor spacing, side offset and encoder scale.
+    pub geometry: Geometry,
 }
 
 impl Params {
@@ -71,6 +74,7 @@ impl Default for Params {
             heading_gain: 400,
             dead_duty: 20,
             full_speed_mm_s: 600,
+            geometry: Geometry::DEFAULT,
         }
     }
 }

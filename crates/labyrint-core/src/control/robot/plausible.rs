@@ -16,7 +16,7 @@
 //! whose encoders truly jumped, a reset sensor board, must not stand blind for ever).
 
 use super::Robot;
-use crate::control::sensor::{SensorFrame, FRONT_MAX_MM, SIDE_MAX_MM, T_S_MS, UM_PER_TICK};
+use crate::control::sensor::{SensorFrame, FRONT_MAX_MM, SIDE_MAX_MM, T_S_MS};
 
 /// The fastest a wheel's rim can plausibly move, mm/s: five times the simulated robot's
 /// full speed.
@@ -35,7 +35,7 @@ impl Robot {
     pub fn plausible(&mut self, f: &SensorFrame) -> bool {
         let in_range = f.side_mm.iter().all(|&d| d <= SIDE_MAX_MM) && f.front_mm <= FRONT_MAX_MM;
         let wheel_mm_s = MAX_WHEEL_MM_S.max(3 * self.params.full_speed_mm_s);
-        let per_tick = (wheel_mm_s * T_S_MS / UM_PER_TICK) as i32;
+        let per_tick = (wheel_mm_s * T_S_MS / self.params.geometry.um_per_tick as u32) as i32;
         let ok = in_range
             && self.track.encoders_plausible(f, per_tick)
             && self

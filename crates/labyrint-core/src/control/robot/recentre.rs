@@ -18,7 +18,7 @@
 use super::io::{backward, forward, spin, stopped, SPIN_DUTY};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
-use crate::control::pd::{CENTRED_MM, WALL_MM};
+use crate::control::pd::WALL_MM;
 use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::Turn;
 use crate::mapping::mission::Motion;
@@ -132,6 +132,7 @@ impl Robot {
         }
         self.along_um = 0;
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
+        let centred = self.params.geometry.centred_mm();
         let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
         // A pair of which one sensor alone reads a wall (its partner faulty, or dead or out
         // in a burst and not found so yet; at rest on a centre both face the same wall): that
@@ -145,8 +146,8 @@ impl Robot {
             }
         };
         // Sideways offset, positive toward the left wall.
-        let left = ok(0, 1).then(|| CENTRED_MM - (v1 + v2) / 2);
-        let right = ok(2, 3).then(|| (h1 + h2) / 2 - CENTRED_MM);
+        let left = ok(0, 1).then(|| centred - (v1 + v2) / 2);
+        let right = ok(2, 3).then(|| (h1 + h2) / 2 - centred);
         // The offset, and whether one wall alone gives it; a lone sensor only where no pair
         // sees a wall.
         let (side, one_wall) = match (left, right) {
@@ -154,8 +155,8 @@ impl Robot {
             (Some(o), None) | (None, Some(o)) => (o, true),
             (None, None) => match (lone(0, 1), lone(2, 3)) {
                 (Some(l), Some(r)) => ((r - l) / 2, false),
-                (Some(l), None) => (CENTRED_MM - l, true),
-                (None, Some(r)) => (r - CENTRED_MM, true),
+                (Some(l), None) => (centred - l, true),
+                (None, Some(r)) => (r - centred, true),
                 (None, None) => (0, false),
             },
         };

@@ -13,7 +13,7 @@ use super::ease::TIGHT_MM;
 use super::io::{backward, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
-use crate::control::sensor::{SensorFrame, D_MM};
+use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::Turn;
 use crate::mapping::failure::Failure;
 
@@ -145,7 +145,7 @@ impl Robot {
         // more is no wall beside a straight corridor, or a sensor frozen at another wall's
         // reading and not yet found so (30 degrees let one turn a robot into a wall).
         if e_theta.abs() <= ALIGN_MAX_MM {
-            self.yaw_goal_mrad = self.track.yaw_mrad + e_theta * 1000 / (2 * D_MM as i32);
+            self.yaw_goal_mrad = self.track.yaw_mrad + e_theta * 1000 / (2 * self.params.geometry.d_mm as i32);
         }
     }
 }

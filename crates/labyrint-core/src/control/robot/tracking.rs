@@ -7,7 +7,7 @@
 //! halfway between two centres, and so corrects `s` ([`Tracking::wall_edge`]).
 
 use crate::control::junction::Edge;
-use crate::control::sensor::{SensorFrame, D_MM, IR_PERIOD_MS, T_S_MS, UM_PER_TICK};
+use crate::control::sensor::{Geometry, SensorFrame, IR_PERIOD_MS, T_S_MS};
 
 /// How long ago a detected wall edge was passed, on average, ms: one sample of the outlier check
 /// filter and half a measurement period of the IR unit.
@@ -15,8 +15,6 @@ const EDGE_LAG_MS: i32 = (T_S_MS + IR_PERIOD_MS / 2) as i32;
 /// `EDGE_LAG_MS` in samples, times 64, rounded.
 const EDGE_LAG_Q6: i32 = (EDGE_LAG_MS * 64 + T_S_MS as i32 / 2) / T_S_MS as i32;
 
-/// Side sensors sit this far before and behind the robot's centre, mm.
-pub(super) const HALF_D: i32 = D_MM as i32 / 2;
 
 /// Odometry and the gyro's heading, integrated step by step.
 #[derive(Clone, Copy, Debug, Default)]
@@ -77,7 +75,7 @@ impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
     /// the gyro's bias, mrad/s, and the forward travel since the last frame, um.
     #[inline(never)] // out of line on the chip: see `control::robot`
-    pub(super) fn update(&mut self, f: &SensorFrame) -> (i32, i32) {
+    pub(super) fn update(&mut self, f: &SensorFrame, um_per_tick: u16) -> (i32, i32) {
         // Odometry: distance along the track from the encoders' mean.
         let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
             Some((l, r)) => (
@@ -87,11 +85,11 @@ impl Tracking {
             None => (0, 0),
         };
         self.last_gyro = Some(f.gyro_mrad_s);
-        let ds = (dl + dr) * UM_PER_TICK as i32 / 2;
+        let um = um_per_tick as i32;
+        let ds = (dl + dr) * um / 2;
         // Saturating: a robot pushed about for ever, or a garbage encoder, never overflows.
         self.s_um = self.s_um.saturating_add(ds);
         self.last_ds_um = ds;
-        let um = UM_PER_TICK as i32;
         self.last_wheels_um = (dl.abs() * um, dr.abs() * um);
         let rate_q6 = ((f.gyro_mrad_s as i32) << 6) - self.bias_q6;
         let rate = rate_q6 >> 6;
@@ -248,7 +246,7 @@ impl Tracking {
     /// (to where the robot was a sample ago, when the edge was passed, and the travel since):
     /// within 60 mm at once, within 150 mm when the next edge agrees.
     #[inline(never)] // out of line on the chip: see `control::robot`
-    pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32) {
+    pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32, geo: Geometry) {
         // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
         // level, and that was `ramp` samples ago: the robot has gone on by that time's travel
@@ -257,7 +255,7 @@ impl Tracking {
         let ds = self.last_ds_um;
         let since_um = ds * e.ramp as i32 + ((ds * EDGE_LAG_Q6) >> 6);
         let s_um = self.s_um - since_um;
-        let half_d_um = HALF_D * 1000;
+        let half_d_um = geo.half_d_mm() * 1000;
         let at_um = if e.front {
             s_um + half_d_um
         } else {
@@ -295,6 +293,8 @@ impl Tracking {
 mod tests {
     use super::*;
 
+    const HALF_D: i32 = Geometry::DEFAULT.half_d_mm();
+
     fn edge(front: bool) -> Edge {
         Edge {
             left: true,
@@ -329,7 +329,7 @@ mod tests {
         }
         t.start();
         for k in 0..3000 {
-            t.update(&gyro(12 + (k % 2) as i16));
+            t.update(&gyro(12 + (k % 2) as i16), Geometry::DEFAULT.um_per_tick);
         }
         // A minute at rest: under 5 mrad (a bias in whole mrad/s drifted 30).
         assert!(t.yaw_mrad.abs() < 5, "{} mrad", t.yaw_mrad);
@@ -401,14 +401,14 @@ mod tests {
     #[test]
     fn an_edge_near_where_odometry_puts_it_corrects_s_at_once() {
         let mut t = at_front_edge(40);
-        t.wall_edge(edge(true), 400);
+        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
         assert_eq!(t.s_um, (200 - HALF_D) * 1000);
     }
 
     #[test]
     fn a_far_correction_waits_for_the_rear_sensor_of_the_pair() {
         let mut t = at_front_edge(100);
-        t.wall_edge(edge(true), 400);
+        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
         assert_eq!(
             t.s_um,
             (200 - HALF_D + 100) * 1000,
@@ -416,7 +416,7 @@ mod tests {
         );
         // 120 mm on, the rear sensor passes the same edge, still 100 mm ahead.
         t.s_um += 2 * HALF_D * 1000;
-        t.wall_edge(edge(false), 400);
+        t.wall_edge(edge(false), 400, Geometry::DEFAULT);
         assert_eq!(t.s_um, (200 + HALF_D) * 1000);
     }
 
@@ -425,15 +425,15 @@ mod tests {
         // A glitch: an edge in, an edge out, at the same sensor.
         let mut t = at_front_edge(-110);
         let before = t.s_um;
-        t.wall_edge(edge(true), 400);
-        t.wall_edge(edge(true), 400);
+        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
+        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
         assert_eq!(t.s_um, before);
         // Nor beyond the far limit, whatever agrees.
         let mut t = at_front_edge(170);
         let before = t.s_um;
-        t.wall_edge(edge(true), 400);
+        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
         t.s_um += 2 * HALF_D * 1000;
-        t.wall_edge(edge(false), 400);
+        t.wall_edge(edge(false), 400, Geometry::DEFAULT);
         assert_eq!(t.s_um, before + 2 * HALF_D * 1000);
     }
 }
