@@ -1,35 +1,26 @@
 //! The body: the robot's outline, its two motor sides and their kinematics, and contacts
 //! with the walls.
 //!
-//! 0.25 m long, 0.20 m wide, track 0.17 m. Each side's wheel speed follows its PWM duty
-//! through a first-order motor (time constant 60 ms) with a dead band (duty 20) and
-//! saturation (0.6 m/s at duty 255), times a per-side gain (`1 +- mismatch`, sign by seed);
+//! Its build is the robot description's ([`Model`]; the default robot: 0.25 m long, 0.20 m
+//! wide, track 0.17 m). Each side's wheel speed follows its PWM duty through a first-order
+//! motor (time constant: 60 ms) with a dead band (duty 20) and saturation (0.6 m/s at duty
+//! 255), times a per-side gain (`1 +- mismatch`, sign by seed);
 //! optional wheel slip (the ground moves `1 - slip` of what the wheel turns). The outline is
 //! checked against blocked cells every millisecond: a contact is counted and the robot
 //! stopped where it was.
 
+use super::model::Model;
 use super::world::blocked;
 use labyrint_core::MotorCommand;
 use labyrint_maze::Maze;
 
-/// Robot length, m.
-pub const ROBOT_LENGTH_M: f64 = 0.25;
-/// Robot width, m.
-pub const ROBOT_WIDTH_M: f64 = 0.20;
-/// Distance between the wheels, m.
-pub const TRACK_M: f64 = 0.17;
-/// Wheel speed at full duty with gain 1, m/s.
-pub const FULL_SPEED_M_S: f64 = 0.6;
-/// Duty below which a motor does not turn.
-pub const DEAD_DUTY: f64 = 20.0;
-/// Motor time constant, s.
-pub const MOTOR_TAU_S: f64 = 0.06;
 /// Physics step, s.
 pub(crate) const DT: f64 = 0.001;
 
-/// The robot's body: pose, wheel speeds, motor gains, wheel travel, contact.
+/// The robot's body: its build, pose, wheel speeds, motor gains, wheel travel, contact.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Body {
+    pub(crate) model: Model,
     pub(crate) x: f64,
     pub(crate) y: f64,
     pub(crate) a: f64,
@@ -51,12 +42,12 @@ impl Body {
 }
 
 /// The wheel speed a motor command settles to, m/s.
-fn motor_target(cmd: MotorCommand, gain: f64) -> f64 {
+fn motor_target(m: &Model, cmd: MotorCommand, gain: f64) -> f64 {
     let duty = cmd.duty as f64;
-    let v = if duty <= DEAD_DUTY {
+    let v = if duty <= m.dead_duty {
         0.0
     } else {
-        gain * FULL_SPEED_M_S * (duty - DEAD_DUTY) / (255.0 - DEAD_DUTY)
+        gain * m.full_speed_m_s * (duty - m.dead_duty) / (255.0 - m.dead_duty)
     };
     if cmd.forward {
         v
@@ -74,14 +65,15 @@ pub(crate) fn physics_step(
     (slip, torque): (f64, (f64, f64)),
     contacts: &mut u32,
 ) {
-    let k = DT / MOTOR_TAU_S;
-    b.vl += (motor_target(cmds.0, b.gain_l * torque.0) - b.vl) * k;
-    b.vr += (motor_target(cmds.1, b.gain_r * torque.1) - b.vr) * k;
+    let m = b.model;
+    let k = DT / m.tau_s;
+    b.vl += (motor_target(&m, cmds.0, b.gain_l * torque.0) - b.vl) * k;
+    b.vr += (motor_target(&m, cmds.1, b.gain_r * torque.1) - b.vr) * k;
     b.travel_l += b.vl * DT;
     b.travel_r += b.vr * DT;
     let ground = 1.0 - slip;
     let v = (b.vl + b.vr) / 2.0 * ground;
-    let w = (b.vr - b.vl) / TRACK_M * ground;
+    let w = (b.vr - b.vl) / m.track_m * ground;
     let (px, py, pa) = (b.x, b.y, b.a);
     b.x += v * b.a.cos() * DT;
     b.y += v * b.a.sin() * DT;
@@ -101,7 +93,7 @@ pub(crate) fn physics_step(
 
 /// Whether the body's outline (corners and the middles of its sides) touches a wall.
 pub(crate) fn body_hits(maze: &Maze, b: &Body) -> bool {
-    let (hl, hw) = (ROBOT_LENGTH_M / 2.0, ROBOT_WIDTH_M / 2.0);
+    let (hl, hw) = (b.model.length_m / 2.0, b.model.width_m / 2.0);
     [
         (hl, hw),
         (hl, -hw),

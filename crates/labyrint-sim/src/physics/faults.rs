@@ -25,7 +25,8 @@
 //! gets. Random times fall between 5 s and 120 s of the run (bumps: 10 s to 150 s, severe to
 //! 200 s), inside every mission of the corpus.
 
-use super::body::{body_hits, Body, ROBOT_LENGTH_M, ROBOT_WIDTH_M};
+use super::body::{body_hits, Body};
+use super::model::Model;
 use super::world::CELL_M;
 use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
 use labyrint_core::SensorFrame;
@@ -262,8 +263,8 @@ pub(crate) struct FaultState {
 const HALF_CELL: f64 = CELL_M / 2.0;
 
 /// Half extents of the body's bounding box rotated by `a`, along x and y.
-fn half_extents(a: f64) -> (f64, f64) {
-    let (hl, hw) = (ROBOT_LENGTH_M / 2.0, ROBOT_WIDTH_M / 2.0);
+fn half_extents(m: &Model, a: f64) -> (f64, f64) {
+    let (hl, hw) = (m.length_m / 2.0, m.width_m / 2.0);
     let (c, s) = (a.cos().abs(), a.sin().abs());
     (hl * c + hw * s, hl * s + hw * c)
 }
@@ -391,8 +392,10 @@ impl FaultState {
         let da = time_in(rng, -max_angle, max_angle);
         let a = body.a + da;
         // The body's box, rotated, must stay inside the square: 1 mm to spare.
-        let (ex, ey) = half_extents(a);
-        let (room_x, room_y) = (HALF_CELL - ex - 0.001, HALF_CELL - ey - 0.001);
+        let (ex, ey) = half_extents(&body.model, a);
+        // (A body too big to turn so in the square gets no room: it stands centred.)
+        let room_x = (HALF_CELL - ex - 0.001).max(0.0);
+        let room_y = (HALF_CELL - ey - 0.001).max(0.0);
         let (dx, dy) = if edge {
             // Touching one edge of the square, anywhere along it.
             let side = rng.below(4);

@@ -5,6 +5,7 @@
 //! | [`world`] | the maze as 0.4 m blocks, coordinates, ray casting |
 //! | [`body`] | the robot's outline, motors (dead band, saturation, time constant, mismatch), kinematics, slip, contacts |
 //! | [`ir`] | the Sharp IR units' data-sheet timing (free-running, 38.3 +- 9.6 ms, held outputs) and beam width |
+//! | [`model`] | the robot's build from its description: outline, track, motors, encoders, sensor positions, IR curves and tables |
 //! | `sensors` | the side and front IR sensors (ray, Sharp-like curve, noise, 10-bit ADC, the core's table), gyro, encoders, floor sensor |
 //! | [`faults`] | fault models at two levels: placement, IR garbage / off / stuck / wrong panels, gyro drift, slip, a weak motor, false floor marks, lost and corrupted frames, knocks |
 //! | `scoring` | ground truth: lateral offset and heading error in straight corridors, true junction edges against detected ones |
@@ -19,6 +20,7 @@
 pub mod body;
 pub mod faults;
 pub mod ir;
+pub mod model;
 mod scoring;
 mod sensors;
 pub mod world;
@@ -65,6 +67,9 @@ pub struct Config {
     pub record: bool,
     /// The IR units' timing and beam ([`ir`]): the data sheets' by default.
     pub ir_timing: IrTiming,
+    /// The robot's build ([`model`]): the built-in robot's by default. Its control
+    /// settings go in `params` ([`labyrint_robot::Description::params`]).
+    pub model: model::Model,
 }
 
 impl Default for Config {
@@ -82,6 +87,7 @@ impl Default for Config {
             time_limit_s: 3600.0,
             record: false,
             ir_timing: IrTiming::DataSheet,
+            model: model::Model::default(),
         }
     }
 }
@@ -191,6 +197,7 @@ impl<'a> World<'a> {
         let sign = if rng.chance(0.5) { 1.0 } else { -1.0 };
         let start = maze.start();
         let mut body = Body {
+            model: cfg.model,
             x: start.col as f64 * CELL_M + CELL_M / 2.0,
             y: -(start.row as f64 * CELL_M + CELL_M / 2.0),
             a: heading_angle(maze.heading()),

@@ -6,7 +6,6 @@
 
 use super::body::Body;
 use super::ir::{beam, IrTiming};
-use super::sensors::SIDE_SENSORS;
 use super::world::{blocked, cell_at, CELL_M};
 use super::PhysicsRun;
 use labyrint_core::State;
@@ -131,8 +130,9 @@ impl Edges {
         // beside it would; without noise, faults or the unit's timing (the detector is
         // allowed its lag, see `score`), so that the figure is the detector's.
         let timing = self.timing;
+        let sensors = body.model.side_sensors();
         let walls: [bool; 4] = std::array::from_fn(|i| {
-            let (fx, fy, dir) = SIDE_SENSORS[i];
+            let (fx, fy, dir) = sensors[i];
             let (sx, sy) = body.world_point(fx, fy);
             beam(maze, (sx, sy, body.a + dir), 0.3, timing, |_| 1.0) < 0.2
         });

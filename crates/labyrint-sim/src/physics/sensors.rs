@@ -6,21 +6,19 @@
 //! that read far, a sensor that is off), on the ADC value (garbage, a frozen sensor), on the
 //! gyro's bias and on the floor (dark marks).
 
-use super::body::{Body, TRACK_M};
+use super::body::Body;
+use super::model::IrModel;
 use super::faults::FaultState;
 use super::ir::{measure, IrUnits};
 use super::world::cell_at;
-use labyrint_core::control::sensor::{
-    front_mm, side_mm, FRONT_C, FRONT_K, SIDE_C, SIDE_K, UM_PER_TICK,
-};
 use labyrint_core::SensorFrame;
 use labyrint_maze::{Maze, Rng};
 
 /// One Sharp-like output: the distance in m a unit measured (with `gain`, its measurement's
 /// standard normal noise draw) to the 10-bit ADC value, with the ADC's own noise.
-fn adc(rng: &mut Rng, noise: f64, (d_m, gain): (f64, f64), k: u32, c: u32, min_mm: f64) -> u16 {
+fn adc(rng: &mut Rng, noise: f64, (d_m, gain): (f64, f64), unit: &IrModel, min_mm: f64) -> u16 {
     let d_mm = (d_m * 1000.0).max(min_mm);
-    let mv = k as f64 / (d_mm + c as f64);
+    let mv = unit.mv(d_mm);
     let mv = mv * (1.0 + noise * 0.012 * gain) + noise * 4.0 * rng.gauss();
     (mv * 1023.0 / 5000.0).round().clamp(0.0, 1023.0) as u16
 }
@@ -33,7 +31,7 @@ const FRONT_RANGE_M: f64 = 1.2;
 /// Where IR unit `i` (0..4 side, 4 front) looks from, world frame, and its range: `(x, y,
 /// angle)`, m.
 fn ray_of(body: &Body, i: usize) -> ((f64, f64, f64), f64) {
-    match SIDE_SENSORS.get(i) {
+    match body.model.side_sensors().get(i) {
         Some(&(fx, fy, dir)) => {
             let (sx, sy) = body.world_point(fx, fy);
             ((sx, sy, body.a + dir), SIDE_RANGE_M)
@@ -84,26 +82,14 @@ fn ir(
         || rng.gauss(),
     );
     let side = i < 4;
-    let v = if side {
-        adc(rng, noise, out, SIDE_K, SIDE_C, 40.0)
+    let unit = if side {
+        &body.model.side
     } else {
-        adc(rng, noise, out, FRONT_K, FRONT_C, 100.0)
+        &body.model.front
     };
-    let v = faults.adc(i, t, v);
-    if side {
-        side_mm(v)
-    } else {
-        front_mm(v)
-    }
+    let v = adc(rng, noise, out, unit, if side { 40.0 } else { 100.0 });
+    unit.mm(faults.adc(i, t, v))
 }
-
-/// Sensor positions in the robot frame (x forward, y left), and their directions.
-pub(crate) const SIDE_SENSORS: [(f64, f64, f64); 4] = [
-    (0.06, 0.10, std::f64::consts::FRAC_PI_2), // x_v1: left front
-    (-0.06, 0.10, std::f64::consts::FRAC_PI_2), // x_v2: left rear
-    (-0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h1: right rear
-    (0.06, -0.10, -std::f64::consts::FRAC_PI_2), // x_h2: right front
-];
 
 /// This sample's frame at time `t`: what the IR units hold (see [`super::ir`]), the gyro,
 /// encoders and floor sensor of the body's pose, with the run's faults.
@@ -121,8 +107,8 @@ pub(crate) fn sense(
     }
     let front = ir(maze, body, 4, t, (rng, noise), units, faults);
     let bias = bias + faults.gyro_drift(t);
-    let rate = (body.vr - body.vl) / TRACK_M + bias + noise * 0.005 * rng.gauss();
-    let tick = UM_PER_TICK as f64 / 1e6;
+    let rate = (body.vr - body.vl) / body.model.track_m + bias + noise * 0.005 * rng.gauss();
+    let tick = body.model.tick_m;
     let goal = maze.goal();
     let (r, c) = cell_at(body.x, body.y);
     SensorFrame {

@@ -1,0 +1,262 @@
+//! Robot descriptions: one TOML file per robot (`robots/*.toml`) saying what the control
+//! module, the simulator and the firmware build need to know of a robot's body.
+//!
+//! | key | unit | what |
+//! | --- | --- | --- |
+//! | `name` | | the robot's name, shown by `run` and the station |
+//! | `body.length_mm`, `body.width_mm` | mm | the outline (a rectangle) |
+//! | `body.track_mm` | mm | distance between the wheels |
+//! | `encoders.um_per_tick` | um | wheel travel per encoder tick |
+//! | `motors.top_speed_mm_s` | mm/s | wheel speed at full duty |
+//! | `motors.time_constant_ms` | ms | the motors' first-order time constant |
+//! | `motors.dead_duty` | duty | duty below which a motor does not turn |
+//! | `sensors.side.spacing_mm` | mm | the seed's `d`: front to rear sensor of a side |
+//! | `sensors.side.offset_mm` | mm | centre line to a side sensor's face |
+//! | `sensors.side.table`, `sensors.front.table` | `[adc, mm]` | the sensor module's linearisation: 33 pairs, ADC 0, 32, ..., 1024 |
+//! | `sensors.side.curve`, `sensors.front.curve` | mV mm, mm | optional: the unit's true curve `V = k_mv_mm / (d + c_mm)` for the simulator (else the table, inverted) |
+//! | `control.kp`, `control.kd` | Q8 | the PD gains |
+//! | `control.speed_mm_s`, `control.accel_mm_s2`, `control.brake_mm_s2` | | cruise speed, acceleration, braking |
+//! | `control.junction_mm_s` | mm/s | the junction detector's threshold on `Dx` |
+//! | `control.turn_duty`, `control.heading_gain` | | turns on the spot, the gyro's heading hold |
+//! | `link.pc_baud`, `link.sensor_baud` | baud | the PC link (USART0) and the sensor module (USART1) |
+//!
+//! [`Description::parse`] refuses unknown keys, wrong types, values out of range and a robot
+//! that breaks the seed's eq. 4 (`v < d / T_s`) with the file's line and column
+//! ([`Error`]). [`Description::params`] is what the control module runs with; the simulator
+//! builds its body from the rest. [`table`] holds the IR tables' arithmetic and
+//! [`calibrate`] the fit of a table to measured pairs.
+//!
+//! The default robot, `robots/default.toml`, is built in ([`Description::builtin`]).
+
+pub mod calibrate;
+mod check;
+pub mod table;
+
+use labyrint_core::control::pd::Gains;
+use labyrint_core::control::sensor::Geometry;
+use labyrint_core::control::robot::Params;
+use serde::{Deserialize, Serialize};
+
+pub use check::Error;
+
+/// A robot description (see the crate docs for the keys).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Description {
+    /// The robot's name.
+    pub name: String,
+    /// The outline and the wheels.
+    pub body: Body,
+    /// The wheel encoders.
+    pub encoders: Encoders,
+    /// The drive motors.
+    pub motors: Motors,
+    /// The IR sensors.
+    pub sensors: Sensors,
+    /// The control module's defaults.
+    pub control: Control,
+    /// The serial links.
+    pub link: Link,
+}
+
+/// `[body]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Body {
+    /// Length, mm.
+    pub length_mm: u32,
+    /// Width, mm.
+    pub width_mm: u32,
+    /// Distance between the wheels, mm.
+    pub track_mm: u32,
+}
+
+/// `[encoders]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Encoders {
+    /// Wheel travel per tick, um.
+    pub um_per_tick: u32,
+}
+
+/// `[motors]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Motors {
+    /// Wheel speed at full duty, mm/s.
+    pub top_speed_mm_s: u32,
+    /// First-order time constant, ms.
+    pub time_constant_ms: u32,
+    /// Duty below which a motor does not turn.
+    pub dead_duty: u32,
+}
+
+/// `[sensors]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sensors {
+    /// The four side sensors.
+    pub side: SideSensors,
+    /// The front sensor.
+    pub front: Ir,
+}
+
+/// `[sensors.side]`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SideSensors {
+    /// The seed's `d`: front to rear sensor of one side, mm.
+    pub spacing_mm: u32,
+    /// Centre line to a sensor's face, mm.
+    pub offset_mm: u32,
+    /// The true curve, for the simulator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve: Option<Curve>,
+    /// The linearisation: `[adc, mm]` pairs.
+    pub table: Vec<[u32; 2]>,
+}
+
+/// `[sensors.front]`: one IR unit's curve and table.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ir {
+    /// The true curve, for the simulator.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub curve: Option<Curve>,
+    /// The linearisation: `[adc, mm]` pairs.
+    pub table: Vec<[u32; 2]>,
+}
+
+/// A Sharp-like curve: `V = k_mv_mm / (d + c_mm)`, V in mV, d in mm.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Curve {
+    /// `k`, mV mm.
+    pub k_mv_mm: f64,
+    /// `c`, mm.
+    pub c_mm: f64,
+}
+
+/// `[control]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Control {
+    /// `K_P`, Q8.
+    pub kp: i32,
+    /// `K_D`, Q8.
+    pub kd: i32,
+    /// Cruise speed, mm/s.
+    pub speed_mm_s: u32,
+    /// Acceleration, mm/s^2.
+    pub accel_mm_s2: u32,
+    /// Braking, mm/s^2.
+    pub brake_mm_s2: u32,
+    /// The junction detector's threshold, mm/s.
+    pub junction_mm_s: u32,
+    /// Duty of turns on the spot.
+    pub turn_duty: u32,
+    /// The gyro's heading hold, duty steps per radian.
+    pub heading_gain: u32,
+}
+
+/// `[link]`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Link {
+    /// The PC link (USART0), baud.
+    pub pc_baud: u32,
+    /// The sensor module (USART1), baud.
+    pub sensor_baud: u32,
+}
+
+/// The built-in robot's file.
+pub const DEFAULT_TOML: &str = include_str!("../../../robots/default.toml");
+
+impl Description {
+    /// The built-in robot (`robots/default.toml`), read once.
+    pub fn builtin() -> &'static Description {
+        static BUILTIN: std::sync::OnceLock<Description> = std::sync::OnceLock::new();
+        BUILTIN.get_or_init(|| match Description::parse(DEFAULT_TOML, "robots/default.toml") {
+            Ok(d) => d,
+            // The file is checked by this crate's tests; a broken one is a build defect.
+            Err(e) => panic!("the built-in robot description: {e}"),
+        })
+    }
+
+    /// Reads a description from `text`; `file` names it in errors.
+    ///
+    /// # Errors
+    ///
+    /// The first problem found, with its line and column: TOML syntax, an unknown or
+    /// missing key, a wrong type, a value out of range, a table that is not 33 falling
+    /// pairs, or eq. 4 broken.
+    pub fn parse(text: &str, file: &str) -> Result<Description, Error> {
+        check::parse(text, file)
+    }
+
+    /// Reads the description in `path`.
+    ///
+    /// # Errors
+    ///
+    /// The file cannot be read, or [`Description::parse`]'s.
+    pub fn load(path: &std::path::Path) -> Result<Description, Error> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(&file, &e))?;
+        Description::parse(&text, &file)
+    }
+
+    /// The description as TOML text.
+    pub fn to_toml(&self) -> String {
+        table::pretty(self)
+    }
+
+    /// The control module's settings for this robot: its gains, speeds and thresholds, the
+    /// motors' dead band and top speed (the feed-forward), and its geometry.
+    pub fn params(&self) -> Params {
+        let c = &self.control;
+        let clamp16 = |v: i32| v.clamp(i16::MIN as i32, i16::MAX as i32) as i16;
+        Params {
+            gains: Gains {
+                k_p: clamp16(c.kp),
+                k_d: clamp16(c.kd),
+            },
+            speed_mm_s: c.speed_mm_s,
+            accel_mm_s2: c.accel_mm_s2,
+            brake_mm_s2: c.brake_mm_s2,
+            junction_mm_s: c.junction_mm_s,
+            turn_duty: c.turn_duty.min(255) as u8,
+            heading_gain: c.heading_gain.min(i32::MAX as u32) as i32,
+            dead_duty: self.motors.dead_duty.min(255) as u8,
+            full_speed_mm_s: self.motors.top_speed_mm_s,
+            geometry: self.geometry(),
+        }
+    }
+
+    /// The geometry the control module needs.
+    pub fn geometry(&self) -> Geometry {
+        let s = &self.sensors.side;
+        Geometry {
+            d_mm: s.spacing_mm.min(u16::MAX as u32) as u16,
+            side_offset_mm: s.offset_mm.min(u16::MAX as u32) as u16,
+            um_per_tick: self.encoders.um_per_tick.min(u16::MAX as u32) as u16,
+        }
+    }
+
+    /// The seed's eq. 4 bound on the speed, mm/s: `d / T_s`.
+    pub fn eq4_limit_mm_s(&self) -> u32 {
+        self.sensors.side.spacing_mm * 1000 / labyrint_core::control::sensor::T_S_MS
+    }
+
+    /// The side table as the sensor module's 33 breakpoints (ADC 0, 32, ..., 1024).
+    pub fn side_table(&self) -> [u16; 33] {
+        table::breakpoints(&self.sensors.side.table)
+    }
+
+    /// The front table as the sensor module's 33 breakpoints.
+    pub fn front_table(&self) -> [u16; 33] {
+        table::breakpoints(&self.sensors.front.table)
+    }
+}
+
+#[cfg(test)]
+mod tests;
