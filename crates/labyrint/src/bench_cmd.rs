@@ -6,6 +6,7 @@ use crate::common::{
     cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
 };
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use crate::peer::Peer;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -55,6 +56,9 @@ pub struct BenchArgs {
     /// Faults and placement of the physics runs (with --physics only).
     #[command(flatten)]
     faults: FaultArgs,
+    /// The robot of the physics runs (with --physics only).
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// Runs `labyrint bench`.
@@ -69,12 +73,13 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             (args.seeds.unwrap_or(1), args.mismatch.unwrap_or(0.05)),
             (args.faults.faults()?, args.faults.ir_timing()),
             Format::of(args.json, args.csv),
+            &args.robot,
         );
     }
-    if args.seeds.is_some() || args.mismatch.is_some() || args.faults.given() {
+    if args.seeds.is_some() || args.mismatch.is_some() || args.faults.given() || args.robot.robot.is_some() {
         return Err(
-            "--seeds, --mismatch, --fault, --placement and --ir-timing apply to the physics \
-             simulator: add --physics, or leave them out"
+            "--seeds, --mismatch, --fault, --placement, --ir-timing and --robot apply to the \
+             physics simulator: add --physics, or leave them out"
                 .into(),
         );
     }

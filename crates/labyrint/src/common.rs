@@ -413,6 +413,8 @@ pub fn cell_report(
 #[derive(Serialize)]
 pub struct PhysicsReport {
     pub maze: String,
+    /// The robot description's name.
+    pub robot: String,
     pub seed: u64,
     pub strategy: &'static str,
     pub stop: &'static str,
@@ -474,6 +476,7 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
     let route_cells = r.route.len().saturating_sub(1);
     PhysicsReport {
         maze: name.to_string(),
+        robot: cfg.robot.to_string(),
         seed: cfg.seed,
         strategy: cfg.strategy.name(),
         stop: cfg.stop.name(),
@@ -516,7 +519,8 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
 /// The settings a physics run was made with, as the reports name them.
 pub fn settings(cfg: &Config) -> String {
     format!(
-        "K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
+        "robot {}, K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
+        cfg.robot,
         cfg.params.gains.k_p,
         cfg.params.gains.k_d,
         cfg.params.speed_mm_s,

@@ -3,12 +3,12 @@
 //! knows nothing of the maze, placed anywhere in its start square, at most 10 minutes a run;
 //! the lowest total of the three wins.
 
+use crate::robot_cmd::RobotArg;
 use crate::common::{
     load, ms, on_shortest, write_mission_svg, MissionPicture, Phases, COURSE_LIMIT_S,
 };
 use crate::options;
 use clap::Args;
-use labyrint_core::control::robot::Params;
 use labyrint_sim::physics::{self, Config};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -26,9 +26,9 @@ pub struct ContestArgs {
     /// the noise and the motors' mismatch.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Cruise speed, mm/s, 50 to 600.
-    #[arg(long, default_value_t = Params::default().speed_mm_s, value_parser = options::speed)]
-    speed: u32,
+    /// Cruise speed, mm/s, 50 to 600 [default: the robot's, 300 for the built-in robot].
+    #[arg(long, value_parser = options::speed)]
+    speed: Option<u32>,
     /// Motor gain mismatch, 0 to 0.3.
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -38,6 +38,8 @@ pub struct ContestArgs {
     /// Draw each run into DIR/contest-run-N.svg (the folder made if missing).
     #[arg(long, value_name = "DIR")]
     svg_dir: Option<PathBuf>,
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// One run of the contest.
@@ -75,6 +77,10 @@ pub struct ContestRun {
 pub struct ContestReport {
     /// The maze.
     pub maze: String,
+    /// The robot description's name.
+    pub robot: String,
+    /// The cruise speed, mm/s.
+    pub speed_mm_s: u32,
     /// One run per start square, in number order.
     pub runs: Vec<ContestRun>,
     /// The sum of the runs' times.
@@ -102,6 +108,10 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
         .enumerate()
         .map(|(i, s)| (s.number, args.seed.saturating_add(i as u64)))
         .collect();
+    let mut base = Config::default();
+    let robot = args.robot.apply(&mut base)?;
+    let speed = args.speed.unwrap_or(base.params.speed_mm_s);
+    crate::robot_cmd::speed_within(&robot, speed)?;
     let results: Vec<Result<ContestRun, String>> = jobs
         .par_iter()
         .map(|&(n, seed)| {
@@ -114,9 +124,9 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
                 // The rules' limit: a run past it is not done.
                 time_limit_s: COURSE_LIMIT_S,
                 record: args.svg_dir.is_some(),
-                ..Config::default()
+                ..base
             };
-            cfg.params.speed_mm_s = args.speed;
+            cfg.params.speed_mm_s = speed;
             let r = physics::run(&run_maze, &cfg);
             if let Some(dir) = &args.svg_dir {
                 let path = dir.join(format!("contest-run-{n}.svg"));
@@ -164,6 +174,8 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
     let valid = runs.iter().all(|r| r.completed && r.within_limit);
     let rep = ContestReport {
         maze: name,
+        robot: robot.name.clone(),
+        speed_mm_s: speed,
         runs,
         total_time_s: total,
         valid,
@@ -185,11 +197,12 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
 
 fn print_table(rep: &ContestReport, args: &ContestArgs) {
     outln!(
-        "{}: contest, {} runs, seeds {}.., speed {} mm/s, mismatch +-{:.0} %, 10 minutes a run",
+        "{}: contest, robot {}, {} runs, seeds {}.., speed {} mm/s, mismatch +-{:.0} %, 10 minutes a run",
         rep.maze,
+        rep.robot,
         rep.runs.len(),
         args.seed,
-        args.speed,
+        rep.speed_mm_s,
         args.mismatch * 100.0
     );
     outln!(

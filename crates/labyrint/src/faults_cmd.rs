@@ -8,6 +8,7 @@
 //! runs ended by the time limit, and the mean time overhead against the clean run of the
 //! same maze and seed (over the runs that completed in both).
 
+use crate::robot_cmd::RobotArg;
 use crate::common::{load, load_all, maze_files, on_shortest};
 use crate::options;
 use clap::Args;
@@ -40,6 +41,8 @@ pub struct FaultsArgs {
     /// One JSON object per row instead of the table.
     #[arg(long)]
     json: bool,
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// One row of the matrix.
@@ -107,6 +110,8 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
             .map_err(|e| e.to_string())?,
     );
     let started = std::time::Instant::now();
+    let mut base = Config::default();
+    args.robot.apply(&mut base)?;
     let runs: Vec<(usize, usize, u64, PhysicsRun)> = jobs
         .par_iter()
         .map(|&(row, m, seed)| {
@@ -114,7 +119,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
                 seed,
                 mismatch: args.mismatch,
                 faults: rows[row].1,
-                ..Config::default()
+                ..base
             };
             let r = physics::run(&mazes[m].1, &cfg);
             bar.inc(1);
@@ -177,7 +182,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
     }
     let cfg = Config {
         mismatch: args.mismatch,
-        ..Config::default()
+        ..base
     };
     outln!(
         "fault matrix: {} mazes x seeds 1..={}, {}",

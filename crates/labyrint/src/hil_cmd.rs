@@ -35,6 +35,10 @@ pub struct HilArgs {
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+    /// The simulated robot's build (the firmware must be built from the same description:
+    /// `cargo xtask firmware --robot FILE`).
+    #[command(flatten)]
+    robot: crate::robot_cmd::RobotArg,
 }
 
 #[cfg(feature = "hil")]
@@ -70,12 +74,13 @@ pub fn hil(_: HilArgs) -> Result<ExitCode, String> {
 /// Runs `labyrint hil`: the firmware in simavr, the robot in the physics simulator.
 pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
     let (name, maze) = load(args.maze.as_deref())?;
-    let cfg = Config {
+    let mut cfg = Config {
         seed: args.seed,
         mismatch: args.mismatch,
         time_limit_s: args.time_limit,
         ..Config::default()
     };
+    args.robot.apply(&mut cfg)?;
     let h = labyrint_hil::run(&maze, &cfg, &args.elf)?;
     let statics = labyrint_hil::static_ram(&args.elf)?;
     let rep = HilReport {

@@ -4,7 +4,9 @@
 //! in the physics simulator; `labyrint tune` sweeps the PD gains. `labyrint maze ...` reads, checks, shows, renders and generates
 //! maze files; `labyrint explore` runs one mission at cell level and `labyrint bench`
 //! compares exploration strategies over many mazes; `labyrint station` is the ground station
-//! in the browser and `labyrint replay` plays a recorded session back in it. Run `labyrint --help` for the commands.
+//! in the browser and `labyrint replay` plays a recorded session back in it; `labyrint robot check`
+//! checks a robot description (`--robot FILE` on every physics command) and `labyrint calibrate
+//! ir` fits an IR table to measurements. Run `labyrint --help` for the commands.
 
 /// `println!` to standard output, except that a closed pipe ends the program quietly
 /// (status 0, as `head` closing it is no error) and another write error with status 1.
@@ -22,6 +24,7 @@ macro_rules! out {
 }
 
 mod bench_cmd;
+mod calibrate_cmd;
 mod common;
 mod contest_cmd;
 mod explore_cmd;
@@ -31,6 +34,7 @@ mod maze_cmd;
 mod options;
 mod out;
 mod peer;
+mod robot_cmd;
 mod run_cmd;
 mod station_cmd;
 mod tune_cmd;
@@ -69,6 +73,12 @@ enum Command {
     Station(station_cmd::StationArgs),
     /// Play a recorded station session back in the station.
     Replay(station_cmd::ReplayArgs),
+    /// Robot descriptions: check, show.
+    #[command(subcommand)]
+    Robot(robot_cmd::RobotCommand),
+    /// Calibrate a robot description from measurements.
+    #[command(subcommand)]
+    Calibrate(calibrate_cmd::CalibrateCommand),
 }
 
 fn main() -> ExitCode {
@@ -85,6 +95,8 @@ fn main() -> ExitCode {
         Command::Contest(args) => contest_cmd::contest(args),
         Command::Station(args) => station_cmd::station(args),
         Command::Replay(args) => station_cmd::replay(args),
+        Command::Robot(cmd) => robot_cmd::run(cmd),
+        Command::Calibrate(cmd) => calibrate_cmd::run(cmd),
     };
     match result {
         Ok(code) => {

@@ -5,8 +5,8 @@ use crate::common::{
     write_mission_svg, FaultArgs, Format, MissionPicture, PhysicsReport,
 };
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
-use labyrint_core::control::robot::Params;
 use labyrint_core::{StopRule, Strategy};
 use labyrint_sim::physics::faults::Faults;
 use labyrint_sim::physics::ir::IrTiming;
@@ -29,15 +29,17 @@ pub struct RunArgs {
     /// proven or explored.
     #[arg(long, default_value = "proven", value_parser = parse_stop)]
     stop: StopRule,
-    /// K_P of the PD law, Q8 (256 = 1 duty step per mm), 0 to 1200.
-    #[arg(long, default_value_t = Params::default().gains.k_p, value_parser = options::kp)]
-    kp: i16,
-    /// K_D of the PD law, Q8, 0 to 2400.
-    #[arg(long, default_value_t = Params::default().gains.k_d, value_parser = options::kd)]
-    kd: i16,
-    /// Cruise speed, mm/s, 50 to 600 (the wheels' speed at full duty).
-    #[arg(long, default_value_t = Params::default().speed_mm_s, value_parser = options::speed)]
-    speed: u32,
+    /// K_P of the PD law, Q8 (256 = 1 duty step per mm), 0 to 1200 [default: the robot's,
+    /// 320 for the built-in robot].
+    #[arg(long, value_parser = options::kp)]
+    kp: Option<i16>,
+    /// K_D of the PD law, Q8, 0 to 2400 [default: the robot's, 600 for the built-in robot].
+    #[arg(long, value_parser = options::kd)]
+    kd: Option<i16>,
+    /// Cruise speed, mm/s, 50 to 600 (the wheels' speed at full duty) [default: the
+    /// robot's, 300 for the built-in robot].
+    #[arg(long, value_parser = options::speed)]
+    speed: Option<u32>,
     /// Motor gain mismatch, 0 to 0.3 (0.10: each motor's gain +-10 %).
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -52,13 +54,16 @@ pub struct RunArgs {
     json: bool,
     #[command(flatten)]
     faults: FaultArgs,
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// The settings of a run from the command line.
 ///
 /// # Errors
 ///
-/// If the fault options contradict each other.
+/// If the fault options contradict each other, the robot description is refused, or the
+/// speed is above the robot's top speed.
 pub fn config(args: &RunArgs) -> Result<Config, String> {
     let mut cfg = Config {
         faults: args.faults.faults()?,
@@ -71,9 +76,11 @@ pub fn config(args: &RunArgs) -> Result<Config, String> {
         record: args.svg.is_some(),
         ..Config::default()
     };
-    cfg.params.gains.k_p = args.kp;
-    cfg.params.gains.k_d = args.kd;
-    cfg.params.speed_mm_s = args.speed;
+    let robot = args.robot.apply(&mut cfg)?;
+    cfg.params.gains.k_p = args.kp.unwrap_or(cfg.params.gains.k_p);
+    cfg.params.gains.k_d = args.kd.unwrap_or(cfg.params.gains.k_d);
+    cfg.params.speed_mm_s = args.speed.unwrap_or(cfg.params.speed_mm_s);
+    crate::robot_cmd::speed_within(&robot, cfg.params.speed_mm_s)?;
     Ok(cfg)
 }
 
@@ -167,7 +174,10 @@ pub fn bench_physics(
     (seeds, mismatch): (u64, f64),
     (faults, ir_timing): (Faults, IrTiming),
     format: Format,
+    robot: &RobotArg,
 ) -> Result<ExitCode, String> {
+    let mut base = Config::default();
+    robot.apply(&mut base)?;
     use indicatif::{ProgressBar, ProgressStyle};
     use rayon::prelude::*;
     let mazes = load_all(&maze_files(inputs)?)?;
@@ -210,7 +220,7 @@ pub fn bench_physics(
                 stop,
                 faults,
                 ir_timing,
-                ..Config::default()
+                ..base
             };
             let rep = physics_report(name, maze, &cfg, &physics::run(maze, &cfg));
             bar.inc(1);
@@ -258,10 +268,7 @@ pub fn bench_physics(
     outln!(
         "physics bench: {} mazes x seeds 1..={seeds}, {}",
         mazes.len(),
-        crate::common::settings(&Config {
-            mismatch,
-            ..Config::default()
-        })
+        crate::common::settings(&Config { mismatch, ..base })
     );
     outln!(
         "{:<11} {:<9} {:>9} {:>9} {:>8} {:>8} {:>9} {:>8} {:>8} {:>7} {:>7}",

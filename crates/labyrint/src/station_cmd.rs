@@ -1,5 +1,6 @@
 //! `labyrint station` and `labyrint replay`: the ground station in the browser.
 
+use crate::robot_cmd::RobotArg;
 use crate::common::load;
 use crate::options;
 use clap::Args;
@@ -53,6 +54,9 @@ pub struct StationArgs {
     /// here, the folder made once the port is bound).
     #[arg(long)]
     record: Option<PathBuf>,
+    /// The simulated robot (not with --serial; with --hil, the firmware must be built from the same description).
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// The folder, in the current directory, that sessions are recorded into by default.
@@ -119,23 +123,29 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
         ),
         None if args.hil => {
             let (name, maze) = load(args.maze.as_deref())?;
-            let cfg = Config {
+            let mut cfg = Config {
                 seed: args.seed,
                 ..Config::default()
             };
+            let robot = args.robot.apply(&mut cfg)?;
             (
-                format!("firmware {} in simavr on {name}", args.elf.display()),
+                format!(
+                    "firmware {} in simavr, robot {:?}, on {name}",
+                    args.elf.display(),
+                    robot.name
+                ),
                 firmware_link(maze, cfg, args.elf.clone())?,
             )
         }
         None => {
             let (name, maze) = load(args.maze.as_deref())?;
-            let cfg = Config {
+            let mut cfg = Config {
                 seed: args.seed,
                 ..Config::default()
             };
+            let robot = args.robot.apply(&mut cfg)?;
             (
-                format!("simulated robot on {name}"),
+                format!("simulated robot {:?} on {name}", robot.name),
                 link::simulated(maze, cfg, args.time_scale),
             )
         }

@@ -1,6 +1,7 @@
 //! `labyrint tune`: a sweep of K_P x K_D in the physics simulator, as the seed says the gains
 //! must be found (SPEC 4.2): RMS and largest lateral error, contacts and mission time.
 
+use crate::robot_cmd::RobotArg;
 use crate::common::{load, load_all, maze_files};
 use crate::options;
 use clap::Args;
@@ -26,6 +27,8 @@ pub struct TuneArgs {
     /// Motor gain mismatch, 0 to 0.3.
     #[arg(long, default_value_t = 0.10, value_parser = options::mismatch)]
     mismatch: f64,
+    #[command(flatten)]
+    robot: RobotArg,
 }
 
 /// Runs `labyrint tune`: a sweep of K_P x K_D, as the seed says gains must be found.
@@ -47,13 +50,15 @@ pub fn tune(args: TuneArgs) -> Result<ExitCode, String> {
             }
         }
     }
+    let mut base = Config::default();
+    args.robot.apply(&mut base)?;
     let results: Vec<(i16, i16, PhysicsRun)> = jobs
         .par_iter()
         .map(|&(kp, kd, m, seed)| {
             let mut cfg = Config {
                 seed,
                 mismatch: args.mismatch,
-                ..Config::default()
+                ..base
             };
             cfg.params.gains.k_p = kp;
             cfg.params.gains.k_d = kd;

@@ -70,6 +70,8 @@ pub struct Config {
     /// The robot's build ([`model`]): the built-in robot's by default. Its control
     /// settings go in `params` ([`labyrint_robot::Description::params`]).
     pub model: model::Model,
+    /// The robot's name, as reports give it.
+    pub robot: &'static str,
 }
 
 impl Default for Config {
@@ -88,6 +90,7 @@ impl Default for Config {
             record: false,
             ir_timing: IrTiming::DataSheet,
             model: model::Model::default(),
+            robot: "default",
         }
     }
 }

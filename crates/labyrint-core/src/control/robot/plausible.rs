@@ -35,9 +35,12 @@ impl Robot {
     pub fn plausible(&mut self, f: &SensorFrame) -> bool {
         let in_range = f.side_mm.iter().all(|&d| d <= SIDE_MAX_MM) && f.front_mm <= FRONT_MAX_MM;
         let wheel_mm_s = MAX_WHEEL_MM_S.max(3 * self.params.full_speed_mm_s);
-        let per_tick = (wheel_mm_s * T_S_MS / self.params.geometry.um_per_tick as u32) as i32;
+        // A wheel's most travel in one tick, um (mm/s x ms), against the encoders' in um:
+        // multiplied, not divided (the chip has no divider and the step is tight).
+        let per_tick_um = (wheel_mm_s * T_S_MS) as i32;
+        let um = self.params.geometry.um_per_tick as i32;
         let ok = in_range
-            && self.track.encoders_plausible(f, per_tick)
+            && self.track.encoders_plausible(f, per_tick_um, um)
             && self
                 .track
                 .rate_step(f)

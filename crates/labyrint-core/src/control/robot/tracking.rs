@@ -102,16 +102,16 @@ impl Tracking {
         (rate, ds)
     }
 
-    /// Whether each wheel's travel from the last frame to `f` is at most `per_tick` ticks
-    /// for each tick since (lost frames too).
-    pub(super) fn encoders_plausible(&self, f: &SensorFrame, per_tick: i32) -> bool {
+    /// Whether each wheel's travel from the last frame to `f` is at most `per_tick_um` for
+    /// each tick since (lost frames too), at `um` per encoder tick.
+    pub(super) fn encoders_plausible(&self, f: &SensorFrame, per_tick_um: i32, um: i32) -> bool {
         let Some((l, r)) = self.last_enc else {
             return true;
         };
-        let most = per_tick * (1 + self.missed as i32);
+        let most = per_tick_um.saturating_mul(1 + self.missed as i32);
         let dl = f.enc_left.wrapping_sub(l) as i16 as i32;
         let dr = f.enc_right.wrapping_sub(r) as i16 as i32;
-        dl.abs() <= most && dr.abs() <= most
+        dl.abs().saturating_mul(um) <= most && dr.abs().saturating_mul(um) <= most
     }
 
     /// How much the gyro's rate in `f` differs from the last frame's, mrad/s (`None` before
