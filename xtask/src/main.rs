@@ -8,7 +8,9 @@
 //!   and `avr-bench`. `.ci/run` calls exactly this.
 //! - `avr-check`: builds `labyrint-core` for the ATmega1284P (`avr-none`) with Debian's Rust
 //!   toolchain and prints its code size with `avr-size`.
-//! - `firmware [--json]`: builds the firmware ELF (and the benchmark ELF, and the firmware with
+//! - `firmware [--json] [--robot FILE]`: builds the firmware ELF for the robot description
+//!   `FILE` (the built-in `robots/default.toml` if left out: its settings and geometry
+//!   compiled in as constants, see `labyrint-core`'s `build.rs`) (and the benchmark ELF, and the firmware with
 //!   the test-only feature `inject-overrun` as profile `inject`), prints `avr-size` and checks
 //!   the budgets: flash <= 96 KB, `.data + .bss` <= 6 KB; fails when `avr-size` fails or prints
 //!   what it cannot read (`AVR_SIZE` names another program). `--json` prints `flash_bytes`
@@ -61,9 +63,7 @@ fn main() -> ExitCode {
     let result = match args.first().map(String::as_str) {
         Some("ci") => ci(),
         Some("avr-check") => avr_check(),
-        Some("firmware") => {
-            firmware(Report::from_json(args.iter().any(|a| a == "--json"))).map(|_| ())
-        }
+        Some("firmware") => firmware_cmd(&args[1..]),
         Some("avr-bench") => avr_bench(&args[1..]),
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
@@ -71,7 +71,7 @@ fn main() -> ExitCode {
         Some("layering") => layering_check(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] [--target NAME] | layering>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] [--robot FILE] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] [--target NAME] | layering>"
             );
             return ExitCode::from(2);
         }
@@ -301,7 +301,10 @@ fn avr_check() -> Result<(), String> {
     require_packages()?;
     let fw = root().join("firmware");
     eprintln!("+ /usr/bin/cargo build --release -p core-check (avr-none, atmega1284p)");
+    // The built-in robot compiled in, as for the firmware (the core is then built once).
+    let robot_rs = robot_rs(None)?;
     let status = debian_cargo(&fw)
+        .env("LABYRINT_ROBOT_RS", &robot_rs)
         .args(["build", "--release", "-p", "core-check"])
         .status()
         .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
@@ -375,11 +378,64 @@ impl Report {
     }
 }
 
-/// Builds the firmware and checks its sizes. Returns (flash, data + bss).
+/// `cargo xtask firmware [--json] [--robot FILE]`.
+fn firmware_cmd(args: &[String]) -> Result<(), String> {
+    let mut robot = None;
+    let mut json = false;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--json" => json = true,
+            "--robot" => {
+                robot = Some(PathBuf::from(
+                    it.next().ok_or("--robot needs a file (robots/*.toml)")?,
+                ))
+            }
+            other => return Err(format!("firmware: unknown option {other}")),
+        }
+    }
+    firmware_for(Report::from_json(json), robot.as_deref()).map(|_| ())
+}
+
+/// The robot the firmware is built for, as the Rust constants `labyrint-core`'s build script
+/// compiles in (`LABYRINT_ROBOT_RS`): written to `firmware/target/robot.rs`.
+fn robot_rs(robot: Option<&Path>) -> Result<PathBuf, String> {
+    let (d, source) = match robot {
+        Some(p) => (
+            labyrint_robot::Description::load(p).map_err(|e| e.to_string())?,
+            p.display().to_string(),
+        ),
+        None => (
+            labyrint_robot::Description::builtin().clone(),
+            "robots/default.toml (built in)".to_string(),
+        ),
+    };
+    let dir = firmware_dir().join("target");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let path = dir.join("robot.rs");
+    let text = d.firmware_rs(&source);
+    // Written only when it changes: the core is rebuilt only for another robot.
+    if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    eprintln!("+ robot {:?} from {source} compiled in ({})", d.name, path.display());
+    Ok(path)
+}
+
+/// Builds the firmware for the built-in robot and checks its sizes.
 fn firmware(report: Report) -> Result<(u64, u64), String> {
+    firmware_for(report, None)
+}
+
+/// Builds the firmware for `robot` (the built-in one if `None`) and checks its sizes.
+/// Returns (flash, data + bss).
+fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), String> {
     require_packages()?;
+    let robot_rs = robot_rs(robot)?;
+    let robot_rs = robot_rs.display().to_string();
     eprintln!("+ /usr/bin/cargo build --release -p labyrint-firmware (avr-none, atmega1284p)");
     let status = debian_cargo(&firmware_dir())
+        .env("LABYRINT_ROBOT_RS", &robot_rs)
         .args(["build", "--release", "-p", "labyrint-firmware"])
         .status()
         .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
@@ -389,6 +445,7 @@ fn firmware(report: Report) -> Result<(u64, u64), String> {
     // The same firmware with a test-only overrun, for the tests that must see it fail.
     eprintln!("+ /usr/bin/cargo build --profile inject -p labyrint-firmware --features inject-overrun (avr-none, atmega1284p)");
     let status = debian_cargo(&firmware_dir())
+        .env("LABYRINT_ROBOT_RS", &robot_rs)
         .args([
             "build",
             "--profile",

@@ -39,6 +39,7 @@ use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
 use core::cell::{Cell, RefCell};
 use labyrint_core::control::hal::{control_step, ChipStats, Hardware, PcLink};
+use labyrint_core::control::robot::io::built;
 use labyrint_core::control::robot::{MotorCommand, Params, Robot};
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
@@ -267,11 +268,13 @@ fn main() -> ! {
     // OCIE1A: the compare-match interrupt counts the periods.
     dp.TC1.timsk1().write(|w| unsafe { w.bits(0b0000_0010) });
     // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 both ways, USART1 receives.
-    dp.USART0.ubrr0().write(|w| unsafe { w.bits(UBRR) });
+    // The compiled-in robot's link rates (`cargo xtask firmware --robot FILE`), else 250 kbaud.
+    let (pc_ubrr, sensor_ubrr) = built::BUILT_UBRR.unwrap_or((UBRR, UBRR));
+    dp.USART0.ubrr0().write(|w| unsafe { w.bits(pc_ubrr) });
     dp.USART0.ucsr0a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART0.ucsr0c().write(|w| unsafe { w.bits(0b0000_0110) });
     dp.USART0.ucsr0b().write(|w| unsafe { w.bits(UCSR0B_IDLE) });
-    dp.USART1.ubrr1().write(|w| unsafe { w.bits(UBRR) });
+    dp.USART1.ubrr1().write(|w| unsafe { w.bits(sensor_ubrr) });
     dp.USART1.ucsr1a().write(|w| unsafe { w.bits(0b0000_0010) });
     dp.USART1.ucsr1c().write(|w| unsafe { w.bits(0b0000_0110) });
     // RXCIE1, RXEN1.

@@ -72,7 +72,7 @@ impl Robot {
         tele.junction = (jl.is_some(), jr.is_some());
         // A wall edge stands on the boundary halfway to the next centre.
         for e in [jl, jr].into_iter().flatten() {
-            self.track.wall_edge(e, cell, self.params.geometry);
+            self.track.wall_edge(e, cell, self.params.geometry());
         }
         // The wall ahead puts the robot farther along, if the odometry lags; not past the
         // reading point of a cell not read yet.
@@ -167,7 +167,7 @@ impl Robot {
         let v = duty_for(&p, self.v_ref_mm_s);
         self.reanchor(f.side_mm);
         self.lone_anchor(f.side_mm, self.v_ref_mm_s);
-        let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains, p.geometry);
+        let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains, p.geometry());
         // A side whose pair lost a sensor (the checks put the partner's reading in its
         // place) measures distance but no angle: the angle then comes from the other pair if
         // it sees a wall, else from the gyro against the corridor's heading.
@@ -181,7 +181,7 @@ impl Robot {
             } else if rw && whole(2, 3) {
                 2 * (h1 - h2)
             } else {
-                2 * p.geometry.d_mm as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
+                2 * p.geometry().d_mm as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
             };
             terms = terms.with_angle(e_theta, p.gains);
         }
@@ -197,7 +197,7 @@ impl Robot {
             // angle lags the gyro's by 40 mrad; under 0.2 rad/s, by 8 at most.
             let slow = self.track.rate_mrad_s(f).abs() < SLOW_TURN_MRAD_S;
             if walls_angle && slow && self.quiet >= 3 && terms.e_theta.abs() < 40 {
-                let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / (2 * p.geometry.d_mm as i32);
+                let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / (2 * p.geometry().d_mm as i32);
                 self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
             }
             terms.u
@@ -392,7 +392,7 @@ impl Robot {
             let open = self.lone_open_um[k] / 1000;
             // Where the sensor stood when its reading turned, from the last centre: the
             // next cell's boundary is at half a cell.
-            let turned_at = s_mm + SENSOR_AHEAD[i] * self.params.geometry.half_d_mm() - open;
+            let turned_at = s_mm + SENSOR_AHEAD[i] * self.params.geometry().half_d_mm() - open;
             side_mm[i] >= WALL_MM
                 && open < LONE_OPEN_MM
                 && (turned_at - CELL_MM as i32 / 2).abs() > LONE_EDGE_MM

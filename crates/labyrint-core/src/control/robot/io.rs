@@ -62,8 +62,39 @@ impl Params {
     pub const K_D: core::ops::RangeInclusive<i16> = 0..=2400;
 }
 
+/// The robot compiled in (the firmware's, see the crate's `build.rs`): `BUILT`, its settings,
+/// and `BUILT_NAME`, its description's name; `None` on the PC.
+pub mod built {
+    #[allow(unused_imports)] // used by a compiled-in robot's constants
+    use super::{Gains, Geometry, Params};
+    include!(concat!(env!("OUT_DIR"), "/robot.rs"));
+}
+
+impl Params {
+    /// The robot's geometry: the compiled-in robot's as a constant where there is one (on the
+    /// chip: the step then multiplies and divides by constants), else this field.
+    #[inline(always)]
+    pub fn geometry(&self) -> Geometry {
+        geometry(self.geometry)
+    }
+}
+
+/// `g`, or the compiled-in robot's geometry as a constant where there is one (for code out
+/// of line, which a `Params` does not reach).
+#[inline(always)]
+pub fn geometry(g: Geometry) -> Geometry {
+    match built::BUILT {
+        Some(p) => p.geometry,
+        None => g,
+    }
+}
+
 impl Default for Params {
+    /// The compiled-in robot's settings where there is one, else the default robot's.
     fn default() -> Self {
+        if let Some(p) = built::BUILT {
+            return p;
+        }
         Params {
             gains: Gains::default(),
             speed_mm_s: 300,

@@ -38,7 +38,7 @@ impl Robot {
         // A wheel's most travel in one tick, um (mm/s x ms), against the encoders' in um:
         // multiplied, not divided (the chip has no divider and the step is tight).
         let per_tick_um = (wheel_mm_s * T_S_MS) as i32;
-        let um = self.params.geometry.um_per_tick as i32;
+        let um = self.params.geometry().um_per_tick as i32;
         let ok = in_range
             && self.track.encoders_plausible(f, per_tick_um, um)
             && self

@@ -132,7 +132,7 @@ impl Robot {
         }
         self.along_um = 0;
         let [v1, v2, h1, h2] = f.side_mm.map(|x| x as i32);
-        let centred = self.params.geometry.centred_mm();
+        let centred = self.params.geometry().centred_mm();
         let ok = |a, b| pair_sees_wall(&self.faulty, f, a, b);
         // A pair of which one sensor alone reads a wall (its partner faulty, or dead or out
         // in a burst and not found so yet; at rest on a centre both face the same wall): that

@@ -76,6 +76,11 @@ impl Tracking {
     /// the gyro's bias, mrad/s, and the forward travel since the last frame, um.
     #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn update(&mut self, f: &SensorFrame, um_per_tick: u16) -> (i32, i32) {
+        let um_per_tick = super::io::geometry(Geometry {
+            um_per_tick,
+            ..Geometry::DEFAULT
+        })
+        .um_per_tick;
         // Odometry: distance along the track from the encoders' mean.
         let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
             Some((l, r)) => (
@@ -255,7 +260,7 @@ impl Tracking {
         let ds = self.last_ds_um;
         let since_um = ds * e.ramp as i32 + ((ds * EDGE_LAG_Q6) >> 6);
         let s_um = self.s_um - since_um;
-        let half_d_um = geo.half_d_mm() * 1000;
+        let half_d_um = super::io::geometry(geo).half_d_mm() * 1000;
         let at_um = if e.front {
             s_um + half_d_um
         } else {
