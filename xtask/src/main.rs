@@ -418,7 +418,11 @@ fn robot_rs(robot: Option<&Path>) -> Result<PathBuf, String> {
     if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    eprintln!("+ robot {:?} from {source} compiled in ({})", d.name, path.display());
+    eprintln!(
+        "+ robot {:?} from {source} compiled in ({})",
+        d.name,
+        path.display()
+    );
     Ok(path)
 }
 

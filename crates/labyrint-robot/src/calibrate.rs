@@ -49,7 +49,10 @@ pub fn parse_csv(text: &str, file: &str) -> Result<Vec<Point>, Error> {
             message,
         };
         let fields: Vec<&str> = row.split([',', ';', '\t']).map(str::trim).collect();
-        if points.is_empty() && fields.iter().any(|f| f.parse::<f64>().is_err()) && i == first_row(text) {
+        if points.is_empty()
+            && fields.iter().any(|f| f.parse::<f64>().is_err())
+            && i == first_row(text)
+        {
             continue; // the header
         }
         if fields.len() != 2 {
@@ -62,14 +65,23 @@ pub fn parse_csv(text: &str, file: &str) -> Result<Vec<Point>, Error> {
             .parse()
             .map_err(|_| err(1, format!("distance {:?} is not a number", fields[0])))?;
         if !(mm.is_finite() && mm > 0.0 && mm <= 2000.0) {
-            return Err(err(1, format!("distance {mm} mm is out of range (0, 2000]")));
+            return Err(err(
+                1,
+                format!("distance {mm} mm is out of range (0, 2000]"),
+            ));
         }
         let col = raw.find(fields[1]).map_or(1, |c| c + 1);
-        let adc: u16 = fields[1]
-            .parse()
-            .map_err(|_| err(col, format!("reading {:?} is not a whole number", fields[1])))?;
+        let adc: u16 = fields[1].parse().map_err(|_| {
+            err(
+                col,
+                format!("reading {:?} is not a whole number", fields[1]),
+            )
+        })?;
         if adc > 1023 {
-            return Err(err(col, format!("reading {adc} is beyond the 10-bit ADC's 1023")));
+            return Err(err(
+                col,
+                format!("reading {adc} is beyond the 10-bit ADC's 1023"),
+            ));
         }
         points.push(Point { mm, adc, line });
     }
@@ -147,7 +159,8 @@ pub fn fit(points: &[Point], max_mm: u16, file: &str) -> Result<Fit, Error> {
     sorted.sort_by(|a, b| a.mm.total_cmp(&b.mm));
     for w in sorted.windows(2) {
         let (near, far) = (w[0], w[1]);
-        if far.mm > near.mm && far.adc as f64 > near.adc as f64 * (1.0 + RISE_TOLERANCE_PCT / 100.0) {
+        if far.mm > near.mm && far.adc as f64 > near.adc as f64 * (1.0 + RISE_TOLERANCE_PCT / 100.0)
+        {
             return Err(at(
                 far.line,
                 format!(
@@ -163,7 +176,10 @@ pub fn fit(points: &[Point], max_mm: u16, file: &str) -> Result<Fit, Error> {
     // Least squares of d = k x - c, x = 1 / V.
     let n = points.len() as f64;
     let xs: Vec<f64> = points.iter().map(|p| 1.0 / mv(p.adc as f64)).collect();
-    let (sx, sy) = (xs.iter().sum::<f64>(), points.iter().map(|p| p.mm).sum::<f64>());
+    let (sx, sy) = (
+        xs.iter().sum::<f64>(),
+        points.iter().map(|p| p.mm).sum::<f64>(),
+    );
     let sxx: f64 = xs.iter().map(|x| x * x).sum();
     let sxy: f64 = xs.iter().zip(points).map(|(x, p)| x * p.mm).sum();
     let den = n * sxx - sx * sx;

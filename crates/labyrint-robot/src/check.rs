@@ -74,7 +74,8 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Description, Error> {
         let msg = e.message().trim().to_string();
         err(e.span().map(|s| s.start), msg)
     })?;
-    let doc = DeTable::parse(text).map_err(|e| err(e.span().map(|s| s.start), e.message().into()))?;
+    let doc =
+        DeTable::parse(text).map_err(|e| err(e.span().map(|s| s.start), e.message().into()))?;
     let doc = doc.get_ref();
     if let Some((path, message)) = problems(&d).into_iter().next() {
         let keys: Vec<&str> = path.split('.').collect();
@@ -84,9 +85,19 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Description, Error> {
 }
 
 /// `v` against `lo..=hi`: the problem, if out of it.
-fn within(key: &str, v: impl Into<i64>, (lo, hi): (i64, i64), why: &str) -> Option<(String, String)> {
+fn within(
+    key: &str,
+    v: impl Into<i64>,
+    (lo, hi): (i64, i64),
+    why: &str,
+) -> Option<(String, String)> {
     let v = v.into();
-    (!(lo..=hi).contains(&v)).then(|| (key.to_string(), format!("{v} is out of range {lo}..={hi}{why}")))
+    (!(lo..=hi).contains(&v)).then(|| {
+        (
+            key.to_string(),
+            format!("{v} is out of range {lo}..={hi}{why}"),
+        )
+    })
 }
 
 /// A range's ends as `i64`.
@@ -103,26 +114,59 @@ pub(crate) fn problems(d: &Description) -> Vec<(String, String)> {
     let mut out: Vec<(String, String)> = [
         within("body.length_mm", b.length_mm, (100, 380), ""),
         within("body.width_mm", b.width_mm, (80, 360), ""),
-        within("body.track_mm", b.track_mm, (40, b.width_mm.into()), " (the wheels within the body's width)"),
-        within("encoders.um_per_tick", d.encoders.um_per_tick, ends(Geometry::UM_PER_TICK), ""),
+        within(
+            "body.track_mm",
+            b.track_mm,
+            (40, b.width_mm.into()),
+            " (the wheels within the body's width)",
+        ),
+        within(
+            "encoders.um_per_tick",
+            d.encoders.um_per_tick,
+            ends(Geometry::UM_PER_TICK),
+            "",
+        ),
         within("motors.top_speed_mm_s", m.top_speed_mm_s, (100, 3000), ""),
         within("motors.time_constant_ms", m.time_constant_ms, (5, 500), ""),
         within("motors.dead_duty", m.dead_duty, (0, 200), ""),
-        within("sensors.side.spacing_mm", s.spacing_mm, (d_lo, d_hi.min(b.length_mm.into())), " (and within the body's length)"),
-        within("sensors.side.offset_mm", s.offset_mm, (o_lo, o_hi.min((b.width_mm / 2).into())), " (and within half the body's width)"),
+        within(
+            "sensors.side.spacing_mm",
+            s.spacing_mm,
+            (d_lo, d_hi.min(b.length_mm.into())),
+            " (and within the body's length)",
+        ),
+        within(
+            "sensors.side.offset_mm",
+            s.offset_mm,
+            (o_lo, o_hi.min((b.width_mm / 2).into())),
+            " (and within half the body's width)",
+        ),
         within("control.kp", c.kp, ends(Params::K_P), ""),
         within("control.kd", c.kd, ends(Params::K_D), ""),
-        within("control.speed_mm_s", c.speed_mm_s, (v_lo, v_hi.min(m.top_speed_mm_s.into())), " (and at most the motors' top speed)"),
+        within(
+            "control.speed_mm_s",
+            c.speed_mm_s,
+            (v_lo, v_hi.min(m.top_speed_mm_s.into())),
+            " (and at most the motors' top speed)",
+        ),
         within("control.accel_mm_s2", c.accel_mm_s2, (100, 5000), ""),
         within("control.brake_mm_s2", c.brake_mm_s2, (100, 5000), ""),
         within("control.junction_mm_s", c.junction_mm_s, (500, 20_000), ""),
-        within("control.turn_duty", c.turn_duty, ((i64::from(m.dead_duty) + 10).min(255), 255), " (above the motors' dead band)"),
+        within(
+            "control.turn_duty",
+            c.turn_duty,
+            ((i64::from(m.dead_duty) + 10).min(255), 255),
+            " (above the motors' dead band)",
+        ),
         within("control.heading_gain", c.heading_gain, (0, 5000), ""),
     ]
     .into_iter()
     .flatten()
     .collect();
-    for (key, baud) in [("link.pc_baud", d.link.pc_baud), ("link.sensor_baud", d.link.sensor_baud)] {
+    for (key, baud) in [
+        ("link.pc_baud", d.link.pc_baud),
+        ("link.sensor_baud", d.link.sensor_baud),
+    ] {
         if let Some(p) = within(key, baud, (2400, 2_500_000), "") {
             out.push(p);
         } else if let Some(e) = baud_error_permille(baud).filter(|&e| e > 20) {
@@ -176,10 +220,16 @@ pub(crate) fn problems(d: &Description) -> Vec<(String, String)> {
     ] {
         if let Some(c) = curve {
             if !(c.k_mv_mm.is_finite() && (1_000.0..=10_000_000.0).contains(&c.k_mv_mm)) {
-                out.push((key.into(), format!("k_mv_mm {} is out of range 1000..=10000000", c.k_mv_mm)));
+                out.push((
+                    key.into(),
+                    format!("k_mv_mm {} is out of range 1000..=10000000", c.k_mv_mm),
+                ));
             }
             if !(c.c_mm.is_finite() && (-30.0..=300.0).contains(&c.c_mm)) {
-                out.push((key.into(), format!("c_mm {} is out of range -30..=300", c.c_mm)));
+                out.push((
+                    key.into(),
+                    format!("c_mm {} is out of range -30..=300", c.c_mm),
+                ));
             }
         }
     }

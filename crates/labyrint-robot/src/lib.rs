@@ -33,8 +33,8 @@ mod check;
 pub mod table;
 
 use labyrint_core::control::pd::Gains;
-use labyrint_core::control::sensor::Geometry;
 use labyrint_core::control::robot::Params;
+use labyrint_core::control::sensor::Geometry;
 use serde::{Deserialize, Serialize};
 
 pub use check::Error;
@@ -176,11 +176,13 @@ impl Description {
     /// The built-in robot (`robots/default.toml`), read once.
     pub fn builtin() -> &'static Description {
         static BUILTIN: std::sync::OnceLock<Description> = std::sync::OnceLock::new();
-        BUILTIN.get_or_init(|| match Description::parse(DEFAULT_TOML, "robots/default.toml") {
-            Ok(d) => d,
-            // The file is checked by this crate's tests; a broken one is a build defect.
-            Err(e) => panic!("the built-in robot description: {e}"),
-        })
+        BUILTIN.get_or_init(
+            || match Description::parse(DEFAULT_TOML, "robots/default.toml") {
+                Ok(d) => d,
+                // The file is checked by this crate's tests; a broken one is a build defect.
+                Err(e) => panic!("the built-in robot description: {e}"),
+            },
+        )
     }
 
     /// Reads a description from `text`; `file` names it in errors.
@@ -287,7 +289,10 @@ impl Description {
 
     /// The PC link's and the sensor link's baud-rate registers at 20 MHz with U2X.
     pub fn ubrr(&self) -> (u32, u32) {
-        (check::ubrr(self.link.pc_baud), check::ubrr(self.link.sensor_baud))
+        (
+            check::ubrr(self.link.pc_baud),
+            check::ubrr(self.link.sensor_baud),
+        )
     }
 
     /// The side table as the sensor module's 33 breakpoints (ADC 0, 32, ..., 1024).

@@ -35,7 +35,11 @@ pub fn check(pairs: &[[u32; 2]], max_mm: u16) -> Result<(), String> {
             return Err(format!("pair {}: adc {} where {adc} belongs", i + 1, p[0]));
         }
         if p[1] > max_mm as u32 {
-            return Err(format!("pair {}: {} mm is beyond the sensor's {max_mm} mm", i + 1, p[1]));
+            return Err(format!(
+                "pair {}: {} mm is beyond the sensor's {max_mm} mm",
+                i + 1,
+                p[1]
+            ));
         }
         if i > 0 && p[1] > pairs[i - 1][1] {
             return Err(format!(
@@ -57,9 +61,7 @@ pub fn check(pairs: &[[u32; 2]], max_mm: u16) -> Result<(), String> {
 pub fn breakpoints(pairs: &[[u32; 2]]) -> [u16; 33] {
     let mut t = [0u16; 33];
     for (i, v) in t.iter_mut().enumerate() {
-        *v = pairs
-            .get(i)
-            .map_or(0, |p| p[1].min(u16::MAX as u32) as u16);
+        *v = pairs.get(i).map_or(0, |p| p[1].min(u16::MAX as u32) as u16);
     }
     t
 }

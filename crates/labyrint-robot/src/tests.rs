@@ -66,7 +66,11 @@ fn a_value_out_of_range_is_refused_at_its_place() {
     let text = default_with("um_per_tick = 524", "um_per_tick = 9");
     let e = refused(&text);
     assert_eq!(e.at, Some((line_of(&text, "um_per_tick = 9"), 15)), "{e}");
-    assert!(e.message.contains("encoders.um_per_tick: 9 is out of range 50..=5000"), "{e}");
+    assert!(
+        e.message
+            .contains("encoders.um_per_tick: 9 is out of range 50..=5000"),
+        "{e}"
+    );
     let e = refused(&default_with("kp = 320", "kp = 5000"));
     assert!(e.message.starts_with("control.kp"), "{e}");
     let e = refused(&default_with("speed_mm_s = 300", "speed_mm_s = 650"));
@@ -78,15 +82,28 @@ fn a_value_out_of_range_is_refused_at_its_place() {
 #[test]
 fn eq4_broken_is_refused_with_the_values() {
     // d = 40 mm: d / T_s = 2 m/s, below a 2.5 m/s top speed.
-    let text = default_with("spacing_mm = 120", "spacing_mm = 40")
-        .replacen("top_speed_mm_s = 600", "top_speed_mm_s = 2500", 1);
+    let text = default_with("spacing_mm = 120", "spacing_mm = 40").replacen(
+        "top_speed_mm_s = 600",
+        "top_speed_mm_s = 2500",
+        1,
+    );
     let e = refused(&text);
-    assert_eq!(e.at.map(|a| a.0), Some(line_of(&text, "top_speed_mm_s")), "{e}");
+    assert_eq!(
+        e.at.map(|a| a.0),
+        Some(line_of(&text, "top_speed_mm_s")),
+        "{e}"
+    );
     assert!(e.message.contains("eq. 4"), "{e}");
-    assert!(e.message.contains("2500 mm/s") && e.message.contains("40 mm / 20 ms = 2000 mm/s"), "{e}");
+    assert!(
+        e.message.contains("2500 mm/s") && e.message.contains("40 mm / 20 ms = 2000 mm/s"),
+        "{e}"
+    );
     // At 1.9 m/s it holds.
-    let ok = default_with("spacing_mm = 120", "spacing_mm = 40")
-        .replacen("top_speed_mm_s = 600", "top_speed_mm_s = 1900", 1);
+    let ok = default_with("spacing_mm = 120", "spacing_mm = 40").replacen(
+        "top_speed_mm_s = 600",
+        "top_speed_mm_s = 1900",
+        1,
+    );
     Description::parse(&ok, "r.toml").unwrap();
 }
 
@@ -116,7 +133,10 @@ fn the_toml_it_writes_reads_back() {
 struct Lcg(u64);
 impl Lcg {
     fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
     fn gauss(&mut self) -> f64 {
@@ -128,7 +148,10 @@ impl Lcg {
 #[test]
 fn calibration_recovers_a_known_curve_within_3_percent() {
     // Another sensor than the default's: k = 92,000 mV mm, c = 7 mm.
-    let truth = Curve { k_mv_mm: 92_000.0, c_mm: 7.0 };
+    let truth = Curve {
+        k_mv_mm: 92_000.0,
+        c_mm: 7.0,
+    };
     let mut rng = Lcg(7);
     let mut csv = String::from("distance_mm,adc\n");
     for i in 0..60 {
@@ -151,7 +174,10 @@ fn calibration_recovers_a_known_curve_within_3_percent() {
         );
     }
     assert_eq!(fit.points, 60);
-    assert!(fit.rms_error_mm < 8.0 && fit.max_error_pct < 15.0, "{fit:?}");
+    assert!(
+        fit.rms_error_mm < 8.0 && fit.max_error_pct < 15.0,
+        "{fit:?}"
+    );
 }
 
 #[test]

@@ -60,7 +60,9 @@ fn clean_everywhere(what: &str, d: &Description, seeds: u64) {
 }
 
 fn robot(file: &str) -> Description {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots").join(file);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../robots")
+        .join(file);
     Description::load(&p).unwrap_or_else(|e| panic!("{e}"))
 }
 
@@ -74,11 +76,14 @@ fn the_large_robot_runs_clean_on_tsea56() {
     clean_everywhere("large", &robot("large.toml"), 3);
 }
 
+/// One change to a description.
+type Change = fn(&mut Description);
+
 /// The default robot with one dimension changed, the control defaults left as they are.
 #[test]
 fn the_default_with_another_track_scale_speed_or_spacing_runs_clean() {
     let base = Description::builtin();
-    let variants: [(&str, fn(&mut Description)); 8] = [
+    let variants: [(&str, Change); 8] = [
         ("track 140 mm", |d| d.body.track_mm = 140),
         ("track 195 mm", |d| d.body.track_mm = 195),
         ("320 um a tick", |d| d.encoders.um_per_tick = 320),

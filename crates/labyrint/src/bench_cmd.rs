@@ -6,8 +6,8 @@ use crate::common::{
     cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
 };
 use crate::options;
-use crate::robot_cmd::RobotArg;
 use crate::peer::Peer;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_core::{StopRule, Strategy, TimeModel};
@@ -76,7 +76,11 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             &args.robot,
         );
     }
-    if args.seeds.is_some() || args.mismatch.is_some() || args.faults.given() || args.robot.robot.is_some() {
+    if args.seeds.is_some()
+        || args.mismatch.is_some()
+        || args.faults.given()
+        || args.robot.robot.is_some()
+    {
         return Err(
             "--seeds, --mismatch, --fault, --placement, --ir-timing and --robot apply to the \
              physics simulator: add --physics, or leave them out"

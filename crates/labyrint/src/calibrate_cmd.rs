@@ -62,7 +62,8 @@ pub fn run(cmd: CalibrateCommand) -> Result<ExitCode, String> {
 
 fn ir(args: IrArgs) -> Result<ExitCode, String> {
     let file = args.csv.display().to_string();
-    let text = std::fs::read_to_string(&args.csv).map_err(|e| format!("{file}: cannot read: {e}"))?;
+    let text =
+        std::fs::read_to_string(&args.csv).map_err(|e| format!("{file}: cannot read: {e}"))?;
     let side = args.sensor == "side";
     let max = if side { SIDE_MAX_MM } else { FRONT_MAX_MM };
     let points = calibrate::parse_csv(&text, &file).map_err(|e| e.to_string())?;
@@ -103,7 +104,10 @@ fn ir(args: IrArgs) -> Result<ExitCode, String> {
             table: pairs,
             output: args.output.as_ref().map(|p| p.display().to_string()),
         };
-        outln!("{}", serde_json::to_string(&rep).map_err(|e| e.to_string())?);
+        outln!(
+            "{}",
+            serde_json::to_string(&rep).map_err(|e| e.to_string())?
+        );
     } else {
         outln!(
             "{file}: {} sensor, {} points: V = {:.1} / (d + {:.2}) mV",

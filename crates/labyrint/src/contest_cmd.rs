@@ -3,11 +3,11 @@
 //! knows nothing of the maze, placed anywhere in its start square, at most 10 minutes a run;
 //! the lowest total of the three wins.
 
-use crate::robot_cmd::RobotArg;
 use crate::common::{
     load, ms, on_shortest, write_mission_svg, MissionPicture, Phases, COURSE_LIMIT_S,
 };
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
 use labyrint_sim::physics::{self, Config};
 use rayon::prelude::*;

@@ -8,9 +8,9 @@
 //! runs ended by the time limit, and the mean time overhead against the clean run of the
 //! same maze and seed (over the runs that completed in both).
 
-use crate::robot_cmd::RobotArg;
 use crate::common::{load, load_all, maze_files, on_shortest};
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};

@@ -110,7 +110,10 @@ pub fn run(cmd: RobotCommand) -> Result<ExitCode, String> {
                         top_speed_mm_s: None,
                     },
                 };
-                outln!("{}", serde_json::to_string(&rep).map_err(|e| e.to_string())?);
+                outln!(
+                    "{}",
+                    serde_json::to_string(&rep).map_err(|e| e.to_string())?
+                );
             } else {
                 match &result {
                     Ok(d) => {

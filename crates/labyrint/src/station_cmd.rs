@@ -1,8 +1,8 @@
 //! `labyrint station` and `labyrint replay`: the ground station in the browser.
 
-use crate::robot_cmd::RobotArg;
 use crate::common::load;
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
 use labyrint_sim::physics::Config;
 use labyrint_station::guard::Guard;

@@ -1,9 +1,9 @@
 //! `labyrint tune`: a sweep of K_P x K_D in the physics simulator, as the seed says the gains
 //! must be found (SPEC 4.2): RMS and largest lateral error, contacts and mission time.
 
-use crate::robot_cmd::RobotArg;
 use crate::common::{load, load_all, maze_files};
 use crate::options;
+use crate::robot_cmd::RobotArg;
 use clap::Args;
 use labyrint_sim::physics::{self, Config, PhysicsRun};
 use std::path::PathBuf;

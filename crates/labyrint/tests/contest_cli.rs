@@ -71,6 +71,37 @@ fn the_contest_on_the_built_in_maze_is_valid() {
 }
 
 #[test]
+fn the_contest_with_another_robot_is_that_robot_s() {
+    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../robots/narrow.toml");
+    let (out, json) = contest(&["--robot", robot.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_clean(&json, "narrow");
+    assert_eq!(json["robot"], "narrow");
+    // Its own cruise speed, and its own (slower) times than the built-in robot's.
+    assert_eq!(json["speed_mm_s"], 250);
+    let (_, builtin) = contest(&[]);
+    assert_eq!(builtin["robot"], "default");
+    assert!(
+        json["total_time_s"].as_f64().unwrap() > builtin["total_time_s"].as_f64().unwrap(),
+        "{json}"
+    );
+    // A description that is refused stops the contest with its place.
+    let bad = temp("robot").join("bad.toml");
+    std::fs::write(&bad, "name = \"x\"\n").unwrap();
+    let out = labyrint(&["contest", "--robot", bad.to_str().unwrap()]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("bad.toml:"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
 fn generated_contest_courses_follow_the_rules_and_run_valid() {
     let dir = temp("courses");
     let out = labyrint(&[

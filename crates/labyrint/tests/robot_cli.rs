@@ -31,18 +31,33 @@ fn robot_check_takes_the_robots_and_places_what_it_refuses() {
         let f = robots().join(format!("{r}.toml"));
         let out = labyrint(&["robot", "check", f.to_str().unwrap()]);
         assert!(out.status.success(), "{r}: {}", text(&out.stderr));
-        assert!(text(&out.stdout).contains(&format!("robot \"{r}\"")), "{}", text(&out.stdout));
+        assert!(
+            text(&out.stdout).contains(&format!("robot \"{r}\"")),
+            "{}",
+            text(&out.stdout)
+        );
     }
     let dir = temp("check");
     let default = std::fs::read_to_string(robots().join("default.toml")).unwrap();
     let bad = dir.join("bad.toml");
     // An unknown key, at its line.
-    std::fs::write(&bad, default.replacen("track_mm = 170", "track_mm = 170\ntrak_mm = 1", 1)).unwrap();
-    let line = default.lines().position(|l| l.starts_with("track_mm")).unwrap() + 2;
+    std::fs::write(
+        &bad,
+        default.replacen("track_mm = 170", "track_mm = 170\ntrak_mm = 1", 1),
+    )
+    .unwrap();
+    let line = default
+        .lines()
+        .position(|l| l.starts_with("track_mm"))
+        .unwrap()
+        + 2;
     let out = labyrint(&["robot", "check", bad.to_str().unwrap()]);
     assert!(!out.status.success());
     let err = text(&out.stderr);
-    assert!(err.contains(&format!("bad.toml:{line}:1:")) && err.contains("trak_mm"), "{err}");
+    assert!(
+        err.contains(&format!("bad.toml:{line}:1:")) && err.contains("trak_mm"),
+        "{err}"
+    );
     // Eq. 4 broken, as JSON.
     std::fs::write(
         &bad,
@@ -56,7 +71,10 @@ fn robot_check_takes_the_robots_and_places_what_it_refuses() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["valid"], false);
     assert!(v["error"].as_str().unwrap().contains("eq. 4"), "{v}");
-    assert!(v["line"].as_u64().is_some() && v["column"].as_u64().is_some(), "{v}");
+    assert!(
+        v["line"].as_u64().is_some() && v["column"].as_u64().is_some(),
+        "{v}"
+    );
 }
 
 #[test]
@@ -73,10 +91,18 @@ fn a_run_names_its_robot_and_follows_it() {
     // Faster than its motors: refused, naming both.
     let out = labyrint(&["run", "--robot", f.to_str().unwrap(), "--speed", "500"]);
     assert!(!out.status.success());
-    assert!(text(&out.stderr).contains("400 mm/s"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("400 mm/s"),
+        "{}",
+        text(&out.stderr)
+    );
     // The text report names it too.
     let out = labyrint(&["run", "--robot", f.to_str().unwrap()]);
-    assert!(text(&out.stdout).contains("robot narrow,"), "{}", text(&out.stdout));
+    assert!(
+        text(&out.stdout).contains("robot narrow,"),
+        "{}",
+        text(&out.stdout)
+    );
 }
 
 #[test]
@@ -127,10 +153,24 @@ fn calibrate_ir_fits_measurements_into_a_description() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let written = std::fs::read_to_string(&out_toml).unwrap();
     let row = table[20].as_array().unwrap();
-    assert!(written.contains(&format!("[{}, {}]", row[0], row[1])), "{written}");
+    assert!(
+        written.contains(&format!("[{}, {}]", row[0], row[1])),
+        "{written}"
+    );
     // A bad row is refused with its line.
     std::fs::write(&csv_path, "distance_mm,adc\n100,400\n120,four\n").unwrap();
-    let out = labyrint(&["calibrate", "ir", "--csv", csv_path.to_str().unwrap(), "--sensor", "side"]);
+    let out = labyrint(&[
+        "calibrate",
+        "ir",
+        "--csv",
+        csv_path.to_str().unwrap(),
+        "--sensor",
+        "side",
+    ]);
     assert!(!out.status.success());
-    assert!(text(&out.stderr).contains("side.csv:3:5:"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("side.csv:3:5:"),
+        "{}",
+        text(&out.stderr)
+    );
 }

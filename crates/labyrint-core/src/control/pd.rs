@@ -120,7 +120,12 @@ mod tests {
         let t = pd(120, [130, 130, 70, 70], g, Geometry::DEFAULT);
         assert_eq!(t.e_x, 120);
         assert!(t.u > 0);
-        let t = pd(100, [290, 290, 10, 10], Gains { k_p: 2000, k_d: 0 }, Geometry::DEFAULT);
+        let t = pd(
+            100,
+            [290, 290, 10, 10],
+            Gains { k_p: 2000, k_d: 0 },
+            Geometry::DEFAULT,
+        );
         assert_eq!(t.u, 50, "u_max = v / 2");
         assert_eq!(apply(100, t.u), (50, 150));
         assert_eq!(apply(250, 40), (210, 255), "no overflow");

@@ -162,7 +162,9 @@ mod tests {
         for k in 0..200_000u64 {
             let r = isqrt(k);
             assert!(r * r <= k && (r + 1) * (r + 1) > k, "{k}: {r}");
-            let m = n.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            let m = n
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             n = m;
             let big = m >> 2;
             let r = isqrt(big);

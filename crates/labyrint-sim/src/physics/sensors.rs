@@ -7,9 +7,9 @@
 //! gyro's bias and on the floor (dark marks).
 
 use super::body::Body;
-use super::model::IrModel;
 use super::faults::FaultState;
 use super::ir::{measure, IrUnits};
+use super::model::IrModel;
 use super::world::cell_at;
 use labyrint_core::SensorFrame;
 use labyrint_maze::{Maze, Rng};

@@ -155,7 +155,8 @@ impl Robot {
             (a.both, a.one) = (0, 0);
             // Up to some 30 degrees; more is no wall beside a straight corridor.
             if e.abs() <= 140 {
-                self.yaw_goal_mrad = self.track.yaw_mrad + e * 1000 / (2 * self.params.geometry().d_mm as i32);
+                self.yaw_goal_mrad =
+                    self.track.yaw_mrad + e * 1000 / (2 * self.params.geometry().d_mm as i32);
                 // Held off the corridor's heading, the robot has drifted off its line too.
                 self.anchor.knocked = true;
             }

@@ -2,9 +2,9 @@
 //! buttons, the settings a user tunes, the motor commands and the telemetry.
 
 use crate::control::junction::DEFAULT_THRESHOLD_MM_S;
-use crate::control::sensor::Geometry;
 use crate::control::pd::{Gains, PdTerms};
 use crate::control::robot::{Mode, State};
+use crate::control::sensor::Geometry;
 use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::{Cell, Heading};
 use crate::mapping::failure::Failure;

@@ -145,7 +145,8 @@ impl Robot {
         // more is no wall beside a straight corridor, or a sensor frozen at another wall's
         // reading and not yet found so (30 degrees let one turn a robot into a wall).
         if e_theta.abs() <= ALIGN_MAX_MM {
-            self.yaw_goal_mrad = self.track.yaw_mrad + e_theta * 1000 / (2 * self.params.geometry().d_mm as i32);
+            self.yaw_goal_mrad =
+                self.track.yaw_mrad + e_theta * 1000 / (2 * self.params.geometry().d_mm as i32);
         }
     }
 }

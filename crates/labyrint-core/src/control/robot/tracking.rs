@@ -15,7 +15,6 @@ const EDGE_LAG_MS: i32 = (T_S_MS + IR_PERIOD_MS / 2) as i32;
 /// `EDGE_LAG_MS` in samples, times 64, rounded.
 const EDGE_LAG_Q6: i32 = (EDGE_LAG_MS * 64 + T_S_MS as i32 / 2) / T_S_MS as i32;
 
-
 /// Odometry and the gyro's heading, integrated step by step.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Tracking {
