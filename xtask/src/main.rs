@@ -459,7 +459,7 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
             "--bin",
             "labyrint-firmware",
             "--features",
-            "inject-overrun",
+            "inject-overrun,inject-corrupt-save",
         ])
         .status()
         .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;

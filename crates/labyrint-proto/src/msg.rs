@@ -146,6 +146,15 @@ pub enum ToPc {
         #[cfg_attr(feature = "serde", serde(default))]
         sensor_lost: u16,
     },
+    /// Where the settings in force came from (`labyrint_core::control::settings::Source`:
+    /// 0 defaults, nothing saved; 1 saved on the robot; 2 defaults, the saved ones damaged;
+    /// 3 defaults, restored).
+    Settings {
+        /// The source's code.
+        source: u8,
+        /// A save is being written.
+        saving: bool,
+    },
 }
 
 /// A manual drive direction.
@@ -213,6 +222,12 @@ pub enum ToRobot {
     PackageLoaded,
     /// The PC is alive (keeps Manual mode driving).
     Heartbeat,
+    /// Save the settings in force on the robot (its EEPROM), to be loaded at boot.
+    SaveSettings,
+    /// Back to the robot's defaults, and erase what was saved.
+    RestoreDefaults,
+    /// Reset the chip (its watchdog): the settings saved are loaded as at power-up.
+    Reboot,
 }
 
 use crate::wire::{FrameError, Reader, Wire, Writer};
@@ -229,6 +244,7 @@ impl Wire for ToPc {
             ToPc::LinkStats { .. } => 0x07,
             ToPc::Chip { .. } => 0x08,
             ToPc::PhaseTimes { .. } => 0x09,
+            ToPc::Settings { .. } => 0x0A,
         }
     }
 
@@ -345,6 +361,10 @@ impl Wire for ToPc {
                     w.u32(v);
                 }
             }
+            ToPc::Settings { source, saving } => {
+                w.u8(source);
+                w.bool(saving);
+            }
         }
     }
 
@@ -419,6 +439,10 @@ impl Wire for ToPc {
                 deliver_ms: r.u32()?,
                 home_ms: r.u32()?,
             },
+            0x0A => ToPc::Settings {
+                source: r.u8()?,
+                saving: r.bool()?,
+            },
             _ => return Err(FrameError::UnknownKind),
         })
     }
@@ -435,6 +459,9 @@ impl Wire for ToRobot {
             ToRobot::StartMission => 0x86,
             ToRobot::PackageLoaded => 0x87,
             ToRobot::Heartbeat => 0x88,
+            ToRobot::SaveSettings => 0x89,
+            ToRobot::RestoreDefaults => 0x8A,
+            ToRobot::Reboot => 0x8B,
         }
     }
 
@@ -450,7 +477,12 @@ impl Wire for ToRobot {
                 w.i16(k_d);
             }
             ToRobot::SetSpeed { mm_s } | ToRobot::SetJunction { mm_s } => w.u16(mm_s),
-            ToRobot::StartMission | ToRobot::PackageLoaded | ToRobot::Heartbeat => {}
+            ToRobot::StartMission
+            | ToRobot::PackageLoaded
+            | ToRobot::Heartbeat
+            | ToRobot::SaveSettings
+            | ToRobot::RestoreDefaults
+            | ToRobot::Reboot => {}
         }
     }
 
@@ -472,6 +504,9 @@ impl Wire for ToRobot {
             0x86 => ToRobot::StartMission,
             0x87 => ToRobot::PackageLoaded,
             0x88 => ToRobot::Heartbeat,
+            0x89 => ToRobot::SaveSettings,
+            0x8A => ToRobot::RestoreDefaults,
+            0x8B => ToRobot::Reboot,
             _ => return Err(FrameError::UnknownKind),
         })
     }

@@ -108,7 +108,10 @@ impl Model {
             ToPc::Sensors { .. } => self.sensors = Some(*msg),
             ToPc::Control { .. } => self.control = Some(*msg),
             ToPc::PhaseTimes { .. } => self.phases = Some(*msg),
-            ToPc::Heartbeat { .. } | ToPc::LinkStats { .. } | ToPc::Chip { .. } => {}
+            ToPc::Heartbeat { .. }
+            | ToPc::LinkStats { .. }
+            | ToPc::Chip { .. }
+            | ToPc::Settings { .. } => {}
         }
         false
     }

@@ -4,6 +4,7 @@
 
 use labyrint_core::control::hal::{ChipStats, PcLink};
 use labyrint_core::control::robot::Robot;
+use labyrint_core::control::settings::{self, Request, Source};
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::Mission;
 use labyrint_maze::Maze;
@@ -17,6 +18,8 @@ pub struct SimRobot<'a> {
     world: World<'a>,
     robot: Robot,
     link: RemoteLink,
+    /// What "Save to robot" kept (the simulated robot's EEPROM; a blank one at the start).
+    saved: [u8; settings::LEN],
 }
 
 impl<'a> SimRobot<'a> {
@@ -26,11 +29,20 @@ impl<'a> SimRobot<'a> {
             time_limit_s: f64::INFINITY,
             ..*cfg
         };
+        // Its defaults are the description's; nothing saved yet.
+        let mut link = RemoteLink::new(ROWS_PER_TICK);
+        link.boot(cfg.params, Source::Blank);
         SimRobot {
             world: World::new(maze, &cfg),
             robot: Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params),
-            link: RemoteLink::new(ROWS_PER_TICK),
+            link,
+            saved: settings::BLANK,
         }
+    }
+
+    /// What the simulated robot keeps over a power cycle (its EEPROM).
+    pub fn saved(&self) -> &[u8; settings::LEN] {
+        &self.saved
     }
 
     /// The control module (for tests).
@@ -44,6 +56,11 @@ impl<'a> SimRobot<'a> {
     pub fn tick(&mut self, rx: &[u8], tx: &mut Vec<u8>) {
         for &b in rx {
             self.link.receive(b, &mut self.robot);
+        }
+        match self.link.settings_request() {
+            Some(Request::Save) => self.saved = settings::encode(self.robot.params()),
+            Some(Request::Restore) => self.saved = settings::BLANK,
+            None => {}
         }
         let mut inputs = self.world.inputs();
         let (start, loaded) = self.link.buttons();

@@ -12,7 +12,8 @@
 //! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::link::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
 //! | buttons | PD4 autonomous start, PD5 package loaded; active low with pull-ups |
 //! | status LED | PC0: on while a mission runs |
-//! | watchdog | 250 ms, fed only from the main loop |
+//! | watchdog | 250 ms, fed only from the main loop; the station's `Reboot` stops the feeding |
+//! | EEPROM | the settings block at address 0 (`labyrint_core::control::settings`): read at boot (a blank or damaged one gives the compiled-in robot's defaults, and the station is told which), written a byte a loop on "Save to robot" ([`eeprom`]) |
 //! | panic | motors off (duties 0), then the watchdog resets the chip |
 //!
 //! Stack measurement: at reset the free RAM between the end of `.bss` and the stack pointer is
@@ -35,12 +36,16 @@
 // with RUSTC_BOOTSTRAP for build-std.
 #![feature(abi_avr_interrupt)]
 
+mod eeprom;
+use eeprom::Eeprom;
+
 use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
 use core::cell::{Cell, RefCell};
 use labyrint_core::control::hal::{control_step, ChipStats, Hardware, PcLink};
 use labyrint_core::control::robot::io::built;
 use labyrint_core::control::robot::{MotorCommand, Params, Robot};
+use labyrint_core::control::settings;
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::link::sensor::{sensor_frame, SensorReader, SENSOR_SYNC};
 use labyrint_core::{Mission, SensorFrame, StopRule, Strategy};
@@ -280,12 +285,13 @@ fn main() -> ! {
     // RXCIE1, RXEN1.
     dp.USART1.ucsr1b().write(|w| unsafe { w.bits(0b1001_0000) });
 
-    let mut robot = Robot::new(
-        Mission::new(Strategy::Best, StopRule::Proven),
-        Params::default(),
-    );
+    // The settings saved on the robot, else the compiled-in robot's defaults (and why).
+    let defaults = Params::default();
+    let (params, source) = settings::decode(&Eeprom::read(&dp.EEPROM), defaults);
+    let mut robot = Robot::new(Mission::new(Strategy::Best, StopRule::Proven), params);
     // One map row a step: the whole map every 0.64 s, and no copy of it in RAM.
     let mut link = RemoteLink::new(1);
+    link.boot(defaults, source);
     // SAFETY: everything the interrupt touches is set up.
     unsafe { interrupt::enable() };
     let mut chip = Chip {
@@ -298,12 +304,21 @@ fn main() -> ! {
             reset_cause,
             ..ChipStats::default()
         },
+        eeprom: Eeprom::new(),
     };
     let mut last_period: Option<u32> = None;
     #[cfg(feature = "inject-overrun")]
     let mut ticks = 0u32;
     loop {
+        if link.reboot_requested() {
+            // The station asked for a reset: motors off, the settings written whole, then
+            // no more feeding of the watchdog (it resets the chip within 250 ms).
+            chip.set_motors(MotorCommand::default(), MotorCommand::default());
+            chip.eeprom.finish(&chip.dp.EEPROM);
+            loop {}
+        }
         avr_device::asm::wdr();
+        chip.eeprom.poll(&chip.dp.EEPROM);
         chip.drain_sensor_link();
         // Commands from the PC are carried out as they come.
         while let Some(b) = interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().pop()) {
@@ -366,6 +381,8 @@ struct Chip {
     stack: StackWatch,
     /// The whole-tick figures and the counts; `step_ticks` and `stack_free` filled per step.
     stats: ChipStats,
+    /// The settings block being written.
+    eeprom: Eeprom,
 }
 
 impl Chip {
@@ -450,7 +467,20 @@ impl Hardware for Chip {
         }
     }
 
+    /// Into the EEPROM, a byte a loop ([`Eeprom::poll`]).
+    fn store_settings(&mut self, block: &[u8; settings::LEN]) {
+        #[cfg(feature = "inject-corrupt-save")]
+        let block = &{
+            // Tests only: the block lands damaged, as after a write cut short.
+            let mut b = *block;
+            b[settings::LEN - 1] ^= 0x5A;
+            b
+        };
+        self.eeprom.start(block);
+    }
+
     fn chip_stats(&mut self) -> ChipStats {
+        self.stats.saving = self.eeprom.busy();
         self.stats.step_ticks = self.since(self.tick_start).min(u16::MAX as u32) as u16;
         self.stats.stack_free = self.stack.check();
         self.stats

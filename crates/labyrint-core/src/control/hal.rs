@@ -8,6 +8,7 @@
 
 use crate::control::robot::{Inputs, MotorCommand, Output, Robot};
 use crate::control::sensor::SensorFrame;
+use crate::control::settings::{self, Request};
 
 /// What the chip measured, for the telemetry: of this step so far, of the whole previous
 /// tick, and counts since reset. All 0 where there is no chip to measure.
@@ -37,6 +38,8 @@ pub struct ChipStats {
     pub sensor_corrupt: u16,
     /// Ticks since reset that came without a sensor-link frame.
     pub sensor_lost: u16,
+    /// A settings block is still being written to the EEPROM.
+    pub saving: bool,
 }
 
 /// The robot's end of the PC link, as one tick uses it.
@@ -55,6 +58,10 @@ pub trait PcLink {
         chip: ChipStats,
         send: impl FnMut(&[u8]),
     );
+    /// What the PC asked of the settings since the last call, once.
+    fn settings_request(&mut self) -> Option<Request> {
+        None
+    }
 }
 
 /// What the control module reads and drives.
@@ -71,6 +78,12 @@ pub trait Hardware {
     }
     /// Sends bytes over the PC link (one protocol frame at a time).
     fn send_pc(&mut self, bytes: &[u8]);
+    /// Keeps a settings block over a power cycle (the firmware: its EEPROM, a byte a tick);
+    /// [`control_step`] hands it the block of the settings in force when the PC asks to
+    /// save them, and a blank one when it asks for the defaults. Nowhere to keep it: nothing.
+    fn store_settings(&mut self, block: &[u8; settings::LEN]) {
+        let _ = block;
+    }
     /// What the chip measured (all 0 where there is no chip), read once a step, after the
     /// motors are set and before the telemetry is sent.
     fn chip_stats(&mut self) -> ChipStats {
@@ -89,6 +102,11 @@ pub fn control_step<H: Hardware, L: PcLink>(
 ) -> Option<Output> {
     while let Some(b) = hw.pc_byte() {
         link.receive(b, robot);
+    }
+    match link.settings_request() {
+        Some(Request::Save) => hw.store_settings(&settings::encode(robot.params())),
+        Some(Request::Restore) => hw.store_settings(&settings::BLANK),
+        None => {}
     }
     let Some(frame) = hw.sensor_frame().filter(|f| robot.plausible(f)) else {
         // Lost on the link, or late, or corrupted past the CRC into what cannot be: the next

@@ -9,12 +9,13 @@
 //!
 //! | module | holds | SPEC |
 //! | --- | --- | --- |
-//! | [`sensor`] | `SensorFrame`, sensor geometry (`D_MM`, `T_S_MS`), the ADC-to-mm tables | 3 |
+//! | [`sensor`] | `SensorFrame`, `Geometry` (the robot's `d`, side offset, encoder scale), `T_S_MS`, the ADC-to-mm tables | 3 |
 //! | [`checks`] | `SensorChecks`: IR readings checked for outliers (a change passes once confirmed), dead and stuck side sensors found and replaced, the goal confirmed | 3 |
-//! | [`pd`] | `pd(v, side, gains)`: `e_x`, `e_theta`, `u_max`, `u`; `apply(v, u)` | 4.2 |
+//! | [`pd`] | `pd(v, side, gains, geometry)`: `e_x`, `e_theta`, `u_max`, `u`; `apply(v, u)` | 4.2 |
 //! | [`junction`] | `JunctionDetector`: eqs. 2 and 3 against a threshold | 4.3 |
 //! | [`robot`] | `Robot::step(&Inputs) -> Output`: Mode, State, driving, turns, tasks, cell tracking | 4.1 |
 //! | [`hal`] | `Hardware`, `PcLink` and `control_step`: one tick | 5 |
+//! | [`settings`] | the settings kept over a power cycle: the EEPROM block (magic, version, CRC-16), what a blank or damaged one gives | 5 |
 
 pub mod checks;
 pub mod hal;
@@ -22,3 +23,4 @@ pub mod junction;
 pub mod pd;
 pub mod robot;
 pub mod sensor;
+pub mod settings;

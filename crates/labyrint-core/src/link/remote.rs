@@ -8,6 +8,7 @@
 use crate::control::hal::{ChipStats, PcLink};
 use crate::control::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Params, Robot};
 use crate::control::sensor::T_S_MS;
+use crate::control::settings::{Request, Source};
 use crate::mapping::mission::Phase;
 use crate::{Failure, Task};
 use labyrint_proto::{encode, Decoder, Drive, ToPc, ToRobot, MAX_FRAME, NO_CELL};
@@ -28,6 +29,15 @@ pub struct RemoteLink {
     last_gains: Option<(i16, i16, u16, u16)>,
     phase_ms: [u32; 5],
     last_phase: u8,
+    /// The robot's defaults (its description's), for "restore defaults".
+    defaults: Params,
+    /// Where the settings in force came from.
+    source: Source,
+    /// What the PC asked of the settings, not yet handed on.
+    request: Option<Request>,
+    /// The PC asked for a reset.
+    reboot: bool,
+    last_settings: Option<(Source, bool)>,
 }
 
 impl RemoteLink {
@@ -46,7 +56,29 @@ impl RemoteLink {
             last_gains: None,
             phase_ms: [0; 5],
             last_phase: 0,
+            defaults: Params::default(),
+            source: Source::Blank,
+            request: None,
+            reboot: false,
+            last_settings: None,
         }
+    }
+
+    /// At boot: the robot's defaults (those "restore defaults" goes back to) and where the
+    /// settings it started with came from ([`crate::control::settings::decode`]).
+    pub fn boot(&mut self, defaults: Params, source: Source) {
+        self.defaults = defaults;
+        self.source = source;
+    }
+
+    /// Where the settings in force came from.
+    pub fn settings_source(&self) -> Source {
+        self.source
+    }
+
+    /// Whether the PC asked for a reset (the firmware stops feeding its watchdog).
+    pub fn reboot_requested(&self) -> bool {
+        self.reboot
     }
 
     fn apply(&mut self, cmd: ToRobot, robot: &mut Robot) {
@@ -86,6 +118,16 @@ impl RemoteLink {
             ToRobot::StartMission => self.start_steps = PRESS_STEPS,
             ToRobot::PackageLoaded => self.loaded_steps = PRESS_STEPS,
             ToRobot::Heartbeat => {}
+            ToRobot::SaveSettings => {
+                self.request = Some(Request::Save);
+                self.source = Source::Saved;
+            }
+            ToRobot::RestoreDefaults => {
+                robot.set_params(self.defaults);
+                self.request = Some(Request::Restore);
+                self.source = Source::Restored;
+            }
+            ToRobot::Reboot => self.reboot = true,
         }
     }
 
@@ -98,6 +140,10 @@ impl RemoteLink {
 }
 
 impl PcLink for RemoteLink {
+    fn settings_request(&mut self) -> Option<Request> {
+        self.request.take()
+    }
+
     fn receive(&mut self, byte: u8, robot: &mut Robot) {
         if let Some(p) = self.decoder.push(byte) {
             self.apply(p.msg, robot);
@@ -225,6 +271,17 @@ impl PcLink for RemoteLink {
         }
         if now % 10 == 0 {
             self.frame(&ToPc::Heartbeat { t_ms: now * T_S_MS }, &mut send);
+        }
+        let settings = (self.source, chip.saving);
+        if self.last_settings != Some(settings) || now % 25 == 20 {
+            self.last_settings = Some(settings);
+            self.frame(
+                &ToPc::Settings {
+                    source: settings.0.code(),
+                    saving: settings.1,
+                },
+                &mut send,
+            );
         }
         if now % 25 == 5 {
             let s = self.decoder.stats();
