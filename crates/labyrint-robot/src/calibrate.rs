@@ -274,3 +274,128 @@ pub fn svg(points: &[Point], fit: &Fit, max_mm: u16) -> String {
     ));
     s
 }
+
+/// One sample of a recording for [`moves`]: time, both encoders (wrapping counters) and the
+/// gyro's rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sample {
+    /// ms since the recording started.
+    pub t_ms: u64,
+    /// Left encoder, ticks.
+    pub enc_left: u16,
+    /// Right encoder, ticks.
+    pub enc_right: u16,
+    /// Yaw rate, mrad/s.
+    pub gyro_mrad_s: i16,
+}
+
+/// The encoder scale and the track from two moves by hand, the way mazerunner-core's users
+/// calibrate: a straight push of a known length, then one full turn on the spot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Moves {
+    /// Wheel travel per tick, um: the push's length over the wheels' mean count.
+    pub um_per_tick: f64,
+    /// Distance between the wheels, mm: on a turn on the spot each wheel rolls `pi * track`.
+    pub track_mm: f64,
+    /// The gyro's turn over the full turn, against 2 pi (1.0: the gyro reads true). Taken
+    /// over the recording's samples, so only as good as their rate (5 Hz in a compact
+    /// recording while moving: a few per cent).
+    pub gyro_scale: f64,
+    /// The push: ticks of the left and right wheel.
+    pub push_ticks: (i64, i64),
+    /// The turn: ticks of the left and right wheel.
+    pub turn_ticks: (i64, i64),
+}
+
+/// A still spell this long ends a move, ms.
+pub const STILL_MS: u64 = 500;
+
+/// Finds the two moves in `samples` (the first straight move and the first turn on the spot
+/// after it, each ended by the wheels standing [`STILL_MS`]) and measures them; the push was
+/// `push_mm` long.
+///
+/// # Errors
+///
+/// No straight move, or no turn after it (naming what was found), a push too short to
+/// measure (under 100 ticks), or a turn the gyro puts outside 0.8 to 1.25 of a full one.
+pub fn moves(samples: &[Sample], push_mm: f64) -> Result<Moves, String> {
+    // Moves: runs of samples whose encoders change, ended by a still spell.
+    let mut moves: Vec<(usize, usize)> = Vec::new();
+    let mut start: Option<usize> = None;
+    let mut last_move_t = 0u64;
+    for i in 1..samples.len() {
+        let (a, b) = (samples[i - 1], samples[i]);
+        let moved = a.enc_left != b.enc_left || a.enc_right != b.enc_right;
+        if moved {
+            if start.is_none() {
+                start = Some(i - 1);
+            }
+            last_move_t = b.t_ms;
+        } else if let Some(s) = start {
+            if b.t_ms.saturating_sub(last_move_t) >= STILL_MS {
+                moves.push((s, i));
+                start = None;
+            }
+        }
+    }
+    if let Some(s) = start {
+        moves.push((s, samples.len() - 1));
+    }
+    let ticks = |(s, e): (usize, usize)| {
+        let (mut l, mut r) = (0i64, 0i64);
+        for w in samples[s..=e].windows(2) {
+            l += w[1].enc_left.wrapping_sub(w[0].enc_left) as i16 as i64;
+            r += w[1].enc_right.wrapping_sub(w[0].enc_right) as i16 as i64;
+        }
+        (l, r)
+    };
+    let kinds: Vec<((usize, usize), (i64, i64))> = moves.iter().map(|&m| (m, ticks(m))).collect();
+    let straight = |(l, r): (i64, i64)| (l - r).abs() * 5 < l.abs() + r.abs();
+    let turn = |(l, r): (i64, i64)| (l + r).abs() * 5 < l.abs() + r.abs();
+    let Some(p) = kinds.iter().position(|&(_, t)| straight(t)) else {
+        return Err(format!(
+            "no straight push found among {} moves (wheel ticks {:?}): push the robot straight, let it stand half a second, then turn it once on the spot",
+            kinds.len(),
+            kinds.iter().map(|k| k.1).collect::<Vec<_>>()
+        ));
+    };
+    let Some(q) = kinds
+        .iter()
+        .skip(p + 1)
+        .position(|&(_, t)| turn(t))
+        .map(|q| q + p + 1)
+    else {
+        return Err("no turn on the spot after the push (the wheels turning opposite ways)".into());
+    };
+    let push = kinds[p].1;
+    let mean_push = (push.0.abs() + push.1.abs()) as f64 / 2.0;
+    if mean_push < 100.0 {
+        return Err(format!(
+            "the push is {mean_push} ticks: too short to measure (push farther)"
+        ));
+    }
+    let um = push_mm * 1000.0 / mean_push;
+    let (turn_ticks, (s, e)) = (kinds[q].1, kinds[q].0);
+    let roll_mm = (turn_ticks.0.abs() + turn_ticks.1.abs()) as f64 / 2.0 * um / 1000.0;
+    let track = roll_mm / std::f64::consts::PI;
+    // The gyro over the turn: each sample's rate held until the next.
+    let mut yaw = 0.0;
+    for w in samples[s..=e].windows(2) {
+        yaw += w[0].gyro_mrad_s as f64 / 1000.0 * (w[1].t_ms - w[0].t_ms) as f64 / 1000.0;
+    }
+    let gyro_scale = yaw.abs() / std::f64::consts::TAU;
+    // A turn the gyro puts far from a full one was not one (or the gyro is far off).
+    if !(0.8..=1.25).contains(&gyro_scale) {
+        return Err(format!(
+            "the turn measured {:.0} degrees by the gyro: turn the robot once, a full 360 degrees",
+            yaw.abs().to_degrees()
+        ));
+    }
+    Ok(Moves {
+        um_per_tick: um,
+        track_mm: track,
+        gyro_scale,
+        push_ticks: push,
+        turn_ticks,
+    })
+}

@@ -200,3 +200,53 @@ fn bad_csvs_are_refused_with_their_line() {
     assert_eq!(e.at, Some((2, 1)), "{e}");
     assert!(e.message.contains("not falling"), "{e}");
 }
+
+#[test]
+fn two_moves_by_hand_give_the_encoder_scale_and_the_track() {
+    // A robot of 300 um a tick and a 150 mm track: pushed 500 mm, left standing, turned once
+    // to the left at 2 rad/s; samples at 5 Hz, as a compact recording keeps them.
+    let (um, track) = (300.0, 150.0);
+    let mut s = Vec::new();
+    let (mut l, mut r, mut t) = (0.0f64, 0.0f64, 0u64);
+    let mut push = |s: &mut Vec<calibrate::Sample>, dl: f64, dr: f64, rate: f64, n: u32| {
+        for _ in 0..n {
+            s.push(calibrate::Sample {
+                t_ms: t,
+                enc_left: (l.floor() as i64).rem_euclid(65536) as u16,
+                enc_right: (r.floor() as i64).rem_euclid(65536) as u16,
+                gyro_mrad_s: (rate * 1000.0) as i16,
+            });
+            l += dl;
+            r += dr;
+            t += 200;
+        }
+    };
+    push(&mut s, 0.0, 0.0, 0.0, 10);
+    // 500 mm in 25 samples.
+    let per = 500_000.0 / um / 25.0;
+    push(&mut s, per, per, 0.0, 25);
+    push(&mut s, 0.0, 0.0, 0.0, 10);
+    // One turn: each wheel rolls pi * track; at 2 rad/s it takes pi s, 15.7 samples.
+    let roll = std::f64::consts::PI * track * 1000.0 / um;
+    let n = (std::f64::consts::PI / 0.2).round() as u32;
+    push(
+        &mut s,
+        -roll / n as f64,
+        roll / n as f64,
+        std::f64::consts::TAU / (n as f64 * 0.2),
+        n,
+    );
+    push(&mut s, 0.0, 0.0, 0.0, 10);
+    let m = calibrate::moves(&s, 500.0).unwrap();
+    assert!((m.um_per_tick - um).abs() < um * 0.01, "{m:?}");
+    assert!((m.track_mm - track).abs() < track * 0.02, "{m:?}");
+    assert!((m.gyro_scale - 1.0).abs() < 0.05, "{m:?}");
+    // No turn: refused, saying so.
+    let e = calibrate::moves(&s[..45], 500.0).unwrap_err();
+    assert!(e.contains("no turn"), "{e}");
+    // A quarter of a turn is not a full one.
+    let e = calibrate::moves(&s[..50], 500.0).unwrap_err();
+    assert!(e.contains("full 360"), "{e}");
+    let e = calibrate::moves(&s[..5], 500.0).unwrap_err();
+    assert!(e.contains("no straight push"), "{e}");
+}

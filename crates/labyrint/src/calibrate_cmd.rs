@@ -15,6 +15,133 @@ use std::process::ExitCode;
 pub enum CalibrateCommand {
     /// Fit an IR sensor's table to measured pairs (distance in mm, raw ADC reading).
     Ir(IrArgs),
+    /// The encoder scale and the wheel track from a station recording of two moves by hand:
+    /// a straight push of a known length, a still half second, one full turn on the spot.
+    Moves(MovesArgs),
+}
+
+/// Options of `labyrint calibrate moves`.
+#[derive(Args)]
+pub struct MovesArgs {
+    /// The station recording (labyrint-recordings/*.jsonl).
+    #[arg(long, value_name = "FILE.jsonl")]
+    recording: PathBuf,
+    /// How far the robot was pushed, mm (measured with a rule), 100 to 5000.
+    #[arg(long, value_name = "MM", value_parser = push_mm)]
+    push_mm: f64,
+    #[command(flatten)]
+    robot: RobotArg,
+    /// Write the description with the measured encoder scale and track here.
+    #[arg(short = 'o', long = "output", value_name = "OUT.toml")]
+    output: Option<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+/// `--push-mm`: 100 to 5000 mm.
+fn push_mm(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s:?} is not a number"))?;
+    if (100.0..=5000.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{v} is out of range: 100 to 5000"))
+    }
+}
+
+#[derive(Serialize)]
+struct MovesReport {
+    recording: String,
+    samples: usize,
+    um_per_tick: f64,
+    track_mm: f64,
+    gyro_scale: f64,
+    push_ticks: (i64, i64),
+    turn_ticks: (i64, i64),
+    written_um_per_tick: u32,
+    written_track_mm: u32,
+    output: Option<String>,
+}
+
+fn moves(args: MovesArgs) -> Result<ExitCode, String> {
+    use labyrint_proto::ToPc;
+    use labyrint_station::record::{Entry, Recording};
+    let file = args.recording.display().to_string();
+    let rec = Recording::read(&args.recording)?;
+    let samples: Vec<calibrate::Sample> = rec
+        .entries
+        .iter()
+        .filter_map(|e| match e {
+            Entry::Robot {
+                t_ms,
+                msg:
+                    ToPc::Sensors {
+                        enc_left,
+                        enc_right,
+                        gyro_mrad_s,
+                        ..
+                    },
+            } => Some(calibrate::Sample {
+                t_ms: *t_ms,
+                enc_left: *enc_left,
+                enc_right: *enc_right,
+                gyro_mrad_s: *gyro_mrad_s,
+            }),
+            _ => None,
+        })
+        .collect();
+    let m = calibrate::moves(&samples, args.push_mm).map_err(|e| format!("{file}: {e}"))?;
+    let mut d = args.robot.load()?;
+    d.encoders.um_per_tick = m.um_per_tick.round() as u32;
+    d.body.track_mm = m.track_mm.round() as u32;
+    let text = d.to_toml();
+    if let Some(out) = &args.output {
+        let name = out.display().to_string();
+        labyrint_robot::Description::parse(&text, &name).map_err(|e| e.to_string())?;
+        std::fs::write(out, &text).map_err(|e| format!("{name}: cannot write: {e}"))?;
+    }
+    if args.json {
+        let rep = MovesReport {
+            recording: file,
+            samples: samples.len(),
+            um_per_tick: (m.um_per_tick * 10.0).round() / 10.0,
+            track_mm: (m.track_mm * 10.0).round() / 10.0,
+            gyro_scale: (m.gyro_scale * 1000.0).round() / 1000.0,
+            push_ticks: m.push_ticks,
+            turn_ticks: m.turn_ticks,
+            written_um_per_tick: d.encoders.um_per_tick,
+            written_track_mm: d.body.track_mm,
+            output: args.output.as_ref().map(|p| p.display().to_string()),
+        };
+        outln!(
+            "{}",
+            serde_json::to_string(&rep).map_err(|e| e.to_string())?
+        );
+    } else {
+        outln!("{file}: {} sensor samples", samples.len());
+        outln!(
+            "  push of {} mm: {} and {} ticks: {:.1} um a tick",
+            args.push_mm,
+            m.push_ticks.0,
+            m.push_ticks.1,
+            m.um_per_tick
+        );
+        outln!(
+            "  turn: {} and {} ticks: track {:.1} mm; the gyro read {:.1} % of a full turn",
+            m.turn_ticks.0,
+            m.turn_ticks.1,
+            m.track_mm,
+            m.gyro_scale * 100.0
+        );
+        match &args.output {
+            Some(p) => outln!("  written into {} (robot {:?})", p.display(), d.name),
+            None => outln!("  (not written: give -o OUT.toml)"),
+        }
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Options of `labyrint calibrate ir`.
@@ -57,6 +184,7 @@ struct Report<'a> {
 pub fn run(cmd: CalibrateCommand) -> Result<ExitCode, String> {
     match cmd {
         CalibrateCommand::Ir(args) => ir(args),
+        CalibrateCommand::Moves(args) => moves(args),
     }
 }
 

@@ -174,3 +174,70 @@ fn calibrate_ir_fits_measurements_into_a_description() {
         text(&out.stderr)
     );
 }
+
+#[test]
+fn calibrate_moves_reads_a_station_recording() {
+    let dir = temp("moves");
+    // A recording as the station writes it: a robot of 410 um a tick and a 160 mm track
+    // pushed 600 mm, left standing, turned once on the spot; the sensors at 5 Hz.
+    let (um, track) = (410.0f64, 160.0f64);
+    let mut lines = vec![r#"{"labyrint_recording":2,"source":"serial /dev/rfcomm0 at 250000 baud","started_unix_ms":0}"#.to_string()];
+    let (mut l, mut r, mut t) = (1000.0f64, 64000.0f64, 0u64);
+    let mut emit = |dl: f64, dr: f64, rate: i32, n: u32, lines: &mut Vec<String>| {
+        for _ in 0..n {
+            lines.push(format!(
+                r#"{{"t_ms":{t},"from":"robot","msg":{{"Sensors":{{"side_mm":[100,100,100,100],"front_mm":800,"gyro_mrad_s":{rate},"enc_left":{},"enc_right":{},"on_goal":false}}}}}}"#,
+                (l.floor() as i64).rem_euclid(65536),
+                (r.floor() as i64).rem_euclid(65536)
+            ));
+            l += dl;
+            r += dr;
+            t += 200;
+        }
+    };
+    emit(0.0, 0.0, 0, 10, &mut lines);
+    let per = 600_000.0 / um / 30.0;
+    emit(per, per, 0, 30, &mut lines);
+    emit(0.0, 0.0, 0, 10, &mut lines);
+    let roll = std::f64::consts::PI * track * 1000.0 / um / 20.0;
+    emit(roll, -roll, -1571, 20, &mut lines);
+    emit(0.0, 0.0, 0, 10, &mut lines);
+    lines.push(r#"{"t_ms":20000,"from":"station","msg":"Heartbeat"}"#.into());
+    let rec = dir.join("session.jsonl");
+    std::fs::write(&rec, lines.join("\n") + "\n").unwrap();
+    let out_toml = dir.join("mine.toml");
+    let out = labyrint(&[
+        "calibrate",
+        "moves",
+        "--recording",
+        rec.to_str().unwrap(),
+        "--push-mm",
+        "600",
+        "-o",
+        out_toml.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["written_um_per_tick"], 410, "{v}");
+    assert_eq!(v["written_track_mm"], 160, "{v}");
+    let g = v["gyro_scale"].as_f64().unwrap();
+    assert!((g - 1.0).abs() < 0.02, "{v}");
+    let out = labyrint(&["robot", "check", out_toml.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    // A push out of range is refused when the command line is read.
+    let out = labyrint(&[
+        "calibrate",
+        "moves",
+        "--recording",
+        rec.to_str().unwrap(),
+        "--push-mm",
+        "20",
+    ]);
+    assert!(!out.status.success());
+    assert!(
+        text(&out.stderr).contains("out of range"),
+        "{}",
+        text(&out.stderr)
+    );
+}
