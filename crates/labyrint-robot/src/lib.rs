@@ -244,6 +244,20 @@ impl Description {
         }
     }
 
+    /// One line of what the robot is, for reports and the station: `"narrow" (200 x 150 mm,
+    /// track 130 mm, d = 90 mm, motors 400 mm/s)`.
+    pub fn summary(&self) -> String {
+        format!(
+            "{:?} ({} x {} mm, track {} mm, d = {} mm, motors {} mm/s)",
+            self.name,
+            self.body.length_mm,
+            self.body.width_mm,
+            self.body.track_mm,
+            self.sensors.side.spacing_mm,
+            self.motors.top_speed_mm_s
+        )
+    }
+
     /// The seed's eq. 4 bound on the speed, mm/s: `d / T_s`.
     pub fn eq4_limit_mm_s(&self) -> u32 {
         self.sensors.side.spacing_mm * 1000 / labyrint_core::control::sensor::T_S_MS

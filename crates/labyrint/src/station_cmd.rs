@@ -130,9 +130,9 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             let robot = args.robot.apply(&mut cfg)?;
             (
                 format!(
-                    "firmware {} in simavr, robot {:?}, on {name}",
+                    "firmware {} in simavr, robot {}, on {name}",
                     args.elf.display(),
-                    robot.name
+                    robot.summary()
                 ),
                 firmware_link(maze, cfg, args.elf.clone())?,
             )
@@ -145,7 +145,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             };
             let robot = args.robot.apply(&mut cfg)?;
             (
-                format!("simulated robot {:?} on {name}", robot.name),
+                format!("simulated robot {} on {name}", robot.summary()),
                 link::simulated(maze, cfg, args.time_scale),
             )
         }
