@@ -184,6 +184,23 @@ async fn station_in_headless_chromium() {
         .as_u64()
         .unwrap();
 
+    // 1b. The robot says where its settings came from; "Save to robot" keeps them on it.
+    wait_for(
+        &c,
+        "return document.getElementById('settings').textContent === 'defaults (nothing saved)'",
+        10,
+        "the settings' source shown",
+    )
+    .await;
+    click(&c, "save").await;
+    wait_for(
+        &c,
+        "return document.getElementById('settings').textContent === 'saved on the robot'",
+        10,
+        "Save to robot heard by the robot",
+    )
+    .await;
+
     // 2. A mission started from the page updates the map.
     click(&c, "start").await;
     wait_for(
