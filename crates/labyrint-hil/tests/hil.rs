@@ -20,18 +20,8 @@ const TICK_BUDGET_CYCLES: u64 = 200_000;
 /// Static RAM and peak stack together.
 const RAM_BUDGET_BYTES: u32 = 8 * 1024;
 
-fn firmware(profile: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../firmware/target/avr-none")
-        .join(profile)
-        .join("labyrint-firmware.elf");
-    assert!(
-        p.is_file(),
-        "firmware ELF missing at {}: run `cargo xtask firmware` first",
-        p.display()
-    );
-    p
-}
+mod common;
+use common::firmware;
 
 fn elf() -> PathBuf {
     firmware("release")

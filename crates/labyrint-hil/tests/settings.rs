@@ -10,20 +10,10 @@ use labyrint_hil::Session;
 use labyrint_maze::{parse_file, Maze};
 use labyrint_proto::{encode, Decoder, ToPc, ToRobot, MAX_FRAME};
 use labyrint_sim::physics::Config;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn firmware(profile: &str) -> PathBuf {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../firmware/target/avr-none")
-        .join(profile)
-        .join("labyrint-firmware.elf");
-    assert!(
-        p.is_file(),
-        "firmware ELF missing at {}: run `cargo xtask firmware` first",
-        p.display()
-    );
-    p
-}
+mod common;
+use common::firmware;
 
 fn maze() -> Maze {
     let file =
