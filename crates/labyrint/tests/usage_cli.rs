@@ -113,14 +113,16 @@ fn numeric_options_are_checked_against_their_ranges() {
     );
     // `--speed` means mm/s, and only that: the station's factor has its own name.
     refused(&["station", "--speed", "4"], "--speed");
-    // The ranges and defaults are in --help.
+    // The ranges and defaults are in --help (the gains and the speed the robot
+    // description's).
     let help = text(&labyrint(&["run", "--help"]).stdout);
     for says in [
         "50 to 600",
-        "[default: 300]",
+        "300 for the built-in robot",
         "0 to 1200",
-        "[default: 320]",
+        "320 for the built-in robot",
         "0 to 0.3",
+        "--robot <FILE.toml>",
     ] {
         assert!(help.contains(says), "run --help lacks {says:?}");
     }
