@@ -61,6 +61,17 @@ impl Geometry {
     /// The encoder resolutions it is made for, um per tick.
     pub const UM_PER_TICK: core::ops::RangeInclusive<u16> = 50..=5000;
 
+    /// Twice the sensor spacing, mm, at least 1: the divisor that turns a pair's `e_theta`
+    /// (mm) into an angle (a `d` of 0 never divides by zero).
+    pub const fn two_d_mm(self) -> i32 {
+        let d = 2 * self.d_mm as i32;
+        if d > 0 {
+            d
+        } else {
+            1
+        }
+    }
+
     /// Half the sensor spacing, mm: how far before and behind the centre a side sensor sits.
     pub const fn half_d_mm(self) -> i32 {
         self.d_mm as i32 / 2

@@ -156,7 +156,7 @@ impl Robot {
             // Up to some 30 degrees; more is no wall beside a straight corridor.
             if e.abs() <= 140 {
                 self.yaw_goal_mrad =
-                    self.track.yaw_mrad + e * 1000 / (2 * self.params.geometry().d_mm as i32);
+                    self.track.yaw_mrad + e * 1000 / self.params.geometry().two_d_mm();
                 // Held off the corridor's heading, the robot has drifted off its line too.
                 self.anchor.knocked = true;
             }

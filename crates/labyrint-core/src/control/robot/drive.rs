@@ -197,8 +197,7 @@ impl Robot {
             // angle lags the gyro's by 40 mrad; under 0.2 rad/s, by 8 at most.
             let slow = self.track.rate_mrad_s(f).abs() < SLOW_TURN_MRAD_S;
             if walls_angle && slow && self.quiet >= 3 && terms.e_theta.abs() < 40 {
-                let corridor =
-                    self.track.yaw_mrad + terms.e_theta * 1000 / (2 * p.geometry().d_mm as i32);
+                let corridor = self.track.yaw_mrad + terms.e_theta * 1000 / p.geometry().two_d_mm();
                 self.yaw_goal_mrad += (corridor - self.yaw_goal_mrad) / 8;
             }
             terms.u

@@ -216,8 +216,9 @@ impl Robot {
             e.measured += 1;
             if e.measured == MEASURE_TICKS {
                 let n = MEASURE_TICKS as i32;
-                e.base = yaw
-                    .saturating_add(e.sum_diff * 1000 / (n * self.params.geometry().d_mm as i32));
+                e.base = yaw.saturating_add(
+                    e.sum_diff * 1000 / (n * self.params.geometry().d_mm as i32).max(1),
+                );
                 let gap_mm = (200 - e.sum_mean / n + GAP_BIAS_MM).clamp(2, 40);
                 e.gap_um = gap_mm * 1000;
                 e.left_um = (100 - gap_mm) * 1000;

@@ -146,7 +146,7 @@ impl Robot {
         // reading and not yet found so (30 degrees let one turn a robot into a wall).
         if e_theta.abs() <= ALIGN_MAX_MM {
             self.yaw_goal_mrad =
-                self.track.yaw_mrad + e_theta * 1000 / (2 * self.params.geometry().d_mm as i32);
+                self.track.yaw_mrad + e_theta * 1000 / self.params.geometry().two_d_mm();
         }
     }
 }
