@@ -203,7 +203,16 @@ impl Description {
     /// The file cannot be read, or [`Description::parse`]'s.
     pub fn load(path: &std::path::Path) -> Result<Description, Error> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(&file, &e))?;
+        let bytes = std::fs::read(path).map_err(|e| Error::io(&file, &e))?;
+        let not_text = || Error {
+            file: file.clone(),
+            at: None,
+            message: "not a text file (a robot description is TOML text)".into(),
+        };
+        if bytes.contains(&0) {
+            return Err(not_text());
+        }
+        let text = String::from_utf8(bytes).map_err(|_| not_text())?;
         Description::parse(&text, &file)
     }
 

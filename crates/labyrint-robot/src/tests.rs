@@ -250,3 +250,12 @@ fn two_moves_by_hand_give_the_encoder_scale_and_the_track() {
     let e = calibrate::moves(&s[..5], 500.0).unwrap_err();
     assert!(e.contains("no straight push"), "{e}");
 }
+
+#[test]
+fn a_binary_file_is_not_a_description() {
+    let p = std::env::temp_dir().join(format!("labyrint-robot-bin-{}.toml", std::process::id()));
+    std::fs::write(&p, [0u8, 159, 146, 150]).unwrap();
+    let e = Description::load(&p).unwrap_err();
+    assert!(e.message.contains("not a text file"), "{e}");
+    let _ = std::fs::remove_file(&p);
+}
