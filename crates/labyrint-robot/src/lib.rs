@@ -200,7 +200,7 @@ impl Description {
     ///
     /// # Errors
     ///
-    /// The file cannot be read, or [`Description::parse`]'s.
+    /// The file cannot be read or is not text, or [`Description::parse`]'s.
     pub fn load(path: &std::path::Path) -> Result<Description, Error> {
         let file = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| Error::io(&file, &e))?;
