@@ -38,6 +38,14 @@ fn robot_check_takes_the_robots_and_places_what_it_refuses() {
         );
     }
     let dir = temp("check");
+    // `robot show` prints a description the tools read back.
+    let out = labyrint(&["robot", "show"]);
+    assert!(out.status.success());
+    let shown = dir.join("shown.toml");
+    std::fs::write(&shown, &out.stdout).unwrap();
+    let out = labyrint(&["robot", "check", shown.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(text(&out.stdout).contains("robot \"default\""));
     let default = std::fs::read_to_string(robots().join("default.toml")).unwrap();
     let bad = dir.join("bad.toml");
     // An unknown key, at its line.
