@@ -26,7 +26,8 @@ pub struct ContestArgs {
     /// the noise and the motors' mismatch.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Cruise speed, mm/s, 50 to 600 [default: the robot's, 300 for the built-in robot].
+    /// Cruise speed, mm/s, 50 to the robot's wheels' speed at full duty (600 for the
+    /// built-in robot) [default: the robot's, 300 for the built-in robot].
     #[arg(long, value_parser = options::speed)]
     speed: Option<u32>,
     /// Motor gain mismatch, 0 to 0.3.

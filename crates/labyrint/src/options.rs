@@ -67,7 +67,8 @@ pub fn seeds(s: &str) -> Result<u64, String> {
     int(s, *SEEDS.start() as i64..=*SEEDS.end() as i64).map(|v| v as u64)
 }
 
-/// `--speed` (cruise speed, mm/s), in [`Params::SPEED_MM_S`]: above the motors' top speed
+/// `--speed` (cruise speed, mm/s), in [`Params::SPEED_MM_S`] (any robot's); the robot's own
+/// top speed is checked once its description is read (`robot_cmd::speed_within`): above it
 /// the robot could not follow its own reference.
 pub fn speed(s: &str) -> Result<u32, String> {
     let r = Params::SPEED_MM_S;

@@ -36,7 +36,8 @@ pub struct RunArgs {
     /// K_D of the PD law, Q8, 0 to 2400 [default: the robot's, 600 for the built-in robot].
     #[arg(long, value_parser = options::kd)]
     kd: Option<i16>,
-    /// Cruise speed, mm/s, 50 to 600 (the wheels' speed at full duty) [default: the
+    /// Cruise speed, mm/s, 50 to the robot's wheels' speed at full duty (600 for the
+    /// built-in robot) [default: the
     /// robot's, 300 for the built-in robot].
     #[arg(long, value_parser = options::speed)]
     speed: Option<u32>,

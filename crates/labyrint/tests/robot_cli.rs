@@ -104,6 +104,19 @@ fn a_run_names_its_robot_and_follows_it() {
         "{}",
         text(&out.stderr)
     );
+    // A robot with faster motors may be set faster than the built-in robot's 600 mm/s.
+    let large = robots().join("large.toml");
+    let out = labyrint(&[
+        "run",
+        "--robot",
+        large.to_str().unwrap(),
+        "--speed",
+        "700",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["speed_mm_s"], 700);
     // The text report names it too.
     let out = labyrint(&["run", "--robot", f.to_str().unwrap()]);
     assert!(

@@ -90,9 +90,15 @@ fn a_closed_pipe_ends_a_command_quietly() {
 
 #[test]
 fn numeric_options_are_checked_against_their_ranges() {
-    refused(&["run", "--speed", "0"], "out of range: 50 to 600");
-    refused(&["run", "--speed", "20"], "out of range: 50 to 600");
-    refused(&["run", "--speed", "601"], "out of range: 50 to 600");
+    refused(&["run", "--speed", "0"], "out of range: 50 to 3000");
+    refused(&["run", "--speed", "20"], "out of range: 50 to 3000");
+    // Above the robot's own motors: refused once its description is read, naming them.
+    for cmd in ["run", "contest"] {
+        let out = labyrint(&[cmd, "--speed", "601"]);
+        let err = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{cmd}: {err}");
+        assert!(err.contains("has motors of 600 mm/s"), "{cmd}: {err}");
+    }
     refused(&["run", "--speed", "10000000"], "out of range");
     refused(&["run", "--mismatch", "5"], "out of range: 0 to 0.3");
     refused(&["run", "--mismatch=-1"], "out of range: 0 to 0.3");
@@ -117,7 +123,7 @@ fn numeric_options_are_checked_against_their_ranges() {
     // description's).
     let help = text(&labyrint(&["run", "--help"]).stdout);
     for says in [
-        "50 to 600",
+        "50 to the robot's wheels' speed at full duty (600 for the",
         "300 for the built-in robot",
         "0 to 1200",
         "320 for the built-in robot",

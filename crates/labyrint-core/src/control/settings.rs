@@ -121,7 +121,7 @@ pub fn decode(b: &[u8; LEN], defaults: Params) -> (Params, Source) {
     // either.
     let sane = Params::K_P.contains(&p.gains.k_p)
         && Params::K_D.contains(&p.gains.k_d)
-        && Params::SPEED_MM_S.contains(&p.speed_mm_s)
+        && defaults.speed_range().contains(&p.speed_mm_s)
         && p.accel_mm_s2 > 0
         && p.brake_mm_s2 > 0
         && p.junction_mm_s > 0

@@ -106,7 +106,7 @@ impl RemoteLink {
                 p.gains.k_d = k_d;
                 robot.set_params(p);
             }
-            ToRobot::SetSpeed { mm_s } if Params::SPEED_MM_S.contains(&(mm_s as u32)) => {
+            ToRobot::SetSpeed { mm_s } if p.speed_range().contains(&(mm_s as u32)) => {
                 p.speed_mm_s = mm_s as u32;
                 robot.set_params(p);
             }

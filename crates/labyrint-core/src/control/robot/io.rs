@@ -52,10 +52,17 @@ pub struct Params {
 }
 
 impl Params {
-    /// The cruise speeds a user may set, mm/s. Below 50 mm/s a wall edge changes the side
-    /// readings too slowly for the junction detector's rate threshold (`--speed 20` saw no
-    /// goal); above the wheels' speed at full duty (600 mm/s) the motors cannot follow.
-    pub const SPEED_MM_S: core::ops::RangeInclusive<u32> = 50..=600;
+    /// The cruise speeds any robot may be set to, mm/s: from 50 (below it a wall edge changes
+    /// the side readings too slowly for the junction detector's rate threshold: `--speed 20`
+    /// saw no goal) to the fastest motors a robot description may give. One robot's own
+    /// range ends at its wheels' speed at full duty ([`Params::speed_range`]).
+    pub const SPEED_MM_S: core::ops::RangeInclusive<u32> = 50..=3000;
+
+    /// The cruise speeds this robot may be set to, mm/s: from 50 to its wheels' speed at full
+    /// duty (600 for the built-in robot), above which the motors cannot follow.
+    pub fn speed_range(&self) -> core::ops::RangeInclusive<u32> {
+        *Self::SPEED_MM_S.start()..=self.full_speed_mm_s.min(*Self::SPEED_MM_S.end())
+    }
     /// The K_P a user may set, Q8 (as the station's slider).
     pub const K_P: core::ops::RangeInclusive<i16> = 0..=1200;
     /// The K_D a user may set, Q8 (as the station's slider).
