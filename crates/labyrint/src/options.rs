@@ -116,8 +116,10 @@ mod tests {
         assert!(noise("-1").is_err());
         assert!(noise("inf").is_err());
         assert_eq!(seeds("0").unwrap_err(), "0 is out of range: 1 to 1000");
+        // Any robot's range here; the robot's own top speed is checked with its description.
         assert_eq!(speed("600"), Ok(600));
-        assert!(speed("601").is_err());
+        assert_eq!(speed("3000"), Ok(3000));
+        assert!(speed("3001").is_err());
         assert!(speed("20").is_err());
         assert!(speed("10000000").is_err());
         assert!(kp("-1").is_err());
