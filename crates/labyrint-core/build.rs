@@ -21,8 +21,6 @@ fn main() {
         Err(_) => "/// No robot compiled in: the geometry is `Params`' own field.\n\
                    pub const BUILT: Option<Params> = None;\n\
                    /// No robot compiled in.\n\
-                   pub const BUILT_NAME: Option<&str> = None;\n\
-                   /// No robot compiled in.\n\
                    pub const BUILT_UBRR: Option<(u16, u16)> = None;\n"
             .to_string(),
     };

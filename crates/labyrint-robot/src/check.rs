@@ -74,14 +74,16 @@ pub(crate) fn parse(text: &str, file: &str) -> Result<Description, Error> {
         let msg = e.message().trim().to_string();
         err(e.span().map(|s| s.start), msg)
     })?;
-    let doc =
-        DeTable::parse(text).map_err(|e| err(e.span().map(|s| s.start), e.message().into()))?;
-    let doc = doc.get_ref();
-    if let Some((path, message)) = problems(&d).into_iter().next() {
-        let keys: Vec<&str> = path.split('.').collect();
-        return Err(err(value_at(doc, &keys), format!("{path}: {message}")));
-    }
-    Ok(d)
+    let Some((path, message)) = problems(&d).into_iter().next() else {
+        return Ok(d);
+    };
+    // Only a refused value needs the document's spans: read again for its place (the text
+    // parsed once already, so this parse does not fail).
+    let keys: Vec<&str> = path.split('.').collect();
+    let at = DeTable::parse(text)
+        .ok()
+        .and_then(|doc| value_at(doc.get_ref(), &keys));
+    Err(err(at, format!("{path}: {message}")))
 }
 
 /// `v` against `lo..=hi`: the problem, if out of it.

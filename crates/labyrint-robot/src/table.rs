@@ -75,15 +75,8 @@ pub fn pairs(t: &[u16; 33]) -> Vec<[u32; 2]> {
         .collect()
 }
 
-/// The distance for reading `adc`, mm: the sensor module's lookup (linear between the
-/// breakpoints, in integers, as `labyrint_core::control::sensor::side_mm` does).
-pub fn lookup(t: &[u16; 33], adc: u16) -> u16 {
-    let adc = adc.min(1023) as u32;
-    let i = (adc / 32) as usize;
-    let f = adc % 32;
-    let (a, b) = (t[i] as u32, t[i + 1] as u32);
-    ((a * (32 - f) + b * f) / 32) as u16
-}
+/// The distance for reading `adc`, mm: the sensor module's lookup (the core's own).
+pub use labyrint_core::control::sensor::lookup;
 
 /// The reading (as a real ADC value, 0 to 1023) that the table turns into `mm`: the
 /// inverse of [`lookup`] on the table's falling part. Nearer than the table's nearest

@@ -4,7 +4,7 @@
 
 use labyrint_core::control::hal::{ChipStats, PcLink};
 use labyrint_core::control::robot::Robot;
-use labyrint_core::control::settings::{self, Request, Source};
+use labyrint_core::control::settings::Source;
 use labyrint_core::link::remote::RemoteLink;
 use labyrint_core::Mission;
 use labyrint_maze::Maze;
@@ -18,8 +18,6 @@ pub struct SimRobot<'a> {
     world: World<'a>,
     robot: Robot,
     link: RemoteLink,
-    /// What "Save to robot" kept (the simulated robot's EEPROM; a blank one at the start).
-    saved: [u8; settings::LEN],
 }
 
 impl<'a> SimRobot<'a> {
@@ -36,13 +34,7 @@ impl<'a> SimRobot<'a> {
             world: World::new(maze, &cfg),
             robot: Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params),
             link,
-            saved: settings::BLANK,
         }
-    }
-
-    /// What the simulated robot keeps over a power cycle (its EEPROM).
-    pub fn saved(&self) -> &[u8; settings::LEN] {
-        &self.saved
     }
 
     /// The control module (for tests).
@@ -57,11 +49,10 @@ impl<'a> SimRobot<'a> {
         for &b in rx {
             self.link.receive(b, &mut self.robot);
         }
-        match self.link.settings_request() {
-            Some(Request::Save) => self.saved = settings::encode(self.robot.params()),
-            Some(Request::Restore) => self.saved = settings::BLANK,
-            None => {}
-        }
+        // The simulated robot has no EEPROM and no power cycle: "Save to robot" and
+        // "Restore defaults" change what it says of its settings (and the defaults come
+        // back), nothing is kept beyond the session.
+        let _ = self.link.settings_request();
         let mut inputs = self.world.inputs();
         let (start, loaded) = self.link.buttons();
         inputs.start = start;

@@ -97,11 +97,8 @@ fn moves(args: MovesArgs) -> Result<ExitCode, String> {
     let mut d = args.robot.load()?;
     d.encoders.um_per_tick = m.um_per_tick.round() as u32;
     d.body.track_mm = m.track_mm.round() as u32;
-    let text = d.to_toml();
     if let Some(out) = &args.output {
-        let name = out.display().to_string();
-        labyrint_robot::Description::parse(&text, &name).map_err(|e| e.to_string())?;
-        std::fs::write(out, &text).map_err(|e| format!("{name}: cannot write: {e}"))?;
+        write_description(&d, out)?;
     }
     if args.json {
         let rep = MovesReport {
@@ -180,6 +177,14 @@ struct Report<'a> {
     output: Option<String>,
 }
 
+/// Writes `d` to `out`, once it reads back through the same checks as any description.
+fn write_description(d: &labyrint_robot::Description, out: &std::path::Path) -> Result<(), String> {
+    let name = out.display().to_string();
+    let text = d.to_toml();
+    labyrint_robot::Description::parse(&text, &name).map_err(|e| e.to_string())?;
+    std::fs::write(out, &text).map_err(|e| format!("{name}: cannot write: {e}"))
+}
+
 /// Runs `labyrint calibrate ...`.
 pub fn run(cmd: CalibrateCommand) -> Result<ExitCode, String> {
     match cmd {
@@ -209,12 +214,8 @@ fn ir(args: IrArgs) -> Result<ExitCode, String> {
         d.sensors.front.table = pairs.clone();
         d.sensors.front.curve = curve;
     }
-    // What is written must read back: the same checks as any description.
-    let text_out = d.to_toml();
     if let Some(out) = &args.output {
-        let name = out.display().to_string();
-        labyrint_robot::Description::parse(&text_out, &name).map_err(|e| e.to_string())?;
-        std::fs::write(out, &text_out).map_err(|e| format!("{name}: cannot write: {e}"))?;
+        write_description(&d, out)?;
     }
     let picture = args.svg.as_ref().map(|p| {
         std::fs::write(p, calibrate::svg(&points, &fit, max))

@@ -155,7 +155,8 @@ pub fn run(cmd: RobotCommand) -> Result<ExitCode, String> {
 ///
 /// Above the description's top speed, naming both.
 pub fn speed_within(d: &Description, speed_mm_s: u32) -> Result<(), String> {
-    if speed_mm_s > d.motors.top_speed_mm_s {
+    // The control module's own rule (the link's `SetSpeed` is held to it too).
+    if !d.params().speed_range().contains(&speed_mm_s) {
         Err(format!(
             "--speed {speed_mm_s}: robot {:?} has motors of {} mm/s at full duty",
             d.name, d.motors.top_speed_mm_s

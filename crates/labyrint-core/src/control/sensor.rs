@@ -156,7 +156,9 @@ pub const SIDE_TABLE: [u16; 33] = table(SIDE_K, SIDE_C, SIDE_MAX_MM);
 /// Front sensor table.
 pub const FRONT_TABLE: [u16; 33] = table(FRONT_K, FRONT_C, FRONT_MAX_MM);
 
-fn lookup(t: &[u16; 33], adc: u16) -> u16 {
+/// The distance for reading `adc` by table `t` (breakpoints at ADC 0, 32, ..., 1024), mm:
+/// linear between the two breakpoints, in integers. The sensor module's linearisation.
+pub fn lookup(t: &[u16; 33], adc: u16) -> u16 {
     let adc = adc.min(1023) as u32;
     let i = (adc / 32) as usize;
     let f = adc % 32;

@@ -52,16 +52,6 @@ impl Source {
             _ => None,
         }
     }
-
-    /// Its name, as the station shows it.
-    pub const fn name(self) -> &'static str {
-        match self {
-            Source::Blank => "defaults (nothing saved)",
-            Source::Saved => "saved on the robot",
-            Source::Corrupt => "defaults (the saved settings were damaged)",
-            Source::Restored => "defaults (restored)",
-        }
-    }
 }
 
 /// What the station asked the robot to do with its settings.

@@ -71,11 +71,6 @@ impl RemoteLink {
         self.source = source;
     }
 
-    /// Where the settings in force came from.
-    pub fn settings_source(&self) -> Source {
-        self.source
-    }
-
     /// Whether the PC asked for a reset (the firmware stops feeding its watchdog).
     pub fn reboot_requested(&self) -> bool {
         self.reboot

@@ -181,7 +181,7 @@ impl Robot {
             } else if rw && whole(2, 3) {
                 2 * (h1 - h2)
             } else {
-                2 * p.geometry().d_mm as i32 * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
+                p.geometry().two_d_mm() * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
             };
             terms = terms.with_angle(e_theta, p.gains);
         }

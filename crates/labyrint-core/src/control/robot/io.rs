@@ -67,23 +67,21 @@ impl Params {
     pub const K_P: core::ops::RangeInclusive<i16> = 0..=1200;
     /// The K_D a user may set, Q8 (as the station's slider).
     pub const K_D: core::ops::RangeInclusive<i16> = 0..=2400;
-}
 
-/// The robot compiled in (the firmware's, see the crate's `build.rs`): `BUILT`, its settings,
-/// and `BUILT_NAME`, its description's name; `None` on the PC.
-pub mod built {
-    #[allow(unused_imports)] // used by a compiled-in robot's constants
-    use super::{Gains, Geometry, Params};
-    include!(concat!(env!("OUT_DIR"), "/robot.rs"));
-}
-
-impl Params {
     /// The robot's geometry: the compiled-in robot's as a constant where there is one (on the
     /// chip: the step then multiplies and divides by constants), else this field.
     #[inline(always)]
     pub fn geometry(&self) -> Geometry {
         geometry(self.geometry)
     }
+}
+
+/// The robot compiled in (the firmware's, see the crate's `build.rs`): `BUILT`, its settings,
+/// and `BUILT_UBRR`, its links' baud-rate registers; `None` on the PC.
+pub mod built {
+    #[allow(unused_imports)] // used by a compiled-in robot's constants
+    use super::{Gains, Geometry, Params};
+    include!(concat!(env!("OUT_DIR"), "/robot.rs"));
 }
 
 /// `g`, or the compiled-in robot's geometry as a constant where there is one (for code out

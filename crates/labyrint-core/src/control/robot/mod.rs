@@ -331,9 +331,7 @@ impl Robot {
 
     /// One control step: a frame in, two motor commands and telemetry out.
     pub fn step(&mut self, inputs: &Inputs) -> Output {
-        let (rate, ds_um) = self
-            .track
-            .update(&inputs.frame, self.params.geometry().um_per_tick);
+        let (rate, ds_um) = self.track.update(&inputs.frame, self.params.geometry());
         // Standing still on the way (after a stop, a turn's settling, a decision, the
         // pick-up): the gyro reads its bias; after a few ticks, once the wheels have run down.
         // (Motors off since the last tick, and a reading within the gyro's noise of the bias:

@@ -74,12 +74,7 @@ impl Tracking {
     /// One frame's encoders and gyro: `s` and the yaw advanced. Returns the yaw rate less
     /// the gyro's bias, mrad/s, and the forward travel since the last frame, um.
     #[inline(never)] // out of line on the chip: see `control::robot`
-    pub(super) fn update(&mut self, f: &SensorFrame, um_per_tick: u16) -> (i32, i32) {
-        let um_per_tick = super::io::geometry(Geometry {
-            um_per_tick,
-            ..Geometry::DEFAULT
-        })
-        .um_per_tick;
+    pub(super) fn update(&mut self, f: &SensorFrame, geo: Geometry) -> (i32, i32) {
         // Odometry: distance along the track from the encoders' mean.
         let (dl, dr) = match self.last_enc.replace((f.enc_left, f.enc_right)) {
             Some((l, r)) => (
@@ -89,7 +84,7 @@ impl Tracking {
             None => (0, 0),
         };
         self.last_gyro = Some(f.gyro_mrad_s);
-        let um = um_per_tick as i32;
+        let um = super::io::geometry(geo).um_per_tick as i32;
         let ds = (dl + dr) * um / 2;
         // Saturating: a robot pushed about for ever, or a garbage encoder, never overflows.
         self.s_um = self.s_um.saturating_add(ds);
@@ -333,7 +328,7 @@ mod tests {
         }
         t.start();
         for k in 0..3000 {
-            t.update(&gyro(12 + (k % 2) as i16), Geometry::DEFAULT.um_per_tick);
+            t.update(&gyro(12 + (k % 2) as i16), Geometry::DEFAULT);
         }
         // A minute at rest: under 5 mrad (a bias in whole mrad/s drifted 30).
         assert!(t.yaw_mrad.abs() < 5, "{} mrad", t.yaw_mrad);
