@@ -116,6 +116,13 @@ fn listen_on(listen: Option<&str>, port: u16) -> Result<(SocketAddr, Option<Stri
 /// Runs `labyrint station`.
 pub fn station(args: StationArgs) -> Result<ExitCode, String> {
     let (listen, token) = listen_on(args.listen.as_deref(), args.port)?;
+    if args.serial.is_some() && args.robot.robot.is_some() {
+        return Err(
+            "--robot describes a simulated robot: a real one on --serial is the one \
+                    its firmware was built for (cargo xtask firmware --robot FILE)"
+                .into(),
+        );
+    }
     let (name, link) = match &args.serial {
         Some(path) => (
             format!("serial {path} at {} baud", args.baud),
