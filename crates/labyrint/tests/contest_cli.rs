@@ -89,6 +89,12 @@ fn the_contest_with_another_robot_is_that_robot_s() {
         json["total_time_s"].as_f64().unwrap() > builtin["total_time_s"].as_f64().unwrap(),
         "{json}"
     );
+    // Its own body, not only its speed: the built-in robot at 250 mm/s drives otherwise.
+    let (_, same_speed) = contest(&["--speed", "250"]);
+    assert_ne!(
+        json["total_time_s"], same_speed["total_time_s"],
+        "the narrow robot's contest is the built-in robot's at its speed"
+    );
     // A description that is refused stops the contest with its place.
     let bad = temp("robot").join("bad.toml");
     std::fs::write(&bad, "name = \"x\"\n").unwrap();

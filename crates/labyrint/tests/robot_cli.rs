@@ -117,6 +117,29 @@ fn a_run_names_its_robot_and_follows_it() {
     assert!(out.status.success(), "{}", text(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["speed_mm_s"], 700);
+    // The simulated body follows the file too: the default with a shorter body and a
+    // narrower track (nothing the control module uses) drives another mission.
+    let dir = temp("body");
+    let default = std::fs::read_to_string(robots().join("default.toml")).unwrap();
+    let body = dir.join("body.toml");
+    std::fs::write(
+        &body,
+        default
+            .replacen("length_mm = 250", "length_mm = 230", 1)
+            .replacen("track_mm = 170", "track_mm = 150", 1),
+    )
+    .unwrap();
+    let time = |args: &[&str]| {
+        let out = labyrint(args);
+        assert!(out.status.success(), "{}", text(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v["mission_time_s"].as_f64().unwrap()
+    };
+    assert_ne!(
+        time(&["run", "--robot", body.to_str().unwrap(), "--json"]),
+        time(&["run", "--json"]),
+        "the body and track of the file were not simulated"
+    );
     // The text report names it too.
     let out = labyrint(&["run", "--robot", f.to_str().unwrap()]);
     assert!(
