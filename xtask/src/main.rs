@@ -65,13 +65,14 @@ fn main() -> ExitCode {
         Some("avr-check") => avr_check(),
         Some("firmware") => firmware_cmd(&args[1..]),
         Some("avr-bench") => avr_bench(&args[1..]),
+        Some("hil-speed") => hil_speed(&args[1..]),
         Some("flash") => flash(&args[1..]),
         Some("install-deps") => install_deps(),
         Some("fuzz") => fuzz(&args[1..]),
         Some("layering") => layering_check(),
         _ => {
             eprintln!(
-                "usage: cargo xtask <ci | avr-check | firmware [--json] [--robot FILE] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] [--target NAME] | layering>"
+                "usage: cargo xtask <ci | avr-check | firmware [--json] [--robot FILE] | avr-bench [--json] [--decisions] [--budget KEY=CYCLES] | hil-speed [--runs N] [--min-factor X] [--json] [--elf ELF] | flash --port PORT [--programmer P] | install-deps | fuzz [--runs N] [--target NAME] | layering>"
             );
             return ExitCode::from(2);
         }
@@ -202,6 +203,8 @@ fn ci() -> Result<(), String> {
     run(&root, "cargo", &["run", "--release", "--", "run"], &[])?;
     avr_check()?;
     avr_bench(&[])?;
+    // Alone, after everything else: a figure of wall time.
+    hil_speed(&[])?;
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
@@ -537,6 +540,45 @@ fn avr_bench(options: &[String]) -> Result<(), String> {
     }
     args.extend(options.iter().map(String::as_str));
     run(&root(), "cargo", &args, &[])
+}
+
+/// The firmware's mission on `tsea56-006` in simavr against the wall clock: at least 20 times
+/// faster than real time (`hil-speed` in labyrint-hil; `--elf` for another firmware, e.g. to
+/// see the gate fail).
+fn hil_speed(options: &[String]) -> Result<(), String> {
+    firmware(Report::Quiet)?;
+    let mut elf = firmware_elf("labyrint-firmware").display().to_string();
+    let mut rest = Vec::new();
+    let mut it = options.iter();
+    while let Some(a) = it.next() {
+        if a == "--elf" {
+            elf = it.next().ok_or("--elf needs a file")?.clone();
+        } else {
+            rest.push(a.as_str());
+        }
+    }
+    let root = root();
+    let maze = root
+        .parent()
+        .unwrap_or(&root)
+        .join("shared/mazes/tsea56/tsea56-006.maze")
+        .display()
+        .to_string();
+    let mut args = vec![
+        "run",
+        "--quiet",
+        "--release",
+        "-p",
+        "labyrint-hil",
+        "--bin",
+        "hil-speed",
+        "--",
+        &elf,
+        "--maze",
+        &maze,
+    ];
+    args.extend(rest);
+    run(&root, "cargo", &args, &[])
 }
 
 /// The cargo-fuzz (libFuzzer) targets, each for a fixed number of runs.

@@ -1,7 +1,7 @@
 //! # labyrint-hil
 //!
-//! Hardware in the loop: the Labyrint firmware ELF runs in simavr (through `avr-tester`) at
-//! 20 MHz, coupled to the physics simulator's [`World`]:
+//! Hardware in the loop: the Labyrint firmware ELF runs in simavr at 20 MHz, coupled to the
+//! physics simulator's [`World`]:
 //!
 //! - every `T_s` of simulated chip time, the world's sensor frame goes into USART1 (the sensor
 //!   module's link) and the buttons are set on PD4 (start) and PD5 (package loaded), active
@@ -16,8 +16,13 @@
 //!   frames' sequence numbers show any frame lost on the way ([`HilRun::status_frames_gaps`]);
 //!   commands can go the other way ([`Session::step`]), so the ground station can drive the
 //!   firmware.
+//!
+//! The chip is [`Chip`], a thin layer on `simavr-ffi` ([`chip`]): where the firmware sleeps
+//! between ticks, simavr jumps to the next timer or USART event, as the sleeping chip does,
+//! so only the cycles the chip executes cost time.
 
-use avr_tester::AvrTester;
+mod chip;
+pub use chip::{Chip, Halt};
 use labyrint_core::control::robot::{MotorCommand, State};
 use labyrint_core::Phase;
 use labyrint_maze::Maze;
@@ -29,6 +34,10 @@ use std::path::Path;
 pub const SRAM_BYTES: u32 = 16 * 1024;
 /// Cycles of one PWM period (Timer0 fast PWM, prescaler 8).
 const PWM_PERIOD_CYCLES: u64 = 256 * 8;
+/// Cycles of one sample `T_s` (20 ms).
+const SAMPLE_CYCLES: u64 = Chip::HZ as u64 / 50;
+/// Cycles the chip runs before the world's first sample (10 ms of start-up).
+const START_CYCLES: u64 = Chip::HZ as u64 / 100;
 
 /// The result of a hardware-in-the-loop run.
 #[derive(Clone, Debug)]
@@ -64,6 +73,10 @@ pub struct HilRun {
     pub sensor_lost: u32,
     /// Sensor-link bytes the session corrupted on the way ([`Session::corrupt_link`]).
     pub bytes_corrupted: u64,
+    /// Why the chip stopped before the world's run was over (simavr's state), if it did.
+    pub halted: Option<String>,
+    /// Cycles the chip ran, sleeping or not: the simulated chip time at 20 MHz.
+    pub chip_cycles: u64,
 }
 
 impl HilRun {
@@ -76,7 +89,7 @@ impl HilRun {
 
 /// The firmware in simavr and the robot's body in the physics world, one sample at a time.
 pub struct Session<'a> {
-    avr: AvrTester,
+    avr: Chip,
     world: World<'a>,
     decoder: Decoder<ToPc>,
     state: State,
@@ -96,6 +109,8 @@ pub struct Session<'a> {
     /// Share of sensor-link bytes replaced by a random one, and the stream it draws from.
     corrupt: Option<(f64, labyrint_maze::Rng)>,
     bytes_corrupted: u64,
+    /// Samples run.
+    samples: u64,
 }
 
 impl<'a> Session<'a> {
@@ -105,15 +120,9 @@ impl<'a> Session<'a> {
     ///
     /// If the ELF does not exist.
     pub fn new(maze: &'a Maze, cfg: &Config, elf: &Path) -> Result<Session<'a>, String> {
-        if !elf.is_file() {
-            return Err(format!(
-                "{}: no firmware ELF; build it with `cargo xtask firmware`",
-                elf.display()
-            ));
-        }
-        let mut avr = AvrTester::atmega1284p().with_clock_of_20_mhz().load(elf);
+        let mut avr = Chip::load(elf)?;
         // Start-up: the stack is painted (about 3 ms) before the USARTs are on.
-        avr.run_for_ms(10);
+        avr.run_for(START_CYCLES);
         Ok(Session {
             avr,
             world: World::new(maze, cfg),
@@ -134,6 +143,7 @@ impl<'a> Session<'a> {
             sensor_lost: 0,
             corrupt: None,
             bytes_corrupted: 0,
+            samples: 0,
         })
     }
 
@@ -152,11 +162,9 @@ impl<'a> Session<'a> {
     pub fn step(&mut self, pc: &[u8], world_buttons: bool, telemetry: &mut Vec<u8>) -> bool {
         let inputs = self.world.inputs();
         let avr = &mut self.avr;
-        avr.pins().pd4().set(!(world_buttons && inputs.start));
-        avr.pins().pd5().set(!(world_buttons && inputs.loaded));
-        if !pc.is_empty() {
-            avr.uart0().write(pc);
-        }
+        avr.set_pin('D', 4, !(world_buttons && inputs.start));
+        avr.set_pin('D', 5, !(world_buttons && inputs.loaded));
+        avr.uart_write(0, pc);
         let mut bytes = inputs.frame.to_bytes();
         if let Some((share, rng)) = &mut self.corrupt {
             for b in &mut bytes {
@@ -166,11 +174,15 @@ impl<'a> Session<'a> {
                 }
             }
         }
-        avr.uart1().write(bytes);
-        // The sample period, less the PWM period measured at its end.
-        avr.run_for_us(20_000 - PWM_PERIOD_CYCLES / 20);
+        avr.uart_write(1, &bytes);
+        // The sample period, less the PWM period measured at its end; sample `k` ends at
+        // chip time `START + (k + 1) T_s`, so what a sleep runs past the end of the PWM
+        // period comes off the next sample and chip time keeps step with the world's.
+        self.samples += 1;
+        let end = START_CYCLES + self.samples * SAMPLE_CYCLES;
+        avr.run_until(end - PWM_PERIOD_CYCLES);
         let cmds = measure_pwm(avr);
-        let out: Vec<u8> = avr.uart0().read::<Vec<u8>>();
+        let out = avr.uart_read(0);
         for &b in &out {
             if let Some(p) = self.decoder.push(b) {
                 match p.msg {
@@ -224,7 +236,7 @@ impl<'a> Session<'a> {
             state: self.state,
             phase: self.phase,
             junction: std::mem::take(&mut self.junction),
-        });
+        }) || self.avr.halted().is_some();
         if !over {
             self.world.advance(cmds);
         }
@@ -234,7 +246,9 @@ impl<'a> Session<'a> {
     /// The run so far, as a whole mission's result.
     pub fn finish(self) -> HilRun {
         HilRun {
-            physics: self.world.finish(None, |_| false),
+            physics: self
+                .world
+                .finish(self.avr.halted().map(|h| h.to_string()), |_| false),
             cycles_per_step_max: self.max,
             cycles_per_step_mean: if self.n > 0 {
                 self.sum as f64 / self.n as f64
@@ -253,6 +267,8 @@ impl<'a> Session<'a> {
             sensor_corrupt: self.sensor_corrupt,
             sensor_lost: self.sensor_lost,
             bytes_corrupted: self.bytes_corrupted,
+            halted: self.avr.halted().map(|h| h.to_string()),
+            chip_cycles: self.avr.cycles(),
         }
     }
 }
@@ -272,18 +288,16 @@ pub fn run(maze: &Maze, cfg: &Config, elf: &Path) -> Result<HilRun, String> {
     Ok(s.finish())
 }
 
-/// Duties from the time PB3 and PB4 are high over one PWM period, directions from PB0, PB1.
-fn measure_pwm(avr: &mut AvrTester) -> (MotorCommand, MotorCommand) {
-    let (mut high_l, mut high_r, mut total) = (0u64, 0u64, 0u64);
-    while total < PWM_PERIOD_CYCLES {
-        let (l, r) = (avr.pins().pb3().is_high(), avr.pins().pb4().is_high());
-        let c = avr.run().as_cycles();
-        high_l += c * l as u64;
-        high_r += c * r as u64;
-        total += c;
-    }
+/// Duties from the time PB3 and PB4 are high over the PWM period from now, directions from
+/// PB0, PB1.
+fn measure_pwm(avr: &mut Chip) -> (MotorCommand, MotorCommand) {
+    avr.window_start();
+    let start = avr.cycles();
+    avr.run_for(PWM_PERIOD_CYCLES);
+    let [high_l, high_r] = avr.high_cycles_until(start + PWM_PERIOD_CYCLES);
+    let total = PWM_PERIOD_CYCLES;
     let duty = |high: u64| ((high * 256 + total / 2) / total).min(255) as u8;
-    let (dl, dr) = (avr.pins().pb0().is_high(), avr.pins().pb1().is_high());
+    let (dl, dr) = (avr.pin('B', 0), avr.pin('B', 1));
     (
         MotorCommand {
             duty: duty(high_l),
@@ -351,26 +365,21 @@ impl BenchCycles {
 ///
 /// If the ELF is missing or the benchmarks do not finish within `max_cycles`.
 pub fn bench(elf: &Path, max_cycles: u64) -> Result<BenchCycles, String> {
-    if !elf.is_file() {
-        return Err(format!(
-            "{}: no benchmark ELF; build it with `cargo xtask firmware`",
-            elf.display()
-        ));
-    }
-    let mut avr = AvrTester::atmega1284p().with_clock_of_20_mhz().load(elf);
+    let mut avr = Chip::load(elf)?;
     let mut out = BenchCycles::default();
     let (mut high, mut start, mut now) = (false, 0u64, 0u64);
-    let id_pins = |avr: &mut AvrTester| {
-        let mut p = avr.pins();
-        p.pa1().is_high() as u8
-            | (p.pa2().is_high() as u8) << 1
-            | (p.pa3().is_high() as u8) << 2
-            | (p.pa4().is_high() as u8) << 3
-    };
+    let id_pins =
+        |avr: &mut Chip| (1..=4).fold(0u8, |id, bit| id | (avr.pin('A', bit) as u8) << (bit - 1));
     while now < max_cycles {
-        let step = avr.run().as_cycles();
+        let step = avr.run();
+        if step == 0 {
+            return Err(format!(
+                "the benchmark chip halted ({:?}) after {now} cycles",
+                avr.halted()
+            ));
+        }
         now += step;
-        let pin = avr.pins().pa0().is_high();
+        let pin = avr.pin('A', 0);
         if pin == high {
             // The last benchmark done: the number 15 stands on the id pins.
             if !high && now % 1024 < step && id_pins(&mut avr) == 15 {

@@ -109,9 +109,10 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     assert_eq!((s.k_p, s.k_d), (Some(320), Some(600)), "{s:?}");
     // Tuned, then saved.
     st.run(Some(ToRobot::SetGains { k_p: 480, k_d: 900 }), 5);
-    let s = st.run(Some(ToRobot::SaveSettings), 10);
+    // A byte a tick: the 20-byte block in 0.4 s.
+    let s = st.run(Some(ToRobot::SaveSettings), 25);
     assert_eq!(s.source, Some(1), "{s:?}");
-    assert!(!s.saving, "written within 10 ticks: {s:?}");
+    assert!(!s.saving, "written within 25 ticks: {s:?}");
     // A reset: the saved gains are loaded (valid EEPROM), and the cause was the watchdog.
     let s = st.reboot();
     assert_eq!(s.reset_cause.map(|c| c & WDRF), Some(WDRF), "{s:?}");

@@ -1,7 +1,8 @@
 //! The settings block (`labyrint_core::control::settings`) in the chip's EEPROM, at address
-//! 0: read whole at boot, written a byte at a time from the main loop (a byte takes 3.3 ms
-//! to write, so the whole block at once would hold a step up by 66 ms). A byte that already
-//! holds its value is not written again (the EEPROM wears with writes).
+//! 0: read whole at boot, written a byte a tick from the main loop (a byte takes 3.3 ms to
+//! write, so the whole block at once would hold a step up by 66 ms; a byte a tick, it takes
+//! 0.4 s). A byte that already holds its value is not written again (the EEPROM wears with
+//! writes).
 
 use avr_device::atmega1284p::EEPROM;
 use avr_device::interrupt;
@@ -57,7 +58,7 @@ impl Eeprom {
         self.next < LEN
     }
 
-    /// Writes the next byte if the EEPROM is ready for it; called from the main loop.
+    /// Writes the next byte if the EEPROM is ready for it; called once a loop (each tick, and each command from the PC).
     pub fn poll(&mut self, ee: &EEPROM) {
         if self.next >= LEN || ee.eecr().read().bits() & EEPE != 0 {
             return;

@@ -6,14 +6,14 @@
 //!
 //! | what | where |
 //! | --- | --- |
-//! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; its compare-match interrupt counts the periods, the main loop polls the count (busy-wait, no sleep) |
+//! | tick `T_s` = 20 ms | Timer1 CTC, prescaler 64, `OCR1A` = 6249; its compare-match interrupt counts the periods; between ticks the main loop sleeps (idle mode: timers and USARTs run, any interrupt wakes it) |
 //! | motors | Timer0 fast PWM: `OC0A` = PB3 left, `OC0B` = PB4 right (9.8 kHz); direction PB0 left, PB1 right (high = forward) |
 //! | sensor module | USART1 (PD2 RXD1), 250 kbaud 8N1, `labyrint_core::link::sensor` sensor frames with CRC-8; the receive interrupt fills a 64-byte ring |
 //! | PC link (Bluetooth serial) | USART0 (PD0 RXD0, PD1 TXD0), 250 kbaud 8N1, the ground station's protocol (`labyrint-proto`, through `labyrint_core::link::remote`): commands in (the receive interrupt fills a 64-byte ring, so nothing is lost while a step runs), telemetry out every step through a 256-byte ring sent by the data-register-empty interrupt (the step does not wait for the line) |
 //! | buttons | PD4 autonomous start, PD5 package loaded; active low with pull-ups |
 //! | status LED | PC0: on while a mission runs |
 //! | watchdog | 250 ms, fed only from the main loop; the station's `Reboot` stops the feeding |
-//! | EEPROM | the settings block at address 0 (`labyrint_core::control::settings`): read at boot (a blank or damaged one gives the compiled-in robot's defaults, and the station is told which), written a byte a loop on "Save to robot" ([`eeprom`]) |
+//! | EEPROM | the settings block at address 0 (`labyrint_core::control::settings`): read at boot (a blank or damaged one gives the compiled-in robot's defaults, and the station is told which), written a byte a tick (the block in 0.4 s) on "Save to robot" ([`eeprom`]) |
 //! | panic | motors off (duties 0), then the watchdog resets the chip |
 //!
 //! Stack measurement: at reset the free RAM between the end of `.bss` and the stack pointer is
@@ -32,16 +32,18 @@
 //! `inject`).
 #![no_std]
 #![no_main]
-// The USART0 receive interrupt (avr-device's `interrupt` attribute); the build already runs
-// with RUSTC_BOOTSTRAP for build-std.
-#![feature(abi_avr_interrupt)]
+// The interrupts (avr-device's `interrupt` attribute) and the `sei; sleep` pair (inline
+// assembly on AVR); the build already runs with RUSTC_BOOTSTRAP for build-std.
+#![feature(abi_avr_interrupt, asm_experimental_arch)]
 
 mod eeprom;
+mod ring;
 use eeprom::Eeprom;
+use ring::Ring;
 
 use avr_device::atmega1284p::Peripherals;
 use avr_device::interrupt::{self, Mutex};
-use core::cell::{Cell, RefCell};
+use core::cell::Cell;
 use labyrint_core::control::hal::{control_step, ChipStats, Hardware, PcLink};
 use labyrint_core::control::robot::io::built;
 use labyrint_core::control::robot::{MotorCommand, Params, Robot};
@@ -56,56 +58,20 @@ const TICKS_PER_STEP: u16 = 6250;
 const UBRR: u16 = 9;
 /// Stack paint.
 const PAINT: u8 = 0xAA;
-/// Painted bytes checked per tick: the whole painted area (some 11.5 KB) in a dozen ticks, at
-/// some 7 cycles a byte (the whole scan every tick cost about 110,000).
-const STACK_SLICE: usize = 1024;
+/// Painted bytes checked per tick: the whole painted area (some 11.5 KB) in 90 ticks (1.8 s),
+/// at some 7 cycles a byte (the whole scan every tick cost about 110,000).
+const STACK_SLICE: usize = 128;
 
 extern "C" {
     static mut __bss_end: u8;
 }
 
-/// A byte ring between an interrupt and the main loop (`N` at most 256).
-struct Ring<const N: usize> {
-    buf: [u8; N],
-    head: usize,
-    len: usize,
-}
-
-impl<const N: usize> Ring<N> {
-    const fn new() -> Ring<N> {
-        Ring {
-            buf: [0; N],
-            head: 0,
-            len: 0,
-        }
-    }
-
-    /// Keeps `b`; a byte that finds the ring full is dropped (the protocol's CRC and
-    /// sequence numbers notice).
-    fn push(&mut self, b: u8) {
-        if self.len < N {
-            self.buf[(self.head + self.len) % N] = b;
-            self.len += 1;
-        }
-    }
-
-    fn pop(&mut self) -> Option<u8> {
-        if self.len == 0 {
-            return None;
-        }
-        let b = self.buf[self.head];
-        self.head = (self.head + 1) % N;
-        self.len -= 1;
-        Some(b)
-    }
-}
-
 /// Bytes from the PC, filled by the USART0 receive interrupt, drained by the main loop.
-static PC_RX: Mutex<RefCell<Ring<64>>> = Mutex::new(RefCell::new(Ring::new()));
+static PC_RX: Ring<64> = Ring::new();
 /// Bytes to the PC, filled by the main loop a whole frame at a time, sent by the USART0
 /// data-register-empty interrupt: the telemetry (about 130 bytes a step, 5 ms at 250 kbaud)
 /// goes out while the next step computes.
-static PC_TX: Mutex<RefCell<Ring<256>>> = Mutex::new(RefCell::new(Ring::new()));
+static PC_TX: Ring<256> = Ring::new();
 
 /// UCSR0B: receive interrupt, data-register-empty interrupt, receiver, transmitter.
 const UCSR0B_IDLE: u8 = 0b1001_1000;
@@ -113,6 +79,8 @@ const UCSR0B_SENDING: u8 = 0b1011_1000;
 
 /// Timer1 periods since reset, counted by its compare-match interrupt.
 static PERIODS: Mutex<Cell<u32>> = Mutex::new(Cell::new(0));
+/// No tick yet: a count the timer reaches only after 2.7 years.
+const NO_PERIOD: u32 = u32::MAX;
 
 #[avr_device::interrupt(atmega1284p)]
 fn TIMER1_COMPA() {
@@ -126,7 +94,7 @@ fn TIMER1_COMPA() {
 fn USART0_UDRE() {
     // SAFETY: the USART0 registers are written here and, with interrupts off, by `send_pc`.
     let usart = unsafe { &*avr_device::atmega1284p::USART0::ptr() };
-    match interrupt::free(|cs| PC_TX.borrow(cs).borrow_mut().pop()) {
+    match PC_TX.pop() {
         Some(b) => {
             usart.udr0().write(|w| unsafe { w.bits(b) });
         }
@@ -137,7 +105,7 @@ fn USART0_UDRE() {
 }
 /// Bytes from the sensor module, filled by the USART1 receive interrupt: a frame (20 bytes)
 /// that comes while a step runs is kept whole.
-static SENSOR_RX: Mutex<RefCell<Ring<64>>> = Mutex::new(RefCell::new(Ring::new()));
+static SENSOR_RX: Ring<64> = Ring::new();
 
 #[avr_device::interrupt(atmega1284p)]
 fn USART0_RX() {
@@ -148,7 +116,7 @@ fn USART0_RX() {
             .read()
             .bits()
     };
-    interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().push(b));
+    PC_RX.push(&[b]);
 }
 
 #[avr_device::interrupt(atmega1284p)]
@@ -160,7 +128,7 @@ fn USART1_RX() {
             .read()
             .bits()
     };
-    interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().push(b));
+    SENSOR_RX.push(&[b]);
 }
 
 #[panic_handler]
@@ -201,7 +169,7 @@ fn paint_stack() -> usize {
 /// `mark` is the lowest address found overwritten (at first the top of the painted area);
 /// each tick checks [`STACK_SLICE`] bytes from `cursor` up, and starts again from the bottom
 /// when it reaches the mark or finds a byte overwritten below it. A byte once overwritten
-/// stays so, so the mark reaches the deepest the stack has been within a dozen ticks.
+/// stays so, so the mark reaches the deepest the stack has been within 90 ticks.
 struct StackWatch {
     bottom: usize,
     mark: usize,
@@ -272,6 +240,8 @@ fn main() -> ! {
     dp.TC1.tccr1b().write(|w| unsafe { w.bits(0b0000_1011) });
     // OCIE1A: the compare-match interrupt counts the periods.
     dp.TC1.timsk1().write(|w| unsafe { w.bits(0b0000_0010) });
+    // Sleep mode idle (SM = 000) with SE: `sleep` stops the CPU, not the timers or USARTs.
+    dp.CPU.smcr().write(|w| unsafe { w.bits(0b0000_0001) });
     // USART0 and USART1: 250 kbaud, U2X, 8N1; USART0 both ways, USART1 receives.
     // The compiled-in robot's link rates (`cargo xtask firmware --robot FILE`), else 250 kbaud.
     let (pc_ubrr, sensor_ubrr) = built::BUILT_UBRR.unwrap_or((UBRR, UBRR));
@@ -306,7 +276,8 @@ fn main() -> ! {
         },
         eeprom: Eeprom::new(),
     };
-    let mut last_period: Option<u32> = None;
+    // The period count of the last tick; none yet at first.
+    let mut last_period = NO_PERIOD;
     #[cfg(feature = "inject-overrun")]
     let mut ticks = 0u32;
     loop {
@@ -319,25 +290,22 @@ fn main() -> ! {
         }
         avr_device::asm::wdr();
         chip.eeprom.poll(&chip.dp.EEPROM);
-        chip.drain_sensor_link();
+        // Asleep until the tick or a command: the sensor link's bytes wait in their ring for
+        // the step, and the telemetry's send interrupt does its work without this loop.
+        let period = sleep_until(last_period);
         // Commands from the PC are carried out as they come.
-        while let Some(b) = interrupt::free(|cs| PC_RX.borrow(cs).borrow_mut().pop()) {
+        while let Some(b) = PC_RX.pop() {
             link.receive(b, &mut robot);
         }
-        // The tick. Between polls, wait 1500 cycles: a byte takes 800 cycles at 250 kbaud and
-        // the USART holds two plus the one being shifted in (2400 cycles), so nothing is lost,
-        // and the polls (slow in simavr) stay few.
-        let period = interrupt::free(|cs| PERIODS.borrow(cs).get());
-        if last_period == Some(period) {
-            avr_device::asm::delay_cycles(1500);
+        if period == last_period {
             continue;
         }
-        if let Some(last) = last_period {
-            let missed = period.wrapping_sub(last).wrapping_sub(1);
+        if last_period != NO_PERIOD {
+            let missed = period.wrapping_sub(last_period).wrapping_sub(1);
             let missed = missed.min(u16::MAX as u32) as u16;
             chip.stats.ticks_missed = chip.stats.ticks_missed.saturating_add(missed);
         }
-        last_period = Some(period);
+        last_period = period;
         // The tick began at its compare match, when TCNT1 went to 0.
         chip.tick_start = period;
         #[cfg(feature = "inject-overrun")]
@@ -367,6 +335,32 @@ fn main() -> ! {
         if elapsed > TICKS_PER_STEP as u32 {
             s.tick_overruns = s.tick_overruns.saturating_add(1);
         }
+    }
+}
+
+/// Sleeps (idle mode: the timers and USARTs run) until the Timer1 period count is no longer
+/// `last` or the PC has sent a byte, and returns the count.
+///
+/// Every interrupt (the tick's compare match, a byte in, a byte out) wakes the chip; the
+/// check is a handful of instructions, as it runs after each of the telemetry's some 140
+/// bytes a tick. The count is read with interrupts off and `sei` runs just before `sleep`
+/// (the AVR takes no interrupt between the two), so a compare match cannot fall between the
+/// read and the sleep and leave the chip asleep through its tick.
+#[inline(always)]
+fn sleep_until(last: u32) -> u32 {
+    loop {
+        interrupt::disable();
+        // SAFETY: interrupts are off until `enable` or `sei`.
+        let period = PERIODS
+            .borrow(unsafe { interrupt::CriticalSection::new() })
+            .get();
+        if period != last || PC_RX.len() != 0 {
+            // SAFETY: the read is done.
+            unsafe { interrupt::enable() };
+            return period;
+        }
+        // SAFETY: SE is set (idle mode); `sei` then `sleep`, as above.
+        unsafe { core::arch::asm!("sei", "sleep") };
     }
 }
 
@@ -406,7 +400,7 @@ impl Chip {
 
     /// Takes every byte the USART1 interrupt kept into the frame reader.
     fn drain_sensor_link(&mut self) {
-        while let Some(b) = interrupt::free(|cs| SENSOR_RX.borrow(cs).borrow_mut().pop()) {
+        while let Some(b) = SENSOR_RX.pop() {
             match self.reader.push(b) {
                 Some(Ok(p)) => self.frame = Some(sensor_frame(&p)),
                 Some(Err(_)) => {
@@ -448,26 +442,21 @@ impl Hardware for Chip {
     /// One frame to the PC, into the transmit ring whole, or not at all when the ring has
     /// no room for it (the PC sees the gap in the sequence numbers); the interrupt sends it.
     fn send_pc(&mut self, bytes: &[u8]) {
-        let sent = interrupt::free(|cs| {
-            let mut tx = PC_TX.borrow(cs).borrow_mut();
-            if tx.len + bytes.len() > tx.buf.len() {
-                return false;
-            }
-            for &b in bytes {
-                tx.push(b);
-            }
+        // The bytes first, then the interrupt on: an interrupt that found the ring empty
+        // and turned itself off did so before the bytes came, and is turned on again here.
+        let sent = PC_TX.push(bytes);
+        if sent {
             self.dp
                 .USART0
                 .ucsr0b()
                 .write(|w| unsafe { w.bits(UCSR0B_SENDING) });
-            true
-        });
+        }
         if !sent {
             self.stats.frames_dropped = self.stats.frames_dropped.saturating_add(1);
         }
     }
 
-    /// Into the EEPROM, a byte a loop ([`Eeprom::poll`]).
+    /// Into the EEPROM, a byte a tick ([`Eeprom::poll`]).
     fn store_settings(&mut self, block: &[u8; settings::LEN]) {
         #[cfg(feature = "inject-corrupt-save")]
         let block = &{
