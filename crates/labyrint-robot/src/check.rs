@@ -122,6 +122,7 @@ pub(crate) fn problems(d: &Description) -> Vec<(String, String)> {
             (40, b.width_mm.into()),
             " (the wheels within the body's width)",
         ),
+        within("body.grip_permille", b.grip_permille, (100, 2000), ""),
         within(
             "encoders.um_per_tick",
             d.encoders.um_per_tick,

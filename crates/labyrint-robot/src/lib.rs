@@ -6,6 +6,7 @@
 //! | `name` | | the robot's name, shown by `run` and the station |
 //! | `body.length_mm`, `body.width_mm` | mm | the outline (a rectangle) |
 //! | `body.track_mm` | mm | distance between the wheels |
+//! | `body.grip_permille` | 1/1000 | optional (700): the tyres' friction coefficient on the floor; the simulator's wheels slip beyond it |
 //! | `encoders.um_per_tick` | um | wheel travel per encoder tick |
 //! | `motors.top_speed_mm_s` | mm/s | wheel speed at full duty |
 //! | `motors.time_constant_ms` | ms | the motors' first-order time constant |
@@ -69,6 +70,17 @@ pub struct Body {
     pub width_mm: u32,
     /// Distance between the wheels, mm.
     pub track_mm: u32,
+    /// The tyres' friction coefficient on the course's floor, in thousandths: the most the
+    /// ground can push a wheel, as a share of its weight (optional; 700 if left out).
+    #[serde(default = "default_grip")]
+    pub grip_permille: u32,
+}
+
+/// Rubber tyres on painted wood: a friction coefficient of 0.7 (see docs/physics.md).
+pub const DEFAULT_GRIP_PERMILLE: u32 = 700;
+
+fn default_grip() -> u32 {
+    DEFAULT_GRIP_PERMILLE
 }
 
 /// `[encoders]`.

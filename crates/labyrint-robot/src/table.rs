@@ -103,8 +103,8 @@ pub fn pretty(d: &Description) -> String {
     out.push_str(&format!("name = {}\n\n", q(&d.name)));
     let b = &d.body;
     out.push_str(&format!(
-        "[body]\nlength_mm = {}\nwidth_mm = {}\ntrack_mm = {}\n\n",
-        b.length_mm, b.width_mm, b.track_mm
+        "[body]\nlength_mm = {}\nwidth_mm = {}\ntrack_mm = {}\ngrip_permille = {}\n\n",
+        b.length_mm, b.width_mm, b.track_mm, b.grip_permille
     ));
     out.push_str(&format!(
         "[encoders]\num_per_tick = {}\n\n",

@@ -206,6 +206,8 @@ impl<'a> World<'a> {
             a: heading_angle(maze.heading()),
             vl: 0.0,
             vr: 0.0,
+            gl: 0.0,
+            gr: 0.0,
             gain_l: 1.0 + sign * cfg.mismatch,
             gain_r: 1.0 - sign * cfg.mismatch,
             travel_l: 0.0,

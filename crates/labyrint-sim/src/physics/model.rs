@@ -32,6 +32,9 @@ impl IrModel {
     }
 }
 
+/// Standard gravity, m/s^2.
+pub const G_M_S2: f64 = 9.806_65;
+
 /// The robot the simulator simulates.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
@@ -47,6 +50,9 @@ pub struct Model {
     pub dead_duty: f64,
     /// Motor time constant, s.
     pub tau_s: f64,
+    /// The most the ground accelerates a wheel's contact point, m/s^2: the tyres' friction
+    /// coefficient times g.
+    pub grip_m_s2: f64,
     /// Wheel travel per encoder tick, m.
     pub tick_m: f64,
     /// Side sensors before and behind the centre (half the seed's `d`), m.
@@ -71,6 +77,7 @@ impl Model {
             full_speed_m_s: m(d.motors.top_speed_mm_s),
             dead_duty: d.motors.dead_duty as f64,
             tau_s: d.motors.time_constant_ms as f64 / 1000.0,
+            grip_m_s2: d.body.grip_permille as f64 / 1000.0 * G_M_S2,
             tick_m: d.encoders.um_per_tick as f64 / 1e6,
             half_d_m: d.sensors.side.spacing_mm as f64 / 2000.0,
             side_offset_m: m(d.sensors.side.offset_mm),
