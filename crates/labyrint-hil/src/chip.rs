@@ -8,7 +8,7 @@
 //!   executes. (`avr-tester` 0.6 panics when the chip sleeps.)
 //! - **The PWM pins are watched, not polled**: simavr notifies each change of PB3 and PB4
 //!   with the cycle it happened at, so the time a pin was high over a window is exact however
-//!   long the chip slept in it ([`Chip::high_cycles`]).
+//!   long the chip slept in it ([`Chip::high_cycles_until`]).
 //! - **USARTs**: bytes in are handed to simavr's receive FIFO while it accepts them (its
 //!   XON/XOFF), bytes out collected as the USART sends them.
 //!
@@ -426,7 +426,7 @@ impl Chip {
         self.io.tx[id].drain(..).collect()
     }
 
-    /// Starts a new window for [`Chip::high_cycles`] now.
+    /// Starts a new window for [`Chip::high_cycles_until`] now.
     pub fn window_start(&mut self) {
         let now = self.cycles();
         for w in &mut self.io.watch {

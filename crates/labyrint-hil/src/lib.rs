@@ -21,7 +21,7 @@
 //! between ticks, simavr jumps to the next timer or USART event, as the sleeping chip does,
 //! so only the cycles the chip executes cost time.
 
-mod chip;
+pub mod chip;
 pub use chip::{Chip, Halt};
 use labyrint_core::control::robot::{MotorCommand, State};
 use labyrint_core::Phase;
