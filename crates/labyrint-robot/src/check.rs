@@ -152,6 +152,12 @@ pub(crate) fn problems(d: &Description) -> Vec<(String, String)> {
             (v_lo, v_hi.min(m.top_speed_mm_s.into())),
             " (and at most the motors' top speed)",
         ),
+        within(
+            "control.run_speed_mm_s",
+            d.run_speed_mm_s(),
+            (c.speed_mm_s.into(), (m.top_speed_mm_s * 9 / 10).into()),
+            " (from the exploring speed to 9/10 of the motors' top speed: the rest for the PD law)",
+        ),
         within("control.accel_mm_s2", c.accel_mm_s2, (100, 5000), ""),
         within("control.brake_mm_s2", c.brake_mm_s2, (100, 5000), ""),
         within("control.junction_mm_s", c.junction_mm_s, (500, 20_000), ""),

@@ -16,7 +16,8 @@
 //! | `sensors.side.table`, `sensors.front.table` | `[adc, mm]` | the sensor module's linearisation: 33 pairs, ADC 0, 32, ..., 1024 |
 //! | `sensors.side.curve`, `sensors.front.curve` | mV mm, mm | optional: the unit's true curve `V = k_mv_mm / (d + c_mm)` for the simulator (else the table, inverted) |
 //! | `control.kp`, `control.kd` | Q8 | the PD gains |
-//! | `control.speed_mm_s`, `control.accel_mm_s2`, `control.brake_mm_s2` | | cruise speed, acceleration, braking |
+//! | `control.speed_mm_s`, `control.accel_mm_s2`, `control.brake_mm_s2` | | cruise speed exploring, acceleration, braking |
+//! | `control.run_speed_mm_s` | mm/s | optional: cruise speed on known routes, from `speed_mm_s` (the default) to 9/10 of the motors' top speed |
 //! | `control.junction_mm_s` | mm/s | the junction detector's threshold on `Dx` |
 //! | `control.turn_duty`, `control.heading_gain` | | turns on the spot, the gyro's heading hold |
 //! | `link.pc_baud`, `link.sensor_baud` | baud | the PC link (USART0) and the sensor module (USART1) |
@@ -157,8 +158,12 @@ pub struct Control {
     pub kp: i32,
     /// `K_D`, Q8.
     pub kd: i32,
-    /// Cruise speed, mm/s.
+    /// Cruise speed exploring, mm/s.
     pub speed_mm_s: u32,
+    /// Cruise speed on known routes, mm/s (optional: `speed_mm_s`; see
+    /// [`Description::run_speed_mm_s`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_speed_mm_s: Option<u32>,
     /// Acceleration, mm/s^2.
     pub accel_mm_s2: u32,
     /// Braking, mm/s^2.
@@ -244,6 +249,7 @@ impl Description {
                 k_d: clamp16(c.kd),
             },
             speed_mm_s: c.speed_mm_s,
+            run_speed_mm_s: self.run_speed_mm_s(),
             accel_mm_s2: c.accel_mm_s2,
             brake_mm_s2: c.brake_mm_s2,
             junction_mm_s: c.junction_mm_s,
@@ -253,6 +259,15 @@ impl Description {
             full_speed_mm_s: self.motors.top_speed_mm_s,
             geometry: self.geometry(),
         }
+    }
+
+    /// The cruise speed on known routes, mm/s: `control.run_speed_mm_s`, or, left out, the
+    /// exploring speed (faster runs miss junction edges with the data-sheet IR timing: see
+    /// docs/physics.md, Speed on known routes).
+    pub fn run_speed_mm_s(&self) -> u32 {
+        self.control
+            .run_speed_mm_s
+            .unwrap_or(self.control.speed_mm_s)
     }
 
     /// The geometry the control module needs.
@@ -296,7 +311,7 @@ impl Description {
              /// The compiled-in robot's settings.\n\
              pub const BUILT: Option<Params> = Some(Params {{\n    \
              gains: Gains {{ k_p: {}, k_d: {} }},\n    \
-             speed_mm_s: {},\n    accel_mm_s2: {},\n    brake_mm_s2: {},\n    \
+             speed_mm_s: {},\n    run_speed_mm_s: {},\n    accel_mm_s2: {},\n    brake_mm_s2: {},\n    \
              junction_mm_s: {},\n    turn_duty: {},\n    heading_gain: {},\n    \
              dead_duty: {},\n    full_speed_mm_s: {},\n    \
              geometry: Geometry {{ d_mm: {}, side_offset_mm: {}, um_per_tick: {} }},\n}});\n\
@@ -305,6 +320,7 @@ impl Description {
             p.gains.k_p,
             p.gains.k_d,
             p.speed_mm_s,
+            p.run_speed_mm_s,
             p.accel_mm_s2,
             p.brake_mm_s2,
             p.junction_mm_s,

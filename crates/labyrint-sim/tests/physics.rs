@@ -319,3 +319,28 @@ fn the_proof_at_the_stop_of_physics_missions() {
         assert!(p.proven(), "tsea56-{i:03}");
     }
 }
+
+/// On a known route the straights are run at the run speed and braked for where they end:
+/// at 450 mm/s (300 exploring) the delivery on `tsea56-006` takes a sixth less time than at
+/// 300, on the same route, with no contact (docs/physics.md, Speed on known routes).
+#[test]
+fn known_routes_are_run_at_the_run_speed() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-006.maze")).unwrap();
+    let slow = run(&maze, &Config::default());
+    let mut cfg = Config::default();
+    cfg.params.run_speed_mm_s = 450;
+    let fast = run(&maze, &cfg);
+    assert!(slow.completed && fast.completed, "{:?}", fast.failure);
+    assert_eq!(fast.collisions, 0);
+    assert_eq!(fast.route, slow.route, "the same delivered route");
+    // Exploring is not touched; delivering is faster.
+    assert_eq!(
+        fast.phase_s[0], slow.phase_s[0],
+        "exploring at the search speed"
+    );
+    let (d_slow, d_fast) = (slow.phase_s[3], fast.phase_s[3]);
+    assert!(
+        d_fast < d_slow * 0.85,
+        "delivery {d_fast:.1} s at 450 mm/s against {d_slow:.1} s at 300"
+    );
+}

@@ -435,8 +435,10 @@ pub struct PhysicsReport {
     pub k_p: i16,
     /// K_D of the PD law, Q8.
     pub k_d: i16,
-    /// Cruise speed, mm/s.
+    /// Cruise speed exploring, mm/s.
     pub speed_mm_s: u32,
+    /// Cruise speed on known routes, mm/s.
+    pub run_speed_mm_s: u32,
     /// Motor gain mismatch (0.10: +-10 %).
     pub mismatch: f64,
     /// Sensor and gyro noise scale.
@@ -493,6 +495,7 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         k_p: cfg.params.gains.k_p,
         k_d: cfg.params.gains.k_d,
         speed_mm_s: cfg.params.speed_mm_s,
+        run_speed_mm_s: cfg.params.run_speed_mm_s,
         mismatch: cfg.mismatch,
         noise: cfg.noise,
         lateral_samples: r.lateral_samples,
@@ -519,11 +522,12 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
 /// The settings a physics run was made with, as the reports name them.
 pub fn settings(cfg: &Config) -> String {
     format!(
-        "robot {}, K_P {}, K_D {}, speed {} mm/s, mismatch +-{:.0} %, noise x{}",
+        "robot {}, K_P {}, K_D {}, speed {} mm/s, run {} mm/s, mismatch +-{:.0} %, noise x{}",
         cfg.robot,
         cfg.params.gains.k_p,
         cfg.params.gains.k_d,
         cfg.params.speed_mm_s,
+        cfg.params.run_speed_mm_s,
         cfg.mismatch * 100.0,
         cfg.noise
     )

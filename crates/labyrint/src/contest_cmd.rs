@@ -30,6 +30,10 @@ pub struct ContestArgs {
     /// built-in robot) [default: the robot's, 300 for the built-in robot].
     #[arg(long, value_parser = options::speed)]
     speed: Option<u32>,
+    /// Cruise speed on known routes, mm/s, from the exploring speed to 9/10 of the motors'
+    /// top speed [default: the robot's, the exploring speed for the built-in robot, and at least --speed].
+    #[arg(long, value_parser = options::speed)]
+    run_speed: Option<u32>,
     /// Motor gain mismatch, 0 to 0.3.
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -80,8 +84,10 @@ pub struct ContestReport {
     pub maze: String,
     /// The robot description's name.
     pub robot: String,
-    /// The cruise speed, mm/s.
+    /// The cruise speed exploring, mm/s.
     pub speed_mm_s: u32,
+    /// The cruise speed on known routes, mm/s.
+    pub run_speed_mm_s: u32,
     /// One run per start square, in number order.
     pub runs: Vec<ContestRun>,
     /// The sum of the runs' times.
@@ -113,6 +119,10 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
     let robot = args.robot.apply(&mut base)?;
     let speed = args.speed.unwrap_or(base.params.speed_mm_s);
     crate::robot_cmd::speed_within(&robot, speed)?;
+    let run_speed = args
+        .run_speed
+        .unwrap_or(base.params.run_speed_mm_s.max(speed));
+    crate::robot_cmd::run_speed_within(&robot, speed, run_speed)?;
     let results: Vec<Result<ContestRun, String>> = jobs
         .par_iter()
         .map(|&(n, seed)| {
@@ -128,6 +138,7 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
                 ..base
             };
             cfg.params.speed_mm_s = speed;
+            cfg.params.run_speed_mm_s = run_speed;
             let r = physics::run(&run_maze, &cfg);
             if let Some(dir) = &args.svg_dir {
                 let path = dir.join(format!("contest-run-{n}.svg"));
@@ -177,6 +188,7 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
         maze: name,
         robot: robot.name.clone(),
         speed_mm_s: speed,
+        run_speed_mm_s: run_speed,
         runs,
         total_time_s: total,
         valid,
@@ -198,12 +210,13 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
 
 fn print_table(rep: &ContestReport, args: &ContestArgs) {
     outln!(
-        "{}: contest, robot {}, {} runs, seeds {}.., speed {} mm/s, mismatch +-{:.0} %, 10 minutes a run",
+        "{}: contest, robot {}, {} runs, seeds {}.., speed {} mm/s, run {} mm/s, mismatch +-{:.0} %, 10 minutes a run",
         rep.maze,
         rep.robot,
         rep.runs.len(),
         args.seed,
         rep.speed_mm_s,
+        rep.run_speed_mm_s,
         args.mismatch * 100.0
     );
     outln!(

@@ -154,6 +154,31 @@ pub fn run(cmd: RobotCommand) -> Result<ExitCode, String> {
 /// # Errors
 ///
 /// Above the description's top speed, naming both.
+/// The run speed (`--run-speed`) a robot's settings may take: from the exploring speed to 9/10
+/// of the motors' top speed (the rest for the PD law's corrections), or the exploring speed
+/// itself where that is higher.
+///
+/// # Errors
+///
+/// Outside that range, naming both ends.
+pub fn run_speed_within(d: &Description, speed_mm_s: u32, run_mm_s: u32) -> Result<(), String> {
+    let top = (d.motors.top_speed_mm_s * 9 / 10).max(speed_mm_s);
+    if (speed_mm_s..=top).contains(&run_mm_s) {
+        Ok(())
+    } else {
+        Err(format!(
+            "--run-speed {run_mm_s}: from the exploring speed ({speed_mm_s} mm/s) to {top} mm/s \
+             (9/10 of robot {:?}'s motors, {} mm/s at full duty)",
+            d.name, d.motors.top_speed_mm_s
+        ))
+    }
+}
+
+/// The exploring speed (`--speed`) within the robot's motors.
+///
+/// # Errors
+///
+/// Above the motors' top speed (or under 50 mm/s).
 pub fn speed_within(d: &Description, speed_mm_s: u32) -> Result<(), String> {
     // The control module's own rule (the link's `SetSpeed` is held to it too).
     if !d.params().speed_range().contains(&speed_mm_s) {

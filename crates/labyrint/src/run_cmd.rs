@@ -41,6 +41,11 @@ pub struct RunArgs {
     /// robot's, 300 for the built-in robot].
     #[arg(long, value_parser = options::speed)]
     speed: Option<u32>,
+    /// Cruise speed on known routes (returning, delivering, going home), mm/s, from the
+    /// exploring speed to 9/10 of the motors' top speed [default: the robot's, the exploring
+    /// speed for the built-in robot, and at least --speed].
+    #[arg(long, value_parser = options::speed)]
+    run_speed: Option<u32>,
     /// Motor gain mismatch, 0 to 0.3 (0.10: each motor's gain +-10 %).
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -82,6 +87,9 @@ pub fn config(args: &RunArgs) -> Result<Config, String> {
     cfg.params.gains.k_d = args.kd.unwrap_or(cfg.params.gains.k_d);
     cfg.params.speed_mm_s = args.speed.unwrap_or(cfg.params.speed_mm_s);
     crate::robot_cmd::speed_within(&robot, cfg.params.speed_mm_s)?;
+    let p = &mut cfg.params;
+    p.run_speed_mm_s = args.run_speed.unwrap_or(p.run_speed_mm_s.max(p.speed_mm_s));
+    crate::robot_cmd::run_speed_within(&robot, p.speed_mm_s, p.run_speed_mm_s)?;
     Ok(cfg)
 }
 

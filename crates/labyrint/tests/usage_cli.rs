@@ -441,3 +441,31 @@ fn the_peer_is_printed_beside_ours() {
         "--physics",
     );
 }
+
+#[test]
+fn the_run_speed_is_checked_and_shown() {
+    // Above 9/10 of the motors, and below the exploring speed: refused, naming the range.
+    for bad in ["541", "299"] {
+        let out = labyrint(&["run", "--run-speed", bad]);
+        assert!(!out.status.success(), "--run-speed {bad}");
+        let err = text(&out.stderr);
+        assert!(
+            err.contains(&format!(
+                "--run-speed {bad}: from the exploring speed (300 mm/s) to 540 mm/s"
+            )),
+            "{err}"
+        );
+    }
+    // The default is the exploring speed, at least --speed; both in the report.
+    let out = labyrint(&["run", "--speed", "350", "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["speed_mm_s"], 350);
+    assert_eq!(json["run_speed_mm_s"], 350);
+    let out = labyrint(&["run", "--run-speed", "450"]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stdout).contains("speed 300 mm/s, run 450 mm/s"),
+        "{}",
+        text(&out.stdout)
+    );
+}

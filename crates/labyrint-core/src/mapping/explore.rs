@@ -282,7 +282,7 @@ impl Explorer {
     fn explore_part(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
         match self.resume {
             Resume::Exhausted => return self.exhausted(k),
-            Resume::Toward(t) => return Ok(Poll::Ready(Some(k.toward(t)?))),
+            Resume::Toward(t) => return Ok(Poll::Ready(Some(k.toward(t)?.0))),
             _ => {}
         }
         if matches!(self.resume, Resume::Fresh | Resume::Proving)
@@ -377,7 +377,7 @@ impl Explorer {
                 self.resume = Resume::Toward(target);
                 Ok(Poll::Pending)
             }
-            Some((target, _)) => Ok(Poll::Ready(Some(k.toward(target)?))),
+            Some((target, _)) => Ok(Poll::Ready(Some(k.toward(target)?.0))),
             None => Ok(Poll::Ready(None)),
         }
     }
@@ -393,7 +393,7 @@ impl Explorer {
                     k.map.is_unexplored(t)
                 };
                 if matters && t != k.cell {
-                    if let Some((h, _, _)) = k.route_to(t)? {
+                    if let Some((h, _, _, _)) = k.route_to(t)? {
                         return Ok(Poll::Ready(Some(h)));
                     }
                 }

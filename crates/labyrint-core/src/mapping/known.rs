@@ -196,11 +196,12 @@ impl Known {
     }
 
     /// The first step of a shortest known route from the robot to `target`, with the number
-    /// of quarter turns and the length of the whole route.
+    /// of quarter turns, the length of the whole route and the steps of its first straight
+    /// (those on the first step's heading before the route turns or ends).
     pub(crate) fn route_to(
         &mut self,
         target: Cell,
-    ) -> Result<Option<(Heading, u16, u16)>, Failure> {
+    ) -> Result<Option<(Heading, u16, u16, u8)>, Failure> {
         let fill = self.flood.fill(
             &mut self.map,
             target,
@@ -211,19 +212,24 @@ impl Known {
             return Ok(None);
         };
         let (mut first, mut last, mut turns) = (None, self.heading, 0);
+        let mut run = 0u8;
         walk(&self.map, self.cell, self.heading, dist, |_, h| {
-            first.get_or_insert(h);
+            let f = *first.get_or_insert(h);
+            if h == f && turns == quarter_turns(self.heading, f) {
+                run = run.saturating_add(1);
+            }
             turns += quarter_turns(last, h);
             last = h;
             false
         })?;
-        Ok(first.map(|h| (h, turns, dist)))
+        Ok(first.map(|h| (h, turns, dist, run)))
     }
 
-    /// The heading of the first step toward `target` on a shortest known route.
-    pub(crate) fn toward(&mut self, target: Cell) -> Result<Heading, Failure> {
+    /// The heading of the first step toward `target` on a shortest known route, and how many
+    /// steps the route goes on that heading before it first turns (or ends).
+    pub(crate) fn toward(&mut self, target: Cell) -> Result<(Heading, u8), Failure> {
         self.route_to(target)?
-            .map(|(h, _, _)| h)
+            .map(|(h, _, _, run)| (h, run))
             .ok_or(Failure::NoRoute(target))
     }
 }

@@ -120,6 +120,8 @@ pub struct Mission {
     claimed: bool,
     /// The goal and the known start-goal length when the claim was made.
     claim: Option<(Cell, Option<u16>)>,
+    /// On a known route: the steps of the route's first straight at the last decision.
+    straight: u8,
 }
 
 impl Mission {
@@ -135,6 +137,7 @@ impl Mission {
             slice: SLICE_POPS,
             claimed: false,
             claim: None,
+            straight: 0,
         }
     }
 
@@ -150,6 +153,23 @@ impl Mission {
     pub fn with_slice(mut self, pops: u16) -> Mission {
         self.slice = pops.max(1);
         self
+    }
+
+    /// On a known route (returning, delivering, going home), how many cells the route ran
+    /// straight on from the cell of the last decision: its first step's heading kept that many
+    /// steps before the route turns or ends. 0 while exploring (the route is not known ahead),
+    /// and before any decision on the route.
+    ///
+    /// A `Forward` decided at cell `C` with `straight() == n` means the robot will stop on
+    /// the centre `n` cells from `C`, so it may run and brake for that one; the decisions
+    /// between repeat the count less one (the same fill, the same walk down its numbers),
+    /// unless the map changed.
+    pub fn straight(&self) -> u8 {
+        if self.task == Task::Explore {
+            0
+        } else {
+            self.straight
+        }
     }
 
     /// The current task.
@@ -351,7 +371,8 @@ impl Mission {
                 // A route is a whole fill: in a call of its own unless this one is fresh.
                 Task::Return | Task::Deliver if !k.flood.fresh_slice() => return Ok(Poll::Pending),
                 Task::Return => {
-                    let h = k.toward(k.start)?;
+                    let (h, run) = k.toward(k.start)?;
+                    self.straight = run;
                     return Ok(Poll::Ready(go(k, h)));
                 }
                 Task::PickUp if !self.loaded => {
@@ -366,7 +387,8 @@ impl Mission {
                         self.task = Task::Return;
                         return Ok(Poll::Ready(Motion::Drop));
                     }
-                    let h = k.toward(goal)?;
+                    let (h, run) = k.toward(goal)?;
+                    self.straight = run;
                     return Ok(Poll::Ready(go(k, h)));
                 }
                 Task::Done => return Ok(Poll::Ready(Motion::Done)),
@@ -483,6 +505,34 @@ mod tests {
             let drops = log.iter().filter(|(_, m)| *m == Motion::Drop).count();
             assert_eq!((loads, drops), (1, 1));
         }
+    }
+
+    /// Start (16, 16) facing north, three cells north, then two east to the goal (13, 18).
+    const ELL: World = World {
+        open: &[(16, 16), (15, 16), (14, 16), (13, 16), (13, 17), (13, 18)],
+        goal: (13, 18),
+    };
+
+    #[test]
+    fn on_a_known_route_each_forward_says_how_far_the_straight_runs() {
+        let mut m = Mission::new(Strategy::Best, StopRule::Proven);
+        let mut runs = Vec::new();
+        for _ in 0..500 {
+            let (c, h) = m.pose();
+            let motion = m.step(&ELL.observe(c, h)).unwrap();
+            if m.task() == Task::Explore {
+                assert_eq!(m.straight(), 0, "not known ahead while exploring");
+            }
+            if m.task() == Task::Deliver && motion == Motion::Forward {
+                runs.push(m.straight());
+            }
+            if motion == Motion::Done {
+                break;
+            }
+        }
+        // North three cells, turn, east two: each forward counts the cells left to the
+        // straight's end from where it was decided.
+        assert_eq!(runs, vec![3, 2, 1, 2, 1]);
     }
 
     #[test]

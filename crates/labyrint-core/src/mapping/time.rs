@@ -102,6 +102,27 @@ pub fn isqrt(n: u64) -> u64 {
     root
 }
 
+/// [`isqrt`] in 32 bits, out of line: the robot's braking curves (`2 a d` stays under 2^32)
+/// take one a tick, and 64-bit shifts and compares cost the chip twice the code and cycles.
+#[inline(never)]
+pub fn isqrt_u32(n: u32) -> u32 {
+    let mut bit = 1u32 << 30;
+    while bit > n {
+        bit >>= 2;
+    }
+    let (mut rem, mut root) = (n, 0u32);
+    while bit != 0 {
+        if rem >= root + bit {
+            rem -= root + bit;
+            root = (root >> 1) + bit;
+        } else {
+            root >>= 1;
+        }
+        bit >>= 2;
+    }
+    root
+}
+
 /// Adds up the time of a sequence of motions: straight cells are merged into runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
@@ -171,6 +192,16 @@ mod tests {
             assert!(r * r <= big && (r + 1).checked_mul(r + 1).is_none_or(|s| s > big));
         }
         assert_eq!(isqrt(u64::MAX), u32::MAX as u64);
+    }
+
+    #[test]
+    fn isqrt_u32_is_isqrt() {
+        let mut n = 7u32;
+        for k in (0..100_000u32).chain([u32::MAX, u32::MAX - 1, 1 << 30, (1 << 30) - 1]) {
+            assert_eq!(isqrt_u32(k) as u64, isqrt(k as u64), "{k}");
+            n = n.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            assert_eq!(isqrt_u32(n) as u64, isqrt(n as u64), "{n}");
+        }
     }
 
     #[test]

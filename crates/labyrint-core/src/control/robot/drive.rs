@@ -17,7 +17,7 @@ use crate::control::pd::{apply, pd, WALL_MM};
 use crate::control::sensor::{SensorFrame, SIDE_MAX_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
-use crate::mapping::time::{isqrt, CELL_MM};
+use crate::mapping::time::{isqrt_u32, CELL_MM};
 use core::task::Poll;
 
 /// Turning slower than this, mrad/s, the walls' angle may correct the heading held.
@@ -49,6 +49,22 @@ pub const PAIR_TOLERANCE_MM: i32 = 20;
 const SQUARE_PAIR_MM: i32 = 12;
 /// The gyro within this of the held heading heads square along the corridor, mrad.
 const SQUARE_MRAD: i32 = 100;
+
+/// The speed allowed `to_end` mm before the end of a straight, mm/s: `run` until braking at
+/// `brake` must begin, `sqrt(2 brake to_end)` after (computed only then: `v_ref` squared
+/// against `2 brake to_end` first, a multiplication where the root costs the chip some
+/// hundreds of cycles). In `u32` (at most 2 x 5000 mm/s^2 x 102 m, and 3000 mm/s squared):
+/// 64-bit products cost the chip's flash a library routine.
+#[inline(never)] // out of line on the chip: see `control::robot`
+pub(super) fn run_limit(run: i32, brake: i32, to_end: i32, v_ref: i32) -> i32 {
+    let room = 2 * brake.max(0) as u32 * to_end.max(0) as u32;
+    let v = (v_ref.max(0) + 40).min(run).max(0) as u32;
+    if v * v <= room {
+        run
+    } else {
+        (isqrt_u32(room) as i32).clamp(40, run.max(40))
+    }
+}
 
 impl Robot {
     pub(super) fn drive_state(&self) -> State {
@@ -125,7 +141,11 @@ impl Robot {
         if let (Some(Poll::Ready(r)), Some(obs)) = (poll, self.planning) {
             self.planning = None;
             match r {
-                Ok(Motion::Forward) => tele.decision = Some((obs, Motion::Forward)),
+                Ok(Motion::Forward) => {
+                    tele.decision = Some((obs, Motion::Forward));
+                    // Decided before the centre of its cell: the straight from there.
+                    self.run_end = self.mission.straight();
+                }
                 Ok(m) => {
                     tele.decision = Some((obs, m));
                     self.pending = Some(m);
@@ -141,11 +161,25 @@ impl Robot {
         if s >= cell && self.state != State::Stop && self.planning.is_none() {
             self.track.s_um -= cell * 1000;
             self.decided = false;
+            self.run_end = self.run_end.saturating_sub(1);
         }
         // Speed profile: accelerate to cruise, or brake to rest on the centre: for a stop, and
-        // while a decision is pending (it may be one).
-        let mut v_max = p.speed_mm_s as i32;
-        if self.state == State::Stop || self.planning.is_some() {
+        // while a decision is pending (it may be one). On a known route the cruise is the run
+        // speed and the brake is for where the straight ends; a decision pending there with
+        // straight cells left will be a cell forward, and does not brake.
+        let on_route = self.mission.task() != Task::Explore;
+        let mut v_max = if on_route {
+            let to_end = cell - self.track.s_mm() + self.run_end as i32 * cell;
+            run_limit(
+                p.run_speed_mm_s as i32,
+                p.brake_mm_s2 as i32,
+                to_end,
+                self.v_ref_mm_s,
+            )
+        } else {
+            p.speed_mm_s as i32
+        };
+        if self.state == State::Stop || (self.planning.is_some() && self.run_end == 0) {
             let mut to_go = cell - self.track.s_mm();
             if f.front_mm < 450 {
                 // A wall ahead: the centre is 200 mm from it.
@@ -159,7 +193,7 @@ impl Robot {
                 }
                 return self.arrive(f);
             }
-            let brake = isqrt(2 * p.brake_mm_s2 as u64 * to_go.max(0) as u64) as i32;
+            let brake = isqrt_u32(2 * p.brake_mm_s2 * to_go.max(0) as u32) as i32;
             v_max = v_max.min(brake.max(40));
         }
         let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
@@ -489,6 +523,21 @@ pub fn observe(f: &SensorFrame, offset_mm: i32, blind: (bool, bool)) -> Observat
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_straight_is_run_until_its_braking_curve_and_braked_along_it() {
+        // 450 mm/s, braking at 900 mm/s^2: the curve allows 450 from 112.5 mm before the end.
+        assert_eq!(run_limit(450, 900, 1200, 450), 450);
+        assert_eq!(run_limit(450, 900, 200, 300), 450);
+        // On the curve: sqrt(2 x 900 x 50) = 300.
+        assert_eq!(run_limit(450, 900, 50, 450), 300);
+        assert_eq!(run_limit(450, 900, 50, 300), 300);
+        // Near the end, a crawl, never a stop short of it.
+        assert_eq!(run_limit(450, 900, 0, 100), 40);
+        assert_eq!(run_limit(450, 900, -5, 100), 40);
+        // Accelerating toward the curve stops short of it (a margin of 40 mm/s).
+        assert_eq!(run_limit(450, 900, 60, 300), 328);
+    }
 
     #[test]
     fn the_clearance_guard_keeps_a_body_against_a_wall_from_turning_into_it() {

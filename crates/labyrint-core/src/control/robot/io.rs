@@ -31,8 +31,11 @@ pub enum ManualCommand {
 pub struct Params {
     /// The PD gains.
     pub gains: Gains,
-    /// Cruise speed, mm/s.
+    /// Cruise speed, mm/s: exploring (the search speed).
     pub speed_mm_s: u32,
+    /// Cruise speed on a known route (returning, delivering, going home), mm/s: the straights
+    /// are run at it and braked at `brake_mm_s2` for where they end.
+    pub run_speed_mm_s: u32,
     /// Acceleration, mm/s^2.
     pub accel_mm_s2: u32,
     /// Braking, mm/s^2.
@@ -103,6 +106,7 @@ impl Default for Params {
         Params {
             gains: Gains::default(),
             speed_mm_s: 300,
+            run_speed_mm_s: 300,
             accel_mm_s2: 600,
             brake_mm_s2: 900,
             junction_mm_s: DEFAULT_THRESHOLD_MM_S,

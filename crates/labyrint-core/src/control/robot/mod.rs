@@ -155,6 +155,9 @@ pub struct Robot {
     planning: Option<Observation>,
     /// The next cell's walls were read for this segment.
     decided: bool,
+    /// On a known route: cells of the straight beyond the centre this segment ends at (the
+    /// robot stops on the centre that many cells on, and may run until it must brake).
+    run_end: u8,
     /// Odometry, yaw and cell tracking.
     track: Tracking,
     v_ref_mm_s: i32,
@@ -217,6 +220,7 @@ impl Robot {
             pending: None,
             planning: None,
             decided: false,
+            run_end: 0,
             track: Tracking::default(),
             v_ref_mm_s: 0,
             yaw_goal_mrad: 0,
@@ -420,6 +424,9 @@ impl Robot {
         self.eased = false;
         match motion {
             Motion::Forward => {
+                // From rest on the centre of the decision's cell: its straight ends
+                // `straight` cells on, one of them this segment's.
+                self.run_end = self.mission.straight().saturating_sub(1);
                 self.track.s_um = core::mem::take(&mut self.along_um);
                 self.lone_open_um = [0; 2];
                 self.decided = false;
