@@ -344,3 +344,23 @@ fn known_routes_are_run_at_the_run_speed() {
         "delivery {d_fast:.1} s at 450 mm/s against {d_slow:.1} s at 300"
     );
 }
+
+/// At 450 mm/s with the gains tuned at 300 the centring after a junction swerved: these two
+/// runs touched a wall (3 contacts each, re-centring after a 19-degree arrival). With `K_P`
+/// scaled by the speed and the steering held to its authority at 300 (`drive::scheduled`),
+/// they are clean.
+#[test]
+fn fast_known_routes_keep_the_loop_as_tuned() {
+    for name in ["tsea56-011", "tsea56-057"] {
+        let maze = parse_file(&corpus().join(format!("tsea56/{name}.maze"))).unwrap();
+        let mut cfg = Config {
+            mismatch: 0.10,
+            ..Config::default()
+        };
+        cfg.params.run_speed_mm_s = 450;
+        let r = run(&maze, &cfg);
+        assert!(r.completed, "{name}: {:?}", r.failure);
+        assert_eq!(r.collisions, 0, "{name}");
+        assert!(on_shortest(&maze, &r), "{name}");
+    }
+}

@@ -13,7 +13,7 @@ use super::recentre::OFF_CENTRE_MM;
 use super::tracking::Tracking;
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
 use crate::control::checks::{blind, unsure_sides};
-use crate::control::pd::{apply, pd, WALL_MM};
+use crate::control::pd::{apply, pd, Gains, WALL_MM};
 use crate::control::sensor::{SensorFrame, SIDE_MAX_MM, T_S_MS};
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
@@ -63,6 +63,28 @@ pub(super) fn run_limit(run: i32, brake: i32, to_end: i32, v_ref: i32) -> i32 {
         run
     } else {
         (isqrt_u32(room) as i32).clamp(40, run.max(40))
+    }
+}
+
+/// The PD gains at `v_ref` above the exploring speed `speed` (the gains' tuning): `K_P`
+/// times `speed / v_ref`.
+///
+/// The law steers on the lateral error `e_x` and the angle `e_theta`, and the angle turns
+/// into lateral speed times `v`: the loop's stiffness grows with `v`, its damping does not
+/// (at 1.5 times the speed the damping ratio falls to 0.82 of its value). At 450 mm/s with
+/// the gains of 300 the centring after a junction overshot (a 19-degree swerve into the start
+/// cell, a re-centring into the wall) and the swerves made the junction detector miss 12 to
+/// 17 edges (docs/physics.md); `K_P` scaled by the speed keeps the loop as it was tuned. At
+/// the exploring speed and below, the gains as they are, without the division (the chip's
+/// step has no cycles to spare for it while exploring; on known routes it has).
+pub(super) fn scheduled(g: Gains, speed: i32, v_ref: i32) -> Gains {
+    if v_ref <= speed || speed <= 0 {
+        g
+    } else {
+        Gains {
+            k_p: (g.k_p as i32 * speed / v_ref) as i16,
+            ..g
+        }
     }
 }
 
@@ -201,7 +223,8 @@ impl Robot {
         let v = duty_for(&p, self.v_ref_mm_s);
         self.reanchor(f.side_mm);
         self.lone_anchor(f.side_mm, self.v_ref_mm_s);
-        let mut terms = pd(v, self.plausible_walls(f.side_mm), p.gains, p.geometry());
+        let gains = scheduled(p.gains, p.speed_mm_s as i32, self.v_ref_mm_s);
+        let mut terms = pd(v, self.plausible_walls(f.side_mm), gains, p.geometry());
         // A side whose pair lost a sensor (the checks put the partner's reading in its
         // place) measures distance but no angle: the angle then comes from the other pair if
         // it sees a wall, else from the gyro against the corridor's heading.
@@ -217,7 +240,7 @@ impl Robot {
             } else {
                 p.geometry().two_d_mm() * (self.yaw_goal_mrad - self.track.yaw_mrad) / 1000
             };
-            terms = terms.with_angle(e_theta, p.gains);
+            terms = terms.with_angle(e_theta, gains);
         }
         let walls_angle = angle_ok || (lw && whole(0, 1)) || (rw && whole(2, 3));
         tele.pd = terms;
@@ -273,7 +296,14 @@ impl Robot {
             let max = TRIM_MAX_DUTY << 8;
             self.trim_acc = (self.trim_acc + u).clamp(-max, max);
         }
-        (u + (self.trim_acc >> 8)).clamp(-v / 2, v / 2)
+        // Above the exploring speed the steering keeps the authority it had there, half the
+        // exploring duty, not half of a larger one (the swerves of [`scheduled`]'s note).
+        let lim = if self.v_ref_mm_s > self.params.speed_mm_s as i32 {
+            (v / 2).min(duty_for(&self.params, self.params.speed_mm_s as i32) as i32 / 2)
+        } else {
+            v / 2
+        };
+        (u + (self.trim_acc >> 8)).clamp(-lim, lim)
     }
 
     /// Near a wall (placed against the start square's edge, or knocked there), a turn of the
@@ -523,6 +553,15 @@ pub fn observe(f: &SensorFrame, offset_mm: i32, blind: (bool, bool)) -> Observat
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn above_the_exploring_speed_k_p_is_scaled_by_the_speed() {
+        let g = Gains { k_p: 320, k_d: 600 };
+        assert_eq!(scheduled(g, 300, 300), g);
+        assert_eq!(scheduled(g, 300, 120), g);
+        assert_eq!(scheduled(g, 300, 450), Gains { k_p: 213, k_d: 600 });
+        assert_eq!(scheduled(g, 0, 450), g);
+    }
 
     #[test]
     fn a_straight_is_run_until_its_braking_curve_and_braked_along_it() {
