@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
 /// Debian packages the checks need: the AVR toolchain (Debian's Rust with its source, for
-/// `build-std`), what `avr-tester` needs to build simavr, and Chromium with its WebDriver
+/// `build-std`), what `simavr-ffi` needs to build simavr, and Chromium with its WebDriver
 /// for the ground station's browser tests (and OpenSSL's headers for the WebDriver client).
 const SYSTEM_PACKAGES: &[&str] = &[
     "rustc-web",
