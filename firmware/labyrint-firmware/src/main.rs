@@ -217,7 +217,7 @@ fn main() -> ! {
     // the station; cleared, so that the next reset says its own.
     let reset_cause = dp.CPU.mcusr().read().bits();
     dp.CPU.mcusr().write(|w| unsafe { w.bits(0) });
-    // Watchdog: 250 ms (WDP2 | WDP0), reset mode.
+    // Watchdog: 250 ms (WDE | WDP2: 32K cycles of its 128 kHz oscillator), reset mode.
     avr_device::asm::wdr();
     dp.WDT.wdtcsr().write(|w| unsafe { w.bits(0x18) });
     dp.WDT.wdtcsr().write(|w| unsafe { w.bits(0x08 | 0x04) });
