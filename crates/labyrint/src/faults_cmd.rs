@@ -38,6 +38,10 @@ pub struct FaultsArgs {
     /// Motor gain mismatch, 0 to 0.3.
     #[arg(long, default_value_t = 0.10, value_parser = options::mismatch)]
     mismatch: f64,
+    /// Cruise speed on known routes, mm/s, from the robot's exploring speed to 9/10 of its
+    /// motors' top speed [default: the robot's].
+    #[arg(long, value_parser = options::speed)]
+    run_speed: Option<u32>,
     /// One JSON object per row instead of the table.
     #[arg(long)]
     json: bool,
@@ -111,7 +115,11 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
     );
     let started = std::time::Instant::now();
     let mut base = Config::default();
-    args.robot.apply(&mut base)?;
+    let robot = args.robot.apply(&mut base)?;
+    if let Some(v) = args.run_speed {
+        crate::robot_cmd::run_speed_within(&robot, base.params.speed_mm_s, v)?;
+        base.params.run_speed_mm_s = v;
+    }
     let runs: Vec<(usize, usize, u64, PhysicsRun)> = jobs
         .par_iter()
         .map(|&(row, m, seed)| {

@@ -174,3 +174,36 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
         "severe",
     );
 }
+
+/// `--run-speed` takes the matrix to a run speed (to measure what a faster default would
+/// cost) and is held to the robot's range.
+#[test]
+fn the_matrix_at_a_run_speed() {
+    let mazes = &tsea56()[6..7];
+    let out = Command::new(env!("CARGO_BIN_EXE_labyrint"))
+        .args([
+            "faults", "--level", "course", "--only", "bump", "--seeds", "1",
+        ])
+        .args(["--run-speed", "450", "--mazes"])
+        .args(mazes)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("speed 300 mm/s, run 450 mm/s"), "{text}");
+    let out = Command::new(env!("CARGO_BIN_EXE_labyrint"))
+        .args(["faults", "--run-speed", "541", "--mazes"])
+        .args(mazes)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--run-speed 541: from the exploring speed (300 mm/s) to 540 mm/s"),
+        "{err}"
+    );
+}
