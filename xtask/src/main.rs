@@ -203,8 +203,12 @@ fn ci() -> Result<(), String> {
     run(&root, "cargo", &["run", "--release", "--", "run"], &[])?;
     avr_check()?;
     avr_bench(&[])?;
-    // Alone, after everything else: a figure of wall time.
-    hil_speed(&[])?;
+    // Alone, after everything else: a figure of wall time. The machine is shared: the same
+    // mission measured 22.6x to 28.5x idle, and a whole CI run's six tries once 15.4x to
+    // 17.9x. CI holds a floor of 12x, which the busy-waiting firmware (3.6x to 4.4x) and any
+    // regression like it fail; the 20x is `cargo xtask hil-speed` (its default) on
+    // the idle machine, in docs/firmware.md.
+    hil_speed(&["--min-factor".into(), "12".into()])?;
     eprintln!("xtask ci: all checks passed");
     // The plain closing line CI reads: every test of every test binary, summed.
     println!("tests: {passed} passed, {failed} failed");
