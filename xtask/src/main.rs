@@ -526,24 +526,28 @@ fn avr_bench(options: &[String]) -> Result<(), String> {
                 .to_string()
         })
         .collect();
-    let mut args: Vec<&str> = vec![
+    let mut args: Vec<&str> = vec![&elf, "--firmware", &fw];
+    for m in &mazes {
+        args.extend(["--maze", m.as_str()]);
+    }
+    args.extend(options.iter().map(String::as_str));
+    hil_bin("avr-bench", &args)
+}
+
+/// Runs `bin` of labyrint-hil (release) with `args`.
+fn hil_bin(bin: &str, args: &[&str]) -> Result<(), String> {
+    let mut all = vec![
         "run",
         "--quiet",
         "--release",
         "-p",
         "labyrint-hil",
         "--bin",
-        "avr-bench",
+        bin,
         "--",
-        &elf,
-        "--firmware",
-        &fw,
     ];
-    for m in &mazes {
-        args.extend(["--maze", m.as_str()]);
-    }
-    args.extend(options.iter().map(String::as_str));
-    run(&root(), "cargo", &args, &[])
+    all.extend(args);
+    run(&root(), "cargo", &all, &[])
 }
 
 /// The firmware's mission on `tsea56-006` in simavr against the wall clock: at least 20 times
@@ -568,21 +572,9 @@ fn hil_speed(options: &[String]) -> Result<(), String> {
         .join("shared/mazes/tsea56/tsea56-006.maze")
         .display()
         .to_string();
-    let mut args = vec![
-        "run",
-        "--quiet",
-        "--release",
-        "-p",
-        "labyrint-hil",
-        "--bin",
-        "hil-speed",
-        "--",
-        &elf,
-        "--maze",
-        &maze,
-    ];
+    let mut args = vec![elf.as_str(), "--maze", &maze];
     args.extend(rest);
-    run(&root, "cargo", &args, &[])
+    hil_bin("hil-speed", &args)
 }
 
 /// The cargo-fuzz (libFuzzer) targets, each for a fixed number of runs.

@@ -83,7 +83,6 @@ pub struct Chip {
     _pin_hooks: Vec<Box<PinHook>>,
     uart_in: [*mut ffi::avr_irq_t; 2],
     halted: Option<Halt>,
-    resets: u32,
 }
 
 /// Why a chip stopped.
@@ -212,7 +211,6 @@ impl Chip {
                 _pin_hooks: Vec::new(),
                 uart_in: [std::ptr::null_mut(); 2],
                 halted: None,
-                resets: 0,
             };
             chip.hook_uarts()?;
             chip.hook_pins()?;
@@ -348,7 +346,6 @@ impl Chip {
         if after < before {
             // A reset (the watchdog's) in this instruction: simavr's count began again.
             self.io.base += before;
-            self.resets += 1;
         }
         match state as u32 {
             ffi::cpu_Running | ffi::cpu_Sleeping => {}
@@ -377,11 +374,6 @@ impl Chip {
     pub fn cycles(&self) -> u64 {
         // SAFETY: a read of the live chip's counter.
         self.io.base + unsafe { (*self.avr.as_ptr()).cycle }
-    }
-
-    /// Resets the chip went through (simavr resets it for the watchdog).
-    pub fn resets(&self) -> u32 {
-        self.resets
     }
 
     /// Why the chip stopped, if it has.

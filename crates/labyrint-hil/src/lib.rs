@@ -73,8 +73,6 @@ pub struct HilRun {
     pub sensor_lost: u32,
     /// Sensor-link bytes the session corrupted on the way ([`Session::corrupt_link`]).
     pub bytes_corrupted: u64,
-    /// Why the chip stopped before the world's run was over (simavr's state), if it did.
-    pub halted: Option<String>,
     /// Cycles the chip ran, sleeping or not: the simulated chip time at 20 MHz.
     pub chip_cycles: u64,
 }
@@ -267,7 +265,6 @@ impl<'a> Session<'a> {
             sensor_corrupt: self.sensor_corrupt,
             sensor_lost: self.sensor_lost,
             bytes_corrupted: self.bytes_corrupted,
-            halted: self.avr.halted().map(|h| h.to_string()),
             chip_cycles: self.avr.cycles(),
         }
     }
@@ -295,8 +292,8 @@ fn measure_pwm(avr: &mut Chip) -> (MotorCommand, MotorCommand) {
     let start = avr.cycles();
     avr.run_for(PWM_PERIOD_CYCLES);
     let [high_l, high_r] = avr.high_cycles_until(start + PWM_PERIOD_CYCLES);
-    let total = PWM_PERIOD_CYCLES;
-    let duty = |high: u64| ((high * 256 + total / 2) / total).min(255) as u8;
+    let duty =
+        |high: u64| ((high * 256 + PWM_PERIOD_CYCLES / 2) / PWM_PERIOD_CYCLES).min(255) as u8;
     let (dl, dr) = (avr.pin('B', 0), avr.pin('B', 1));
     (
         MotorCommand {

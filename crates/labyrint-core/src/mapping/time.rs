@@ -79,48 +79,42 @@ impl TimeModel {
     }
 }
 
+/// The digit-by-digit root (two bits of `n` a step, no division) in the width of `$t`.
+macro_rules! digit_root {
+    ($t:ty, $n:expr) => {{
+        let n: $t = $n;
+        let mut bit: $t = 1 << (<$t>::BITS - 2);
+        while bit > n {
+            bit >>= 2;
+        }
+        let (mut rem, mut root): ($t, $t) = (n, 0);
+        while bit != 0 {
+            if rem >= root + bit {
+                rem -= root + bit;
+                root = (root >> 1) + bit;
+            } else {
+                root >>= 1;
+            }
+            bit >>= 2;
+        }
+        root
+    }};
+}
+
 /// Integer square root: the largest `r` with `r * r <= n`.
 ///
 /// Digit by digit (two bits of `n` a step), without a division: the chip has no divider, and
 /// the 64-bit division Newton's method needs is a 2.8 KB library routine in its flash and
-/// thousands of cycles a step (the braking curve takes a root every tick).
+/// thousands of cycles a step.
 pub fn isqrt(n: u64) -> u64 {
-    let mut bit = 1u64 << 62;
-    while bit > n {
-        bit >>= 2;
-    }
-    let (mut rem, mut root) = (n, 0u64);
-    while bit != 0 {
-        if rem >= root + bit {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    root
+    digit_root!(u64, n)
 }
 
 /// [`isqrt`] in 32 bits, out of line: the robot's braking curves (`2 a d` stays under 2^32)
 /// take one a tick, and 64-bit shifts and compares cost the chip twice the code and cycles.
 #[inline(never)]
 pub fn isqrt_u32(n: u32) -> u32 {
-    let mut bit = 1u32 << 30;
-    while bit > n {
-        bit >>= 2;
-    }
-    let (mut rem, mut root) = (n, 0u32);
-    while bit != 0 {
-        if rem >= root + bit {
-            rem -= root + bit;
-            root = (root >> 1) + bit;
-        } else {
-            root >>= 1;
-        }
-        bit >>= 2;
-    }
-    root
+    digit_root!(u32, n)
 }
 
 /// Adds up the time of a sequence of motions: straight cells are merged into runs.
