@@ -259,3 +259,37 @@ fn a_binary_file_is_not_a_description() {
     assert!(e.message.contains("not a text file"), "{e}");
     let _ = std::fs::remove_file(&p);
 }
+
+#[test]
+fn the_grip_and_the_run_speed_are_held_to_their_ranges() {
+    // Left out: the defaults (700, the exploring speed).
+    let d = Description::parse(&default_with("grip_permille = 700\n", ""), "r.toml").unwrap();
+    assert_eq!(d.body.grip_permille, DEFAULT_GRIP_PERMILLE);
+    assert_eq!(d.run_speed_mm_s(), d.control.speed_mm_s);
+    let e = refused(&default_with("grip_permille = 700", "grip_permille = 50"));
+    assert!(
+        e.message
+            .contains("body.grip_permille: 50 is out of range 100..=2000"),
+        "{e}"
+    );
+    let with_run = |v: u32| {
+        default_with(
+            "speed_mm_s = 300\n",
+            &format!("speed_mm_s = 300\nrun_speed_mm_s = {v}\n"),
+        )
+    };
+    let d = Description::parse(&with_run(540), "r.toml").unwrap();
+    assert_eq!(d.params().run_speed_mm_s, 540);
+    for bad in [541, 299] {
+        let e = refused(&with_run(bad));
+        assert!(
+            e.message.contains(&format!(
+                "control.run_speed_mm_s: {bad} is out of range 300..=540"
+            )),
+            "{e}"
+        );
+    }
+    // Written and read back with it.
+    let back = Description::parse(&d.to_toml(), "w.toml").unwrap();
+    assert_eq!(back, d);
+}
