@@ -64,6 +64,7 @@ pub use mapping::cellset::CellSet;
 pub use mapping::explore::{BestParams, StopRule, Strategy};
 pub use mapping::failure::Failure;
 pub use mapping::flood::{Fill, FillMode, Flood, FloodError, Stop, Visit};
+pub use mapping::goal::{Bounds, Goal, GOAL_CELLS};
 pub use mapping::map::{Knowledge, Map};
 pub use mapping::mission::{Mission, Motion, Phase, Task};
 pub use mapping::observe::{Observation, FRONT_RANGE_CELLS};

@@ -8,11 +8,14 @@
 //! - [`physics`]: the robot as a body in the maze: motors, IR sensors by ray casting, gyro,
 //!   encoders, floor sensor, collisions, driven by the core's control module
 //!   ([`labyrint_core::Robot`]) every `T_s`, with ground truth for scoring.
+//! - [`goal`]: what the robot is told before it starts (`--goal known`, `--rules
+//!   micromouse`), in maze terms, and its route judged against it.
 //! - [`frame`]: the robot's map frame (torus cells, its start heading as map north) against
 //!   the maze's frame (rows and columns of the file).
 #![deny(missing_docs)]
 
 pub mod cell;
 pub mod frame;
+pub mod goal;
 pub mod physics;
 pub mod proof;

@@ -3,15 +3,15 @@
 
 use crate::common::Format;
 use crate::common::{
-    cell_report, load_all, maze_files, parse_stop, parse_strategy, CellReport, FaultArgs,
+    cell_report, load_all, maze_files, parse_stop, parse_strategy, BriefArgs, CellReport, FaultArgs,
 };
 use crate::options;
 use crate::peer::Peer;
 use crate::robot_cmd::RobotArg;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use labyrint_core::{StopRule, Strategy, TimeModel};
-use labyrint_sim::cell::run;
+use labyrint_core::{Mission, StopRule, Strategy, TimeModel};
+use labyrint_sim::cell::run_with;
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,6 +53,9 @@ pub struct BenchArgs {
     /// The peer CSV's column to compare with our search_return_moves / 2.
     #[arg(long, default_value = "total_steps", requires = "peer")]
     peer_column: String,
+    /// What the robot is told before it starts.
+    #[command(flatten)]
+    brief: BriefArgs,
     /// Faults and placement of the physics runs (with --physics only).
     #[command(flatten)]
     faults: FaultArgs,
@@ -93,6 +96,10 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
     };
     let files = maze_files(&args.mazes)?;
     let mazes = load_all(&files)?;
+    let briefs = mazes
+        .iter()
+        .map(|(name, maze)| args.brief.briefing(name, maze))
+        .collect::<Result<Vec<_>, _>>()?;
     let strategies = if strategies.is_empty() {
         Strategy::ALL.to_vec()
     } else {
@@ -122,7 +129,10 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
         .par_iter()
         .map(|&(i, s, r)| {
             let (name, maze) = &mazes[i];
-            let mut rep = cell_report(name, maze, s, r, &run(maze, s, r, &time), &time);
+            let brief = &briefs[i];
+            let mission = brief.brief(maze, Mission::new(s, r));
+            let run = run_with(maze, mission, &time);
+            let mut rep = cell_report(name, (maze, brief), s, r, &run, &time);
             if let Some(p) = &peer {
                 rep.peer_steps = p.figure(name);
                 rep.ratio = rep.peer_steps.filter(|&n| n > 0).map(|n| {

@@ -7,6 +7,7 @@ use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
 use labyrint_maze::{parse, parse_bytes, parse_bytes_unrouted, Maze};
 use labyrint_sim::cell::{lower_bound_ms, Run};
+use labyrint_sim::goal::{Briefing, GoalMode, Rules};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{Config, PhysicsRun};
@@ -83,6 +84,49 @@ pub fn parse_strategy(s: &str) -> Result<Strategy, String> {
 /// A stop rule by its command-line name (clap value parser).
 pub fn parse_stop(s: &str) -> Result<StopRule, String> {
     StopRule::from_name(s).ok_or_else(|| format!("unknown stop rule {s:?}: use proven or explored"))
+}
+
+/// A goal mode by its command-line name (clap value parser).
+pub fn parse_goal(s: &str) -> Result<GoalMode, String> {
+    GoalMode::from_name(s).ok_or_else(|| {
+        format!(
+            "unknown goal mode {s:?}: use {}",
+            GoalMode::NAMES.join(" or ")
+        )
+    })
+}
+
+/// A rule set by its command-line name (clap value parser).
+pub fn parse_rules(s: &str) -> Result<Rules, String> {
+    Rules::from_name(s)
+        .ok_or_else(|| format!("unknown rules {s:?}: use {}", Rules::NAMES.join(" or ")))
+}
+
+/// What the robot is told before it starts: `--goal` and `--rules` of `explore`, `run`,
+/// `bench` and `station`.
+#[derive(clap::Args, Clone, Copy, Debug, Default)]
+pub struct BriefArgs {
+    /// How the robot learns where the goal is: seen (only by standing on it, the seed's
+    /// mode) or known (told the maze file's goal cell before it starts) [default: seen, or
+    /// known with --rules micromouse].
+    #[arg(long, value_parser = parse_goal)]
+    pub goal: Option<GoalMode>,
+    /// seed: the goal is the maze's G; micromouse: the goal is the centre's 2 x 2 cells (any
+    /// counts), told with the maze's bounds (a square of 2N - 1 whole cells, the start in
+    /// the south-west corner facing north).
+    #[arg(long, default_value = "seed", value_parser = parse_rules)]
+    pub rules: Rules,
+}
+
+impl BriefArgs {
+    /// The briefing for the maze `name`.
+    ///
+    /// # Errors
+    ///
+    /// `NAME: what` where the rules do not fit the maze.
+    pub fn briefing(&self, name: &str, maze: &Maze) -> Result<Briefing, String> {
+        Briefing::new(maze, self.goal, self.rules).map_err(|e| format!("{name}: {e}"))
+    }
 }
 
 /// The fault options of `run` and the physics bench.
@@ -342,6 +386,10 @@ pub struct CellReport {
     pub maze: String,
     pub strategy: &'static str,
     pub stop: &'static str,
+    /// `seen` or `known`: whether the robot was told the goal.
+    pub goal: &'static str,
+    /// `seed` or `micromouse`.
+    pub rules: &'static str,
     pub completed: bool,
     pub failure: Option<String>,
     pub mission_time_s: f64,
@@ -372,22 +420,28 @@ pub struct CellReport {
 /// The report of one cell-level run.
 pub fn cell_report(
     name: &str,
-    maze: &Maze,
+    (maze, brief): (&Maze, &Briefing),
     strategy: Strategy,
     stop: StopRule,
     r: &Run,
     time: &TimeModel,
 ) -> CellReport {
-    let true_shortest = maze.shortest_path().unwrap_or(0);
+    let true_shortest = brief.shortest(maze).unwrap_or(0);
     let route_cells = r.route.len().saturating_sub(1);
     let on_shortest = r.completed
         && route_cells as u32 == true_shortest
         && r.route.first() == Some(&maze.start())
-        && r.route.last() == Some(&maze.goal());
+        && r.route.last().is_some_and(|&p| brief.is_goal(p));
     CellReport {
         maze: name.to_string(),
         strategy: strategy.name(),
         stop: stop.name(),
+        goal: if brief.told { "known" } else { "seen" },
+        rules: if brief.side.is_some() {
+            Rules::Micromouse.name()
+        } else {
+            Rules::Seed.name()
+        },
         completed: r.completed,
         failure: r.failure.clone(),
         mission_time_s: r.mission_ms() as f64 / 1000.0,

@@ -1,11 +1,12 @@
 //! `labyrint explore`: one mission at cell level, its phases and the route it delivered.
 
 use crate::common::{
-    cell_report, load, parse_stop, parse_strategy, route_line, write_mission_svg, MissionPicture,
+    cell_report, load, parse_stop, parse_strategy, route_line, write_mission_svg, BriefArgs,
+    MissionPicture,
 };
 use clap::Args;
-use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
-use labyrint_sim::cell::run;
+use labyrint_core::{Mission, Phase, StopRule, Strategy, TimeModel};
+use labyrint_sim::cell::run_with;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -21,6 +22,9 @@ pub struct ExploreArgs {
     /// proven (certain shortest path) or explored (shortest within the explored area).
     #[arg(long, default_value = "proven", value_parser = parse_stop)]
     stop: StopRule,
+    /// What the robot is told before it starts.
+    #[command(flatten)]
+    brief: BriefArgs,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
@@ -33,8 +37,10 @@ pub struct ExploreArgs {
 pub fn explore(args: ExploreArgs) -> Result<ExitCode, String> {
     let (name, maze) = load(args.maze.as_deref())?;
     let time = TimeModel::DEFAULT;
-    let r = run(&maze, args.strategy, args.stop, &time);
-    let rep = cell_report(&name, &maze, args.strategy, args.stop, &r, &time);
+    let brief = args.brief.briefing(&name, &maze)?;
+    let mission = brief.brief(&maze, Mission::new(args.strategy, args.stop));
+    let r = run_with(&maze, mission, &time);
+    let rep = cell_report(&name, (&maze, &brief), args.strategy, args.stop, &r, &time);
     // The picture is written first, but a failure to write it is told after the report:
     // the mission's result is never lost for a bad path.
     let picture = args.svg.as_ref().map(|path| {

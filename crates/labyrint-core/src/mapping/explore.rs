@@ -189,6 +189,8 @@ pub struct Explorer {
     target: Option<Cell>,
     relevant: CellSet,
     reached: CellSet,
+    /// Which goal cell's relevance search is under way (one a cell of a told goal).
+    rel_at: u8,
     /// The candidates of the decision under way (the first `count`), and the distance of the
     /// nearest one, kept here so that their fills can pause between calls.
     cands: [Candidate; CANDIDATES],
@@ -223,6 +225,8 @@ enum Resume {
     Toward(Cell),
     /// Nothing is left to explore: the proof says whether that is the end or a failure.
     Exhausted,
+    /// [`Strategy::Best`] is finding the way to a told goal not reached yet.
+    Goalward,
 }
 
 /// The tags of the explorer's sliced fills (see [`crate::mapping::flood::Flood::fill_sliced`]).
@@ -232,6 +236,7 @@ mod tag {
     pub(super) const CANDIDATES: u8 = 4;
     pub(super) const DEPTH: u8 = 5;
     pub(super) const HOME: u8 = 6;
+    pub(super) const GOALWARD: u8 = 8;
 }
 
 impl Explorer {
@@ -245,6 +250,7 @@ impl Explorer {
             target: None,
             relevant: CellSet::new(),
             reached: CellSet::new(),
+            rel_at: 0,
             cands: [Candidate::NONE; CANDIDATES],
             count: 0,
             nearest: None,
@@ -290,7 +296,9 @@ impl Explorer {
             && self.strategy != Strategy::Full
         {
             match self.stop {
-                StopRule::Explored => return Ok(Poll::Ready(None)),
+                // Found: stood on (a told goal is known before it is found).
+                StopRule::Explored if k.found.is_some() => return Ok(Poll::Ready(None)),
+                StopRule::Explored => {}
                 StopRule::Proven => {
                     let cached = k.proof.is_some();
                     let Poll::Ready(proof) = k.proof_poll()? else {
@@ -327,7 +335,7 @@ impl Explorer {
 
     /// Nothing left to explore: over (`None`), or failed.
     fn exhausted(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
-        if k.goal.is_none() {
+        if k.goal.is_none() || (self.stop == StopRule::Explored && k.found.is_none()) {
             return Err(Failure::GoalNotFound);
         }
         if self.stop == StopRule::Explored {
@@ -385,6 +393,9 @@ impl Explorer {
     /// [`Strategy::Best`]: keep going for the chosen target while it still matters, else
     /// choose a new one.
     fn best(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
+        if k.goal.is_some_and(|g| g.is_told()) && k.found.is_none() {
+            return self.goalward(k);
+        }
         if matches!(self.resume, Resume::Fresh | Resume::Proved) {
             if let Some(t) = self.target {
                 let matters = if k.goal.is_none() {
@@ -450,7 +461,7 @@ impl Explorer {
             return Err(Failure::Loop {
                 cell: k.cell,
                 moves: k.moves,
-                goal_found: k.goal.is_some(),
+                goal_found: k.found.is_some(),
             });
         }
         if f.lam == f.power {

@@ -13,6 +13,7 @@ use crate::mapping::cell::{Cell, Heading};
 use crate::mapping::cellset::CellSet;
 use crate::mapping::failure::Failure;
 use crate::mapping::flood::{FillMode, Flood, Stop};
+use crate::mapping::goal::{Bounds, Goal};
 use crate::mapping::map::{Knowledge, Map};
 use crate::mapping::observe::{close_extent, Extent, Observation};
 use crate::mapping::proof::{Proof, ProofWork};
@@ -31,7 +32,10 @@ pub struct Known {
     pub(crate) cell: Cell,
     pub(crate) heading: Heading,
     pub(crate) start: Cell,
-    pub(crate) goal: Option<Cell>,
+    /// Where the goal is: seen (one cell), or told before the start.
+    pub(crate) goal: Option<Goal>,
+    /// The goal cell the robot has stood on, once it has.
+    pub(crate) found: Option<Cell>,
     /// The proof of the current map, `None` until asked for and whenever the map changes.
     pub(crate) proof: Option<Proof>,
     /// [`Flood::fills`] when the proof was computed: while it is unchanged, the map holds the
@@ -58,6 +62,7 @@ impl Known {
             heading: Heading::North,
             start: Cell::ORIGIN,
             goal: None,
+            found: None,
             proof: None,
             proof_fill: 0,
             proof_work: ProofWork::default(),
@@ -81,9 +86,26 @@ impl Known {
         self.start
     }
 
-    /// The goal, once seen.
+    /// The goal cell the robot has stood on, once it has (in the seed's mode, where it saw
+    /// the goal).
     pub fn goal(&self) -> Option<Cell> {
-        self.goal
+        self.found
+    }
+
+    /// Where the goal is as far as the robot knows: seen, or told before the start.
+    pub fn goal_cells(&self) -> Option<&Goal> {
+        self.goal.as_ref()
+    }
+
+    /// Told before the start: the goal (any of its cells counts) and, if given, the
+    /// micromouse bounds, which are written into the map as blocked cells. The robot's
+    /// goal sensor is then not needed: standing on a goal cell is reaching the goal.
+    pub(crate) fn tell(&mut self, goal: Goal, bounds: Option<Bounds>) {
+        self.goal = Some(goal);
+        if let Some(b) = bounds {
+            b.apply(&mut self.map);
+        }
+        self.proof = None;
     }
 
     /// Cells the robot has stood in.
@@ -132,12 +154,19 @@ impl Known {
         }
         self.visited.insert(self.cell);
         match self.goal {
+            // Told: standing on a goal cell is reaching it, whatever the floor sensor says.
+            Some(g) if g.is_told() => {
+                if self.found.is_none() && g.contains(self.cell) {
+                    self.found = Some(self.cell);
+                }
+            }
             None if obs.on_goal => {
-                self.goal = Some(self.cell);
+                self.goal = Some(Goal::seen(self.cell));
+                self.found = Some(self.cell);
                 self.proof = None;
             }
             // The goal seen in another cell, or not seen on the goal cell.
-            Some(g) if obs.on_goal != (g == self.cell) => {
+            Some(g) if obs.on_goal != g.contains(self.cell) => {
                 self.contradictions = self.contradictions.saturating_add(1);
             }
             _ => {}
@@ -156,11 +185,11 @@ impl Known {
         if self.proof.is_none() {
             // In one go: whatever was paused is overwritten.
             self.proof_work = ProofWork::default();
-            self.proof = Some(Proof::check(
+            self.proof = Some(Proof::check_goal(
                 &mut self.flood,
                 &mut self.map,
                 self.start,
-                goal,
+                &goal,
             )?);
             self.proof_fill = self.flood.fills();
         }
@@ -180,7 +209,7 @@ impl Known {
         if self.proof.is_none() {
             let work = self
                 .proof_work
-                .poll(&mut self.flood, &mut self.map, self.start, goal)?;
+                .poll(&mut self.flood, &mut self.map, self.start, &goal)?;
             let Poll::Ready(p) = work else {
                 return Ok(Poll::Pending);
             };

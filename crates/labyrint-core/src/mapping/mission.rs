@@ -14,6 +14,7 @@ use crate::mapping::cell::{Cell, Heading, Turn};
 use crate::mapping::cellset::CellSet;
 use crate::mapping::explore::{BestParams, Explorer, StopRule, Strategy};
 use crate::mapping::failure::Failure;
+use crate::mapping::goal::{Bounds, Goal};
 use crate::mapping::known::Known;
 use crate::mapping::map::Map;
 use crate::mapping::observe::Observation;
@@ -141,6 +142,15 @@ impl Mission {
         }
     }
 
+    /// The same mission told where the goal is before it starts (known-goal mode): reaching
+    /// any of `goal`'s cells counts, the proof is to the nearest of them, and the
+    /// strategies plan toward it from the first cell. With `bounds`, the robot also knows
+    /// the micromouse maze's size and posts (see [`Bounds`]).
+    pub fn with_goal(mut self, goal: Goal, bounds: Option<Bounds>) -> Mission {
+        self.known.tell(goal, bounds);
+        self
+    }
+
     /// The same mission with other tuning of [`Strategy::Best`].
     pub fn with_params(mut self, params: BestParams) -> Mission {
         self.explorer.params = params;
@@ -208,7 +218,8 @@ impl Mission {
         self.explorer.target()
     }
 
-    /// The goal, once seen.
+    /// The goal cell the robot has stood on, once it has (in the seed's mode, where it saw
+    /// the goal).
     pub fn goal(&self) -> Option<Cell> {
         self.known.goal()
     }
@@ -357,7 +368,10 @@ impl Mission {
                         self.claimed = true;
                         // The proof the stop rule was met on, if the explorer left it.
                         let length = k.proof.and_then(|p| p.pessimistic);
-                        self.claim = k.goal.map(|g| (g, length));
+                        // The goal cell the known route ends on (the one stood on, with no
+                        // proof at hand).
+                        let end = k.proof.and_then(|p| p.end).or(k.found);
+                        self.claim = end.map(|g| (g, length));
                         self.task = Task::Return;
                     }
                 },
@@ -381,7 +395,11 @@ impl Mission {
                 }
                 Task::PickUp => self.task = Task::Deliver,
                 Task::Deliver => {
-                    let goal = k.goal.ok_or(Failure::GoalNotFound)?;
+                    let goal = self
+                        .claim
+                        .map(|(g, _)| g)
+                        .or(k.found)
+                        .ok_or(Failure::GoalNotFound)?;
                     if k.cell == goal {
                         self.delivered = true;
                         self.task = Task::Return;

@@ -16,6 +16,7 @@
 //! | [`cellset`] | `CellSet`: 1024 bits | |
 //! | [`flood`] | `Flood`: breadth-first fills, a 511-cell ring, the AVR inner loop | 4.5 |
 //! | [`route`] | `Route<N>` and `walk`: steps down the flood numbers | 4.5 |
+//! | [`goal`] | `Goal`: the goal cell seen, or a told set of cells; micromouse `Bounds` | 4.5 |
 //! | [`proof`] | `Proof`: optimistic and pessimistic start-goal lengths | 4.5 |
 //! | [`observe`] | `Observation` written into the map; the 31 x 31 maze-size rule | 2, 3 |
 //! | [`time`] | `TimeModel` (runs, turns, stops, loading) and `Tally` | 1 |
@@ -29,6 +30,7 @@ pub mod cellset;
 pub mod explore;
 pub mod failure;
 pub mod flood;
+pub mod goal;
 pub mod known;
 pub mod map;
 pub mod mission;

@@ -8,11 +8,14 @@
 
 use crate::mapping::cell::Cell;
 use crate::mapping::flood::{FillMode, Flood, FloodError, Visit};
+use crate::mapping::goal::Goal;
 use crate::mapping::map::Map;
 use core::task::Poll;
 
-/// The tag of the proof's sliced fill (see [`Flood::fill_sliced`]).
+/// The tag of the proof's sliced optimistic fill (see [`Flood::fill_sliced`]).
 const TAG: u8 = 1;
+/// The tag of the pessimistic fill to a told goal, sliced too.
+const KNOWN_TAG: u8 = 7;
 
 /// A proof computed over several calls, the chip's control ticks (see
 /// [`crate::mapping::flood`]'s slices): the pessimistic length, then the optimistic fill, which
@@ -21,6 +24,8 @@ const TAG: u8 = 1;
 pub struct ProofWork {
     /// The pessimistic length, once its fill is done.
     pessimistic: Option<Option<u16>>,
+    /// The goal cell the pessimistic path ends on.
+    end: Option<Cell>,
     /// The goal's distance in the optimistic fill, once it is numbered.
     reached: Option<u16>,
 }
@@ -28,7 +33,9 @@ pub struct ProofWork {
 impl ProofWork {
     /// Goes on with the proof of the map (unchanged since the first call): `Pending` while
     /// the slice runs out first. A call that finds the slice used already leaves the
-    /// pessimistic fill (a whole fill) to the next. Once `Ready`, the work is reset.
+    /// pessimistic fill of a seen goal (a whole fill, the chip's fast loop) to the next; to a
+    /// told goal that fill is sliced, ending on the nearest goal cell known open. Once
+    /// `Ready`, the work is reset.
     ///
     /// # Errors
     ///
@@ -38,25 +45,50 @@ impl ProofWork {
         flood: &mut Flood,
         map: &mut Map,
         start: Cell,
-        goal: Cell,
+        goal: &Goal,
     ) -> Result<Poll<Proof>, FloodError> {
         let pessimistic = match self.pessimistic {
             Some(p) => p,
-            None if !flood.fresh_slice() => return Ok(Poll::Pending),
-            None => {
-                let p = flood.distance(map, start, goal, FillMode::Known)?;
-                self.pessimistic = Some(p);
-                p
+            None if goal.contains(start) => {
+                self.end = Some(start);
+                self.pessimistic = Some(Some(0));
+                Some(0)
             }
+            None => match goal.single().filter(|_| !goal.is_told()) {
+                Some(_) if !flood.fresh_slice() => return Ok(Poll::Pending),
+                Some(g) => {
+                    let p = flood.distance(map, start, g, FillMode::Known)?;
+                    self.end = p.map(|_| g);
+                    self.pessimistic = Some(p);
+                    p
+                }
+                None => {
+                    let fill =
+                        flood.fill_sliced(KNOWN_TAG, map, start, FillMode::Known, |c, u, _| {
+                            if !u && goal.contains(c) {
+                                Visit::Stop
+                            } else {
+                                Visit::Pass
+                            }
+                        })?;
+                    let Poll::Ready(fill) = fill else {
+                        return Ok(Poll::Pending);
+                    };
+                    self.end = fill.found.map(|(c, _)| c);
+                    let p = fill.found.map(|(_, d)| d);
+                    self.pessimistic = Some(p);
+                    p
+                }
+            },
         };
         let bound = pessimistic.unwrap_or(u16::MAX);
         let reached = &mut self.reached;
         let fill = flood.fill_sliced(TAG, map, start, FillMode::Optimistic, |c, _, d| {
-            if d + c.torus_distance(goal) >= bound {
+            if d + goal.torus_distance(c) >= bound {
                 Visit::Prune
             } else {
-                if c == goal {
-                    *reached = Some(d);
+                if goal.contains(c) {
+                    reached.get_or_insert(d);
                 }
                 Visit::Pass
             }
@@ -64,15 +96,17 @@ impl ProofWork {
         if fill.is_pending() {
             return Ok(Poll::Pending);
         }
-        let optimistic = if start == goal {
+        let optimistic = if goal.contains(start) {
             Some(0)
         } else {
             self.reached.or(pessimistic)
         };
+        let end = self.end;
         *self = ProofWork::default();
         Ok(Poll::Ready(Proof {
             optimistic,
             pessimistic,
+            end,
         }))
     }
 }
@@ -84,6 +118,8 @@ pub struct Proof {
     pub optimistic: Option<u16>,
     /// Shortest length through known-open cells: the length of a path the robot can drive.
     pub pessimistic: Option<u16>,
+    /// The goal cell that path ends on (of a told goal's cells, the nearest known open).
+    pub end: Option<Cell>,
 }
 
 /// Where the proof stands.
@@ -119,6 +155,21 @@ impl Proof {
         map: &mut Map,
         start: Cell,
         goal: Cell,
+    ) -> Result<Proof, FloodError> {
+        Proof::check_goal(flood, map, start, &Goal::seen(goal))
+    }
+
+    /// [`Proof::check`] to a [`Goal`]: the lengths to its nearest cell (to a told goal's,
+    /// the nearest known open for the pessimistic one).
+    ///
+    /// # Errors
+    ///
+    /// As [`Proof::check`].
+    pub fn check_goal(
+        flood: &mut Flood,
+        map: &mut Map,
+        start: Cell,
+        goal: &Goal,
     ) -> Result<Proof, FloodError> {
         let mut work = ProofWork::default();
         flood.unsliced(|flood| loop {

@@ -11,7 +11,7 @@ use crate::mapping::cellset::CellSet;
 use crate::mapping::failure::Failure;
 use crate::mapping::flood::{FillMode, Visit};
 use crate::mapping::known::Known;
-use crate::mapping::map::DIST_MOD;
+use crate::mapping::map::{Knowledge, DIST_MOD};
 use crate::mapping::proof::Proof;
 use crate::mapping::route::{prev_residue, quarter_turns};
 use core::task::Poll;
@@ -76,6 +76,41 @@ impl Explorer {
         }
         let far = self.params.far_permille as i64;
         Ok(Poll::Ready(self.cheapest(far)))
+    }
+
+    /// A told goal not reached yet: the first step of a shortest optimistic route (unexplored
+    /// cells taken open) to the nearest goal cell, the micromouse's classic flood toward the
+    /// centre. Each cell seen on the way changes the route as needed; once a goal cell is
+    /// reached, [`Explorer::prove_step`] takes over. `None` if even the open unexplored
+    /// cells join the robot to no goal cell.
+    pub(super) fn goalward(&mut self, k: &mut Known) -> Result<Poll<Option<Heading>>, Failure> {
+        let Some(goal) = k.goal else {
+            return Ok(Poll::Ready(None));
+        };
+        let fill = k.flood.fill_sliced(
+            tag::GOALWARD,
+            &mut k.map,
+            k.cell,
+            FillMode::Optimistic,
+            |c, _, _| {
+                if goal.contains(c) {
+                    Visit::Stop
+                } else {
+                    Visit::Pass
+                }
+            },
+        )?;
+        let Poll::Ready(fill) = fill else {
+            self.resume = Resume::Goalward;
+            return Ok(Poll::Pending);
+        };
+        let Some((g, dist)) = fill.found else {
+            return Ok(Poll::Ready(None));
+        };
+        k.flood.charge(dist / 2);
+        Ok(Poll::Ready(
+            Explorer::back_route(k, g, dist).map(|(first, _)| first),
+        ))
     }
 
     /// Empties the candidate slots: a candidate search begins.
@@ -239,28 +274,28 @@ impl Explorer {
                 self.resume = Resume::Proving;
                 return Ok(Poll::Pending);
             };
-            let Some(Proof {
-                optimistic: Some(_),
-                pessimistic: Some(_),
-            }) = proof
-            else {
+            if Explorer::bound(proof).is_none() {
                 return Ok(Poll::Ready(None));
-            };
+            }
             self.relevant = CellSet::new();
+            self.rel_at = 0;
             self.resume = Resume::Searching;
         }
         // The relevance search, the candidates and the way home all work on the proof
         // computed above; nothing changed the map since.
-        let Some(Proof {
-            optimistic: Some(lo_len),
-            pessimistic: Some(known),
-        }) = k.proof
-        else {
+        let Some((lo_len, bound)) = Explorer::bound(k.proof) else {
             return Ok(Poll::Ready(None));
         };
         if self.resume == Resume::Searching {
-            if self.relevance(k, goal, lo_len, known)?.is_pending() {
-                return Ok(Poll::Pending);
+            // One search from each goal cell: a cell is relevant to the goal if it is to one
+            // of its cells (the nearest goal cell is one of them).
+            while let Some(&g) = goal.cells().get(self.rel_at as usize) {
+                if k.map.knowledge(g) != Knowledge::Blocked
+                    && self.relevance(k, g, lo_len, bound)?.is_pending()
+                {
+                    return Ok(Poll::Pending);
+                }
+                self.rel_at += 1;
             }
             self.start_candidates(k);
         }
@@ -270,13 +305,20 @@ impl Explorer {
             }
             self.resume = Resume::Weighing;
         }
-        self.way_home(k, known)
+        self.way_home(k, bound)
     }
 
-    /// The relevance search: the map holds the proof's start distances, pruned A*-style: a
-    /// cell that even the open torus cannot join to the goal in under `known` steps is not
-    /// relevant, nor is any cell behind it only. The unexplored relevant cells go into the
-    /// relevant set.
+    /// The optimistic and the known length of `proof`, if it has both: the bounds of
+    /// the relevance search.
+    fn bound(proof: Option<Proof>) -> Option<(u16, u16)> {
+        let p = proof?;
+        Some((p.optimistic?, p.pessimistic?))
+    }
+
+    /// The relevance search from goal cell `goal`: the map holds the proof's start
+    /// distances, pruned A*-style: a cell that even the open torus cannot join to the goal
+    /// in under `known` steps is not relevant, nor is any cell behind it only. The
+    /// unexplored relevant cells go into the relevant set.
     fn relevance(
         &mut self,
         k: &mut Known,
@@ -287,6 +329,24 @@ impl Explorer {
         let relevant = &mut self.relevant;
         let map = &k.map;
         let modulus = DIST_MOD as u16;
+        // The smallest start distance `x >= lo` with the residue `v` lies under `hi`: `v`
+        // is the residue of a start distance known to be at least `lo`.
+        let under = |v: u8, lo: u16, lo_mod: u16, hi: u16| {
+            let mut step = v as u16 + modulus - lo_mod;
+            if step >= modulus {
+                step -= modulus;
+            }
+            lo + step < hi || hi - lo >= modulus
+        };
+        // The goal cell itself, unexplored (a told goal): relevant if a path under the
+        // bound may end there (the search offers every cell but its source).
+        if map.is_unexplored(goal) {
+            if let Some(v) = map.number(goal) {
+                if under(v, lo_len, lo_len % modulus, known) {
+                    relevant.insert(goal);
+                }
+            }
+        }
         // Goal distances, through relevant cells only: every cell on a shortest path from the
         // goal to a relevant cell is itself within the bound, so pruning the rest loses none.
         // `lo % 126` changes once a level: kept, so that a cell costs no division (software
@@ -306,13 +366,7 @@ impl Explorer {
                         if level.0 != k {
                             level = (k, lo % modulus);
                         }
-                        // The smallest x >= lo with x = v (mod 126).
-                        let mut step = v as u16 + modulus - level.1;
-                        if step >= modulus {
-                            step -= modulus;
-                        }
-                        let x = lo + step;
-                        x < hi || hi - lo >= modulus
+                        under(v, lo, level.1, hi)
                     }
                     _ => false,
                 };
