@@ -612,6 +612,96 @@ mod tests {
         assert_eq!(RING.run(Strategy::Nearest).1, Err(Failure::GoalNotFound));
     }
 
+    /// Drives `m` through `world` until done or failed: the cells of the delivery, and how
+    /// it ended.
+    fn drive(world: &World, mut m: Mission) -> (Mission, Vec<Cell>, Result<(), Failure>) {
+        let mut route = Vec::new();
+        for _ in 0..2000 {
+            let (c, h) = m.pose();
+            assert!(world.is_open(c), "the mission drove into a wall at {c:?}");
+            if m.task() == Task::Deliver && route.last() != Some(&c) {
+                route.push(c);
+            }
+            match m.step(&world.observe(c, h)) {
+                Ok(Motion::Done) => return (m, route, Ok(())),
+                Ok(_) => {}
+                Err(f) => return (m, route, Err(f)),
+            }
+        }
+        (m, route, Err(Failure::GoalNotFound))
+    }
+
+    /// From the start (16, 16) north to (13, 16), east to (13, 18) and south to (15, 18);
+    /// a pocket west of the start at (16, 15) holds the floor mark (the seed's goal).
+    const TWO_WAYS: World = World {
+        open: &[
+            (16, 16),
+            (16, 15),
+            (15, 16),
+            (14, 16),
+            (13, 16),
+            (13, 17),
+            (13, 18),
+            (14, 18),
+            (15, 18),
+        ],
+        goal: (16, 15),
+    };
+
+    #[test]
+    fn a_told_goal_set_is_proven_to_its_nearest_cell() {
+        // Told two cells: (15, 18), seven moves away, and (13, 17), four.
+        let goal = Goal::told(&[Cell::new(15, 18), Cell::new(13, 17)]).unwrap();
+        for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
+            let m = Mission::new(s, StopRule::Proven).with_goal(goal, None);
+            let (m, route, end) = drive(&TWO_WAYS, m);
+            assert_eq!(end, Ok(()), "{s:?}");
+            let (g, len) = m.claim().expect("claimed");
+            assert_eq!((g, len), (Cell::new(13, 17), Some(4)), "{s:?}");
+            assert_eq!(route.len(), 5, "{s:?}: {route:?}");
+            assert_eq!(route.last(), Some(&g));
+        }
+    }
+
+    #[test]
+    fn a_told_goal_ignores_the_floor_mark_and_the_explored_rule_stops_on_it() {
+        let goal = Goal::told(&[Cell::new(13, 18)]).unwrap();
+        let m = Mission::new(Strategy::Best, StopRule::Explored).with_goal(goal, None);
+        let (m, route, end) = drive(&TWO_WAYS, m);
+        assert_eq!(end, Ok(()));
+        assert_eq!(m.goal(), Some(Cell::new(13, 18)), "found where it was told");
+        assert_eq!(route.last(), Some(&Cell::new(13, 18)));
+        assert_eq!(
+            m.known().contradictions(),
+            0,
+            "the floor mark is not a contradiction"
+        );
+    }
+
+    #[test]
+    fn a_told_goal_that_is_a_wall_is_never_claimed() {
+        // (14, 17) is blocked: no known route can end there, whatever was told.
+        let goal = Goal::told(&[Cell::new(14, 17)]).unwrap();
+        for s in [Strategy::Nearest, Strategy::Best] {
+            let m = Mission::new(s, StopRule::Proven).with_goal(goal, None);
+            let (m, _, end) = drive(&TWO_WAYS, m);
+            assert!(end.is_err(), "{s:?}");
+            assert!(!m.claimed(), "{s:?}");
+        }
+    }
+
+    #[test]
+    fn bounds_are_known_blocked_from_the_start() {
+        let goal = Goal::micromouse_centre(4).unwrap();
+        let m =
+            Mission::new(Strategy::Best, StopRule::Proven).with_goal(goal, Bounds::micromouse(4));
+        // Behind the start and to its left: outside; ahead-right: a post.
+        for c in [Goal::offset(-1, 0), Goal::offset(0, -1), Goal::offset(1, 1)] {
+            assert_eq!(m.map().knowledge(c), crate::Knowledge::Blocked);
+        }
+        assert!(m.map().is_unexplored(Goal::offset(1, 0)));
+    }
+
     #[test]
     fn a_failure_sticks() {
         const DEAD: World = World {
