@@ -7,7 +7,7 @@
 //! turns into the core's [`Goal`] and [`Bounds`] in the robot's map frame ([`Frame`]).
 
 use crate::frame::Frame;
-use labyrint_core::{Bounds, Goal, Heading, Mission};
+use labyrint_core::{Bounds, Goal, Heading, Mission, GOAL_CELLS};
 use labyrint_maze::{Maze, Pos};
 
 /// How the robot learns where the goal is: `--goal seen|known`.
@@ -75,19 +75,25 @@ impl Rules {
     }
 }
 
-/// What the robot knows of the maze before it starts, in maze terms.
-#[derive(Clone, Debug, PartialEq, Eq)]
+/// What the robot knows of the maze before it starts, in maze terms: nothing (the default,
+/// the seed's mode), or the goal's cells (any counts) and perhaps the micromouse bounds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Briefing {
-    /// The goal's cells, any of which counts (the maze's `G` alone if nothing is told).
-    pub goal: Vec<Pos>,
-    /// Whether the robot is told the goal (else it must see it).
-    pub told: bool,
-    /// The micromouse maze's side in micromouse cells, if the robot knows its bounds.
-    pub side: Option<u8>,
+    told: Option<Told>,
+}
+
+/// A told goal in maze terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Told {
+    cells: [Pos; GOAL_CELLS],
+    len: u8,
+    /// The micromouse maze's side in micromouse cells, if the bounds are told.
+    side: Option<u8>,
 }
 
 impl Briefing {
-    /// The briefing for `maze` under `rules` with the goal `mode`.
+    /// The briefing for `maze` under `rules` with the goal `mode` (`None`: the rules'
+    /// default, seen under the seed's, known under the micromouse rules).
     ///
     /// # Errors
     ///
@@ -96,11 +102,14 @@ impl Briefing {
     /// with them the goal is told, so `--goal seen` does not go with them.
     pub fn new(maze: &Maze, mode: Option<GoalMode>, rules: Rules) -> Result<Briefing, String> {
         match rules {
-            Rules::Seed => Ok(Briefing {
-                goal: vec![maze.goal()],
-                told: mode == Some(GoalMode::Known),
-                side: None,
+            Rules::Seed if mode == Some(GoalMode::Known) => Ok(Briefing {
+                told: Some(Told {
+                    cells: [maze.goal(); GOAL_CELLS],
+                    len: 1,
+                    side: None,
+                }),
             }),
+            Rules::Seed => Ok(Briefing::default()),
             Rules::Micromouse if mode == Some(GoalMode::Seen) => Err(
                 "--goal seen does not go with --rules micromouse: those rules tell the goal (the centre)"
                     .into(),
@@ -108,14 +117,13 @@ impl Briefing {
             Rules::Micromouse => {
                 let (rows, cols) = (maze.rows(), maze.cols());
                 let side = (rows + 1) / 2;
-                let corner = Pos::new(rows - 1, 0);
                 if rows != cols || rows % 2 == 0 || side > Bounds::MAX_SIDE as usize {
                     return Err(format!(
                         "--rules micromouse needs a square maze of 2N - 1 whole cells (N up to {}); this one is {rows} x {cols}",
                         Bounds::MAX_SIDE
                     ));
                 }
-                if maze.start() != corner || maze.heading() != Heading::North {
+                if maze.start() != Pos::new(rows - 1, 0) || maze.heading() != Heading::North {
                     return Err(format!(
                         "--rules micromouse needs the start in the south-west corner (row {}, column 0) facing north; this maze starts at row {}, column {}",
                         rows - 1,
@@ -124,50 +132,93 @@ impl Briefing {
                     ));
                 }
                 let half = side / 2;
-                let middle: Vec<usize> = if side % 2 == 0 {
-                    vec![half - 1, half]
+                let middle: &[usize] = if side % 2 == 0 {
+                    &[half - 1, half]
                 } else {
-                    vec![half]
+                    &[half]
                 };
                 // Micromouse cell (row, col) is whole cell (2 row, 2 col).
-                let goal = middle
-                    .iter()
-                    .flat_map(|&r| middle.iter().map(move |&c| Pos::new(2 * r, 2 * c)))
-                    .collect();
+                let mut cells = [maze.goal(); GOAL_CELLS];
+                let mut len = 0;
+                for &r in middle {
+                    for &c in middle {
+                        cells[len] = Pos::new(2 * r, 2 * c);
+                        len += 1;
+                    }
+                }
                 Ok(Briefing {
-                    goal,
-                    told: true,
-                    side: Some(side as u8),
+                    told: Some(Told {
+                        cells,
+                        len: len as u8,
+                        side: Some(side as u8),
+                    }),
                 })
             }
         }
     }
 
+    /// Whether the robot is told the goal (else it must see it).
+    pub fn told(&self) -> bool {
+        self.told.is_some()
+    }
+
+    /// `known` or `seen`, as the reports name it.
+    pub fn goal_name(&self) -> &'static str {
+        if self.told() {
+            GoalMode::Known.name()
+        } else {
+            GoalMode::Seen.name()
+        }
+    }
+
+    /// The rules, as the reports name them.
+    pub fn rules_name(&self) -> &'static str {
+        match self.side() {
+            Some(_) => Rules::Micromouse.name(),
+            None => Rules::Seed.name(),
+        }
+    }
+
+    /// The micromouse maze's side, if its bounds are told.
+    pub fn side(&self) -> Option<u8> {
+        self.told.and_then(|t| t.side)
+    }
+
+    /// The goal's cells on `maze`: those told, else the maze's goal.
+    pub fn goal(&self, maze: &Maze) -> Vec<Pos> {
+        match self.told {
+            Some(t) => t.cells[..t.len as usize].to_vec(),
+            None => vec![maze.goal()],
+        }
+    }
+
     /// `mission` told what the briefing says (nothing, if the goal is to be seen).
     pub fn brief(&self, maze: &Maze, mission: Mission) -> Mission {
-        if !self.told {
+        let Some(t) = self.told else {
             return mission;
-        }
+        };
         let frame = Frame::of(maze);
-        let cells: Vec<_> = self.goal.iter().map(|&p| frame.to_map(p)).collect();
-        let bounds = self.side.and_then(Bounds::micromouse);
+        let cells: Vec<_> = t.cells[..t.len as usize]
+            .iter()
+            .map(|&p| frame.to_map(p))
+            .collect();
         match Goal::told(&cells) {
-            Some(g) => mission.with_goal(g, bounds),
+            Some(g) => mission.with_goal(g, t.side.and_then(Bounds::micromouse)),
             None => mission,
         }
     }
 
-    /// The true shortest start-goal length: to the nearest goal cell.
+    /// The true shortest start-goal length on `maze`: to the nearest goal cell.
     pub fn shortest(&self, maze: &Maze) -> Option<u32> {
-        self.goal
-            .iter()
-            .filter_map(|&g| maze.distance(maze.start(), g))
+        self.goal(maze)
+            .into_iter()
+            .filter_map(|g| maze.distance(maze.start(), g))
             .min()
     }
 
-    /// Whether `cell` is one of the goal's.
-    pub fn is_goal(&self, cell: Pos) -> bool {
-        self.goal.contains(&cell)
+    /// Whether `cell` is one of the goal's on `maze`.
+    pub fn is_goal(&self, maze: &Maze, cell: Pos) -> bool {
+        self.goal(maze).contains(&cell)
     }
 }
 
@@ -184,14 +235,15 @@ mod tests {
         // A 3 x 3 micromouse maze, open, in whole cells: 5 x 5.
         let m = maze("G....\n.#.#.\n.....\n.#.#.\nS....\n");
         let b = Briefing::new(&m, None, Rules::Micromouse).unwrap();
-        assert_eq!(b.goal, vec![Pos::new(2, 2)]);
-        assert_eq!((b.told, b.side), (true, Some(3)));
+        assert_eq!(b.goal(&m), vec![Pos::new(2, 2)]);
+        assert_eq!((b.told(), b.side()), (true, Some(3)));
         assert_eq!(b.shortest(&m), Some(4));
         assert!(Briefing::new(&m, Some(GoalMode::Seen), Rules::Micromouse).is_err());
         let wide = maze("G.....\n......\nS.....\n");
         let e = Briefing::new(&wide, None, Rules::Micromouse).unwrap_err();
         assert!(e.contains("3 x 6"), "{e}");
         let seed = Briefing::new(&m, Some(GoalMode::Known), Rules::Seed).unwrap();
-        assert_eq!((seed.goal, seed.told), (vec![Pos::new(0, 0)], true));
+        assert_eq!((seed.goal(&m), seed.told()), (vec![Pos::new(0, 0)], true));
+        assert!(!Briefing::new(&m, None, Rules::Seed).unwrap().told());
     }
 }

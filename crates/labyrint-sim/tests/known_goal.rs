@@ -23,7 +23,10 @@ fn mission(maze: &Maze, brief: &Briefing, s: Strategy, stop: StopRule) -> Run {
 fn assert_true_shortest(name: &str, maze: &Maze, brief: &Briefing, r: &Run) {
     assert!(r.completed, "{name}: {:?}", r.failure);
     assert_eq!(r.route.first(), Some(&maze.start()), "{name}");
-    assert!(r.route.last().is_some_and(|&p| brief.is_goal(p)), "{name}");
+    assert!(
+        r.route.last().is_some_and(|&p| brief.is_goal(maze, p)),
+        "{name}"
+    );
     assert!(r.route.iter().all(|&p| maze.is_open(p)), "{name}");
     for w in r.route.windows(2) {
         let adjacent = Heading::ALL.iter().any(|&h| w[0].step(h) == Some(w[1]));
@@ -57,7 +60,7 @@ fn every_strategy_proves_a_true_shortest_path_to_a_told_goal() {
                 }),
         );
     for (name, maze, brief) in told {
-        assert!(brief.told);
+        assert!(brief.told());
         for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
             let r = mission(&maze, &brief, s, StopRule::Proven);
             assert_true_shortest(&format!("{name} {}", s.name()), &maze, &brief, &r);
@@ -66,7 +69,10 @@ fn every_strategy_proves_a_true_shortest_path_to_a_told_goal() {
         // The contest rule: stop once a goal cell is stood on, deliver there.
         let r = mission(&maze, &brief, Strategy::Best, StopRule::Explored);
         assert!(r.completed, "{name} explored: {:?}", r.failure);
-        assert!(r.route.last().is_some_and(|&p| brief.is_goal(p)), "{name}");
+        assert!(
+            r.route.last().is_some_and(|&p| brief.is_goal(maze, p)),
+            "{name}"
+        );
     }
     assert_eq!(runs, 395 * 3);
 }

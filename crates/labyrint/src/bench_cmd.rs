@@ -76,7 +76,7 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             (args.seeds.unwrap_or(1), args.mismatch.unwrap_or(0.05)),
             (args.faults.faults()?, args.faults.ir_timing()),
             Format::of(args.json, args.csv),
-            &args.robot,
+            (&args.robot, &args.brief),
         );
     }
     if args.seeds.is_some()

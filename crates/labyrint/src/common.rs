@@ -431,17 +431,13 @@ pub fn cell_report(
     let on_shortest = r.completed
         && route_cells as u32 == true_shortest
         && r.route.first() == Some(&maze.start())
-        && r.route.last().is_some_and(|&p| brief.is_goal(p));
+        && r.route.last().is_some_and(|&p| brief.is_goal(maze, p));
     CellReport {
         maze: name.to_string(),
         strategy: strategy.name(),
         stop: stop.name(),
-        goal: if brief.told { "known" } else { "seen" },
-        rules: if brief.side.is_some() {
-            Rules::Micromouse.name()
-        } else {
-            Rules::Seed.name()
-        },
+        goal: brief.goal_name(),
+        rules: brief.rules_name(),
         completed: r.completed,
         failure: r.failure.clone(),
         mission_time_s: r.mission_ms() as f64 / 1000.0,
@@ -472,6 +468,10 @@ pub struct PhysicsReport {
     pub seed: u64,
     pub strategy: &'static str,
     pub stop: &'static str,
+    /// `seen` or `known`: whether the robot was told the goal.
+    pub goal: &'static str,
+    /// `seed` or `micromouse`.
+    pub rules: &'static str,
     pub completed: bool,
     pub failure: Option<String>,
     pub mission_time_s: f64,
@@ -518,17 +518,18 @@ pub struct PhysicsReport {
     pub time_limit: bool,
 }
 
-/// Whether a physics run completed and delivered on a true shortest path of `maze`.
-pub fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
+/// Whether a physics run completed and delivered on a true shortest path of `maze` to a
+/// cell of the goal as `brief` has it.
+pub fn on_shortest(maze: &Maze, brief: &Briefing, r: &PhysicsRun) -> bool {
     r.completed
-        && r.route.len().saturating_sub(1) as u32 == maze.shortest_path().unwrap_or(0)
+        && r.route.len().saturating_sub(1) as u32 == brief.shortest(maze).unwrap_or(0)
         && r.route.first() == Some(&maze.start())
-        && r.route.last() == Some(&maze.goal())
+        && r.route.last().is_some_and(|&p| brief.is_goal(maze, p))
 }
 
 /// The report of a physics run.
 pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> PhysicsReport {
-    let shortest = maze.shortest_path().unwrap_or(0);
+    let shortest = cfg.brief.shortest(maze).unwrap_or(0);
     let route_cells = r.route.len().saturating_sub(1);
     PhysicsReport {
         maze: name.to_string(),
@@ -536,11 +537,13 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         seed: cfg.seed,
         strategy: cfg.strategy.name(),
         stop: cfg.stop.name(),
+        goal: cfg.brief.goal_name(),
+        rules: cfg.brief.rules_name(),
         completed: r.completed,
         failure: r.failure.clone(),
         mission_time_s: ms(r.mission_s()),
         phases: Phases(r.phase_s),
-        on_shortest: on_shortest(maze, r),
+        on_shortest: on_shortest(maze, &cfg.brief, r),
         route_cells,
         true_shortest_cells: shortest,
         collisions: r.collisions,

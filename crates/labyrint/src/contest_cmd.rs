@@ -9,6 +9,7 @@ use crate::common::{
 use crate::options;
 use crate::robot_cmd::RobotArg;
 use clap::Args;
+use labyrint_sim::goal::Briefing;
 use labyrint_sim::physics::{self, Config};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -152,7 +153,7 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
                 write_mission_svg(&path, &run_maze, &pic, &title)?;
             }
             let within_limit = r.completed && !r.timed_out && r.mission_s() <= COURSE_LIMIT_S;
-            let shortest = on_shortest(&run_maze, &r);
+            let shortest = on_shortest(&run_maze, &Briefing::default(), &r);
             let mut violations = Vec::new();
             if r.timed_out || r.mission_s() > COURSE_LIMIT_S {
                 violations.push("over the 10-minute limit".to_string());

@@ -13,6 +13,7 @@ use crate::options;
 use crate::robot_cmd::RobotArg;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use labyrint_sim::goal::Briefing;
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::{self, Config, PhysicsRun};
 use rayon::prelude::*;
@@ -150,7 +151,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
         let (mut over, mut n_over) = (0.0, 0u32);
         for (_, m, seed, r) in runs.iter().filter(|x| x.0 == i) {
             let maze = &mazes[*m].1;
-            let shortest = on_shortest(maze, r);
+            let shortest = on_shortest(maze, &Briefing::default(), r);
             row.runs += 1;
             row.completed += r.completed as u32;
             row.on_shortest += shortest as u32;

@@ -2,7 +2,7 @@
 
 use crate::common::{
     load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
-    write_mission_svg, FaultArgs, Format, MissionPicture, PhysicsReport,
+    write_mission_svg, BriefArgs, FaultArgs, Format, MissionPicture, PhysicsReport,
 };
 use crate::options;
 use crate::robot_cmd::RobotArg;
@@ -61,6 +61,8 @@ pub struct RunArgs {
     #[command(flatten)]
     faults: FaultArgs,
     #[command(flatten)]
+    brief: BriefArgs,
+    #[command(flatten)]
     robot: RobotArg,
 }
 
@@ -96,7 +98,8 @@ pub fn config(args: &RunArgs) -> Result<Config, String> {
 /// Runs `labyrint run`.
 pub fn run(args: RunArgs) -> Result<ExitCode, String> {
     let (name, maze) = load(args.maze.as_deref())?;
-    let cfg = config(&args)?;
+    let mut cfg = config(&args)?;
+    cfg.brief = args.brief.briefing(&name, &maze)?;
     let r = physics::run(&maze, &cfg);
     let rep = physics_report(&name, &maze, &cfg, &r);
     // The picture is written first, but a failure to write it is told after the report:
@@ -183,13 +186,17 @@ pub fn bench_physics(
     (seeds, mismatch): (u64, f64),
     (faults, ir_timing): (Faults, IrTiming),
     format: Format,
-    robot: &RobotArg,
+    (robot, brief): (&RobotArg, &BriefArgs),
 ) -> Result<ExitCode, String> {
     let mut base = Config::default();
     robot.apply(&mut base)?;
     use indicatif::{ProgressBar, ProgressStyle};
     use rayon::prelude::*;
     let mazes = load_all(&maze_files(inputs)?)?;
+    let briefs = mazes
+        .iter()
+        .map(|(name, maze)| brief.briefing(name, maze))
+        .collect::<Result<Vec<_>, _>>()?;
     let strategies = if strategies.is_empty() {
         vec![Strategy::Best]
     } else {
@@ -229,6 +236,7 @@ pub fn bench_physics(
                 stop,
                 faults,
                 ir_timing,
+                brief: briefs[i],
                 ..base
             };
             let rep = physics_report(name, maze, &cfg, &physics::run(maze, &cfg));

@@ -26,6 +26,7 @@ mod sensors;
 pub mod world;
 
 use crate::frame::Frame;
+use crate::goal::Briefing;
 use body::{physics_step, Body, DT};
 use faults::{FaultState, Faults};
 use ir::{IrTiming, IrUnits};
@@ -59,6 +60,8 @@ pub struct Config {
     pub strategy: Strategy,
     /// Stop rule.
     pub stop: StopRule,
+    /// What the robot is told before it starts ([`crate::goal`]): nothing by default.
+    pub brief: Briefing,
     /// Loading time at the start, s (the hand that presses the package-loaded button).
     pub load_s: f64,
     /// Simulated time after which the run is stopped as failed, s.
@@ -85,6 +88,7 @@ impl Default for Config {
             params: Params::default(),
             strategy: Strategy::Best,
             stop: StopRule::Proven,
+            brief: Briefing::default(),
             load_s: TimeModel::DEFAULT.load_ms as f64 / 1000.0,
             time_limit_s: 3600.0,
             record: false,
@@ -438,7 +442,8 @@ impl Hardware for SimHardware<'_, '_> {
 pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     let frame = Frame::of(maze);
     let mut world = World::new(maze, cfg);
-    let mut robot = Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params);
+    let mission = cfg.brief.brief(maze, Mission::new(cfg.strategy, cfg.stop));
+    let mut robot = Robot::new(mission, cfg.params);
     let mut link = RemoteLink::new(1);
     let mut cmds = Default::default();
     let mut at_stop = None;
@@ -472,7 +477,7 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
     }
     let failure = robot.failure().map(|f| frame.failure_text(&f, maze));
     let mut mission = robot.into_mission();
-    let (claimed, false_proof) = claim(maze, &frame, &mut mission);
+    let (claimed, false_proof) = claim(maze, &cfg.brief, &mut mission);
     let map = mission.map();
     let mut out = world.finish(failure, |p| !map.is_unexplored(frame.to_map(p)));
     out.proven_claimed = claimed;
@@ -482,13 +487,13 @@ pub fn run(maze: &Maze, cfg: &Config) -> PhysicsRun {
 }
 
 /// Whether the mission claimed its route a shortest path, and whether that claim is false
-/// against the maze file (the robot's goal is not the maze's goal, or its shortest known
-/// start-goal length is not the true shortest).
-pub fn claim(maze: &Maze, frame: &Frame, mission: &mut Mission) -> (bool, bool) {
+/// against the maze file (the robot's goal is none of the goal's cells as `brief` has them,
+/// or its shortest known start-goal length is not the true shortest).
+pub fn claim(maze: &Maze, brief: &Briefing, mission: &mut Mission) -> (bool, bool) {
     if !mission.claimed() {
         return (false, false);
     }
-    let true_goal = frame.to_map(maze.goal());
+    let frame = Frame::of(maze);
     // Judged as it was made: the goal and length at the claim (the map may change after,
     // on the way home), else the map as it ends.
     let (goal, length) = match mission.claim() {
@@ -498,7 +503,7 @@ pub fn claim(maze: &Maze, frame: &Frame, mission: &mut Mission) -> (bool, bool) 
             mission.proof().ok().flatten().and_then(|p| p.pessimistic),
         ),
     };
-    let right_goal = goal == Some(true_goal);
-    let right_length = length.map(u32::from) == maze.shortest_path();
+    let right_goal = goal.is_some_and(|g| brief.goal(maze).iter().any(|&p| frame.to_map(p) == g));
+    let right_length = length.map(u32::from) == brief.shortest(maze);
     (true, !(right_goal && right_length))
 }
