@@ -526,7 +526,11 @@ fn avr_bench(options: &[String]) -> Result<(), String> {
                 .to_string()
         })
         .collect();
-    let mut args: Vec<&str> = vec![&elf, "--firmware", &fw];
+    let known = firmware_dir()
+        .join("labyrint-firmware/benches/micromouse-13ye.maze")
+        .display()
+        .to_string();
+    let mut args: Vec<&str> = vec![&elf, "--firmware", &fw, "--known-maze", &known];
     for m in &mazes {
         args.extend(["--maze", m.as_str()]);
     }

@@ -161,7 +161,9 @@ fn another_fill_or_another_tag_starts_afresh() {
             flood.begin_slice(50);
             calls += 1;
             if let Poll::Ready(f) = flood
-                .fill_sliced(1, &mut map, source, FillMode::Known, |_, _, _| Visit::Pass)
+                .fill_sliced(1, &mut map, source, FillMode::Known, &mut |_, _, _| {
+                    Visit::Pass
+                })
                 .unwrap()
             {
                 break f;
@@ -192,18 +194,26 @@ fn whole_fills_charge_the_slice_and_unsliced_work_does_not_pause() {
     // 1024 cells of the fast fill: 256 pops charged, the slice spent.
     assert!(!flood.fresh_slice());
     let next = flood
-        .fill_sliced(1, &mut map, Cell::new(0, 0), FillMode::Known, |_, _, _| {
-            Visit::Pass
-        })
+        .fill_sliced(
+            1,
+            &mut map,
+            Cell::new(0, 0),
+            FillMode::Known,
+            &mut |_, _, _| Visit::Pass,
+        )
         .unwrap();
     assert!(
         next.is_pending(),
         "a spent slice pauses a sliced fill at once"
     );
     let whole = flood.unsliced(|f| {
-        f.fill_sliced(1, &mut map, Cell::new(0, 0), FillMode::Known, |_, _, _| {
-            Visit::Pass
-        })
+        f.fill_sliced(
+            1,
+            &mut map,
+            Cell::new(0, 0),
+            FillMode::Known,
+            &mut |_, _, _| Visit::Pass,
+        )
     });
     assert!(whole.unwrap().is_ready(), "no limit: one call");
     assert!(!flood.fresh_slice(), "the slice stands as it was");

@@ -367,7 +367,7 @@ impl Explorer {
             &mut k.map,
             k.cell,
             FillMode::Known,
-            |c, _, _| {
+            &mut |c, _, _| {
                 if visited.contains(c) {
                     Visit::Pass
                 } else {

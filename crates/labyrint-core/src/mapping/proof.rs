@@ -63,14 +63,19 @@ impl ProofWork {
                     p
                 }
                 None => {
-                    let fill =
-                        flood.fill_sliced(KNOWN_TAG, map, start, FillMode::Known, |c, u, _| {
+                    let fill = flood.fill_sliced(
+                        KNOWN_TAG,
+                        map,
+                        start,
+                        FillMode::Known,
+                        &mut |c, u, _| {
                             if !u && goal.contains(c) {
                                 Visit::Stop
                             } else {
                                 Visit::Pass
                             }
-                        })?;
+                        },
+                    )?;
                     let Poll::Ready(fill) = fill else {
                         return Ok(Poll::Pending);
                     };
@@ -83,7 +88,7 @@ impl ProofWork {
         };
         let bound = pessimistic.unwrap_or(u16::MAX);
         let reached = &mut self.reached;
-        let fill = flood.fill_sliced(TAG, map, start, FillMode::Optimistic, |c, _, d| {
+        let fill = flood.fill_sliced(TAG, map, start, FillMode::Optimistic, &mut |c, _, d| {
             if d + goal.torus_distance(c) >= bound {
                 Visit::Prune
             } else {

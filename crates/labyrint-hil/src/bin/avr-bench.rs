@@ -1,7 +1,9 @@
-//! `avr-bench BENCH_ELF --firmware ELF --maze FILE... [--json] [--decisions] [--budget KEY=CYCLES]...`:
+//! `avr-bench BENCH_ELF --firmware ELF --maze FILE... --known-maze FILE [--json] [--decisions] [--budget KEY=CYCLES]...`:
 //! the chip benchmarks' cycle counts (simavr, 20 MHz), and the firmware's whole tick over a
 //! mission on each of the decision benchmark's mazes (named in its order), as a table or one
 //! JSON object; `--decisions` first lists every planner decision's cycles, part by part.
+//! `--known-maze` is the micromouse maze whose mission the benchmark ELF runs with the goal
+//! told (the micromouse rules: centre and bounds), timed apart from the others.
 //! `cargo xtask avr-bench` builds the ELFs and calls this.
 //!
 //! It exits non-zero, after printing what it measured, when a figure is over its budget, a
@@ -10,8 +12,9 @@
 //! fill differs from the portable one, or the firmware's mission overran a tick or missed
 //! one. `--budget KEY=CYCLES` sets a budget (lower one to see the gate fail).
 
-use labyrint_core::{StopRule, Strategy, TimeModel};
+use labyrint_core::{Mission, StopRule, Strategy, TimeModel};
 use labyrint_hil::BenchCycles;
+use labyrint_sim::goal::{Briefing, Rules};
 use labyrint_sim::physics::Config;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -25,11 +28,12 @@ struct Row {
 }
 
 /// The default budgets, cycles (ATmega1284P, 20 MHz: 20,000 cycles a millisecond).
-const BUDGETS: [(&str, u64); 8] = [
+const BUDGETS: [(&str, u64); 9] = [
     ("flood_full_cycles", 100_000),
     ("flood_early_cycles", 100_000),
     ("proof_cycles", 200_000),
     ("decision_max_cycles", 200_000),
+    ("decision_known_max_cycles", 200_000),
     ("control_step_max_cycles", 20_000),
     ("tick_max_cycles", 200_000),
     ("tick_overruns", 0),
@@ -40,16 +44,18 @@ struct Args {
     bench_elf: PathBuf,
     firmware: PathBuf,
     mazes: Vec<PathBuf>,
+    known_maze: PathBuf,
     json: bool,
     decisions: bool,
     budgets: Vec<(&'static str, u64)>,
 }
 
-const USAGE: &str = "usage: avr-bench BENCH_ELF --firmware ELF --maze FILE... [--json] [--decisions] [--budget KEY=CYCLES]...";
+const USAGE: &str = "usage: avr-bench BENCH_ELF --firmware ELF --maze FILE... --known-maze FILE [--json] [--decisions] [--budget KEY=CYCLES]...";
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
     let mut budgets = BUDGETS.to_vec();
     let (mut bench_elf, mut firmware, mut mazes) = (None, None, Vec::new());
+    let mut known_maze = None;
     let (mut json, mut decisions) = (false, false);
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -63,6 +69,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
             "--decisions" => decisions = true,
             "--firmware" => firmware = Some(PathBuf::from(value("--firmware")?)),
             "--maze" => mazes.push(PathBuf::from(value("--maze")?)),
+            "--known-maze" => known_maze = Some(PathBuf::from(value("--known-maze")?)),
             "--budget" => {
                 let v = value("--budget")?;
                 let (key, cycles) = v
@@ -93,6 +100,9 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
         bench_elf: bench_elf.ok_or("no benchmark ELF given")?,
         firmware: firmware.ok_or("--firmware ELF is required (the whole tick)")?,
         mazes,
+        known_maze: known_maze.ok_or(
+            "--known-maze FILE is required (the micromouse maze of the told-goal decisions)",
+        )?,
         json,
         decisions,
         budgets,
@@ -108,14 +118,17 @@ fn budget(args: &Args, key: &str) -> u64 {
 
 /// What went wrong with the benchmark run itself, apart from budgets: a benchmark with no
 /// pulse, a mission that did not finish or timed another number of decisions, fills that
-/// differ. `missions` and `expected_decisions`: what the PC makes of the same mazes.
-fn run_errors(r: &BenchCycles, missions: usize, expected_decisions: usize) -> Vec<String> {
+/// differ. `missions` and `expected`: what the PC makes of the same mazes, the number of
+/// missions and their decisions with the goal seen and told.
+fn run_errors(r: &BenchCycles, missions: usize, expected: (usize, usize)) -> Vec<String> {
+    let (expected_decisions, expected_known) = expected;
     let mut errors = Vec::new();
     for (id, what) in [
         (1, "full flood fill"),
         (2, "early-stop flood"),
         (3, "proof check"),
         (4, "planner decisions"),
+        (12, "planner decisions with a told goal"),
         (5, "Robot::step in a corridor"),
         (6, "Robot::step at a junction"),
     ] {
@@ -134,6 +147,12 @@ fn run_errors(r: &BenchCycles, missions: usize, expected_decisions: usize) -> Ve
         errors.push(format!(
             "the decision benchmark timed {} decisions; the same mission makes {expected_decisions} on the PC",
             r.of(4).len()
+        ));
+    }
+    if r.of(12).len() != expected_known {
+        errors.push(format!(
+            "the told-goal benchmark timed {} decisions; the same mission makes {expected_known} on the PC",
+            r.of(12).len()
         ));
     }
     let (checked, differ) = (r.of(7).len(), r.of(8).len());
@@ -177,14 +196,17 @@ fn main() -> ExitCode {
     }
 }
 
-/// The largest sum of a decision's parts: a pulse of id 4 and the pulses of id 11 after it.
-fn whole_decision_max(r: &BenchCycles) -> u64 {
+/// The largest sum of a decision's parts: a pulse of id `first` and the pulses of id
+/// `later` after it (4 and 11 with the goal seen, 12 and 13 told).
+fn whole_decision_max(r: &BenchCycles, (first, later): (u8, u8)) -> u64 {
     let (mut max, mut sum) = (0, 0);
     for &(id, c) in &r.pulses {
-        match id {
-            4 => sum = c,
-            11 => sum += c,
-            _ => continue,
+        if id == first {
+            sum = c;
+        } else if id == later {
+            sum += c;
+        } else {
+            continue;
         }
         max = u64::max(max, sum);
     }
@@ -216,6 +238,22 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
         expected += (pc.moves + pc.turns + 3) as usize;
         mazes.push(maze);
     }
+    let known = {
+        let file = &args.known_maze;
+        let maze = labyrint_maze::parse_file(file).map_err(|e| e.to_string())?;
+        let brief = Briefing::new(&maze, None, Rules::Micromouse)
+            .map_err(|e| format!("{}: {e}", file.display()))?;
+        let mission = brief.brief(&maze, Mission::new(Strategy::Best, StopRule::Proven));
+        let pc = labyrint_sim::cell::run_with(&maze, mission, &TimeModel::DEFAULT);
+        if !pc.completed {
+            return Err(format!(
+                "{}: the PC mission with the goal told did not finish: {:?}",
+                file.display(),
+                pc.failure
+            ));
+        }
+        (pc.moves + pc.turns + 3) as usize
+    };
     // The firmware's missions, each in its own simavr, side by side.
     let ticks = std::thread::scope(|scope| {
         let runs: Vec<_> = mazes
@@ -233,11 +271,12 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
         let mut n = 0;
         for &(id, c) in &r.pulses {
             match id {
-                4 => {
-                    println!("decision {n:3}: {c:7} cycles");
+                4 | 12 => {
+                    let told = if id == 12 { " (goal told)" } else { "" };
+                    println!("decision {n:3}{told}: {c:7} cycles");
                     n += 1;
                 }
-                11 => println!("   its next part: {c:7} cycles"),
+                11 | 13 => println!("   its next part: {c:7} cycles"),
                 _ => {}
             }
         }
@@ -276,6 +315,11 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
             max(4).max(max(11)),
         ),
         row(
+            "decision_known_max_cycles",
+            "the same with the goal told (micromouse), worst",
+            max(12).max(max(13)),
+        ),
+        row(
             "control_step_max_cycles",
             "Robot::step alone, 60 synthetic frames, worst",
             max(5).max(max(6)),
@@ -296,7 +340,7 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
             missed,
         ),
     ];
-    let mut errors = run_errors(&r, args.mazes.len(), expected);
+    let mut errors = run_errors(&r, args.mazes.len() + 1, (expected, known));
     for (file, h) in args.mazes.iter().zip(&ticks) {
         if !h.physics.completed {
             errors.push(format!(
@@ -318,11 +362,13 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
             ));
         }
         s.push_str(&format!(
-            ",\"decision_mean_cycles\":{:.0},\"decisions\":{},\"decisions_expected\":{expected},\"decision_parts_later\":{},\"decision_whole_max_cycles\":{},\"control_corridor_max_cycles\":{},\"control_junction_max_cycles\":{},\"fill_checks\":{},\"hil_step_max_cycles\":{hil_step_max},\"ok\":{}}}",
+            ",\"decision_mean_cycles\":{:.0},\"decisions\":{},\"decisions_expected\":{expected},\"decision_parts_later\":{},\"decision_whole_max_cycles\":{},\"decisions_known\":{},\"decisions_known_expected\":{known},\"decision_known_whole_max_cycles\":{},\"control_corridor_max_cycles\":{},\"control_junction_max_cycles\":{},\"fill_checks\":{},\"hil_step_max_cycles\":{hil_step_max},\"ok\":{}}}",
             mean(4),
             r.of(4).len(),
             r.of(11).len(),
-            whole_decision_max(&r),
+            whole_decision_max(&r, (4, 11)),
+            r.of(12).len(),
+            whole_decision_max(&r, (12, 13)),
             max(5),
             max(6),
             r.of(7).len(),
@@ -364,7 +410,18 @@ fn bench(args: &Args) -> Result<Vec<String>, String> {
             names.join(", "),
             mean(4),
             r.of(11).len(),
-            whole_decision_max(&r)
+            whole_decision_max(&r, (4, 11))
+        );
+        println!(
+            "(with the goal told, micromouse rules: {} decisions on {} ({known} expected), first parts {:.0} cycles on average; {} later parts; a whole decision {} cycles at worst)",
+            r.of(12).len(),
+            args.known_maze
+                .file_name()
+                .unwrap_or_default()
+                .to_string_lossy(),
+            mean(12),
+            r.of(13).len(),
+            whole_decision_max(&r, (12, 13))
         );
         println!(
             "(whole tick: from the timer period's start to the end of all the main loop did; the step inside it, frame to motors, {hil_step_max} cycles at worst)"
@@ -397,6 +454,8 @@ mod tests {
             (3, 1),
             (4, 121),
             (9, 1),
+            (12, 40),
+            (9, 1),
             (5, 30),
             (6, 30),
             (7, 448),
@@ -406,7 +465,7 @@ mod tests {
     #[test]
     fn a_whole_run_has_no_errors() {
         assert_eq!(
-            run_errors(&cycles(&complete()), 1, 121),
+            run_errors(&cycles(&complete()), 2, (121, 40)),
             Vec::<String>::new()
         );
     }
@@ -424,23 +483,28 @@ mod tests {
                 (11, 1),
             ],
         };
-        assert_eq!(whole_decision_max(&r), 60);
+        assert_eq!(whole_decision_max(&r, (4, 11)), 60);
     }
 
     #[test]
     fn a_missing_benchmark_a_failed_mission_and_a_wrong_count_are_errors() {
         let mut runs = complete();
         runs.retain(|(id, _)| *id != 3);
-        assert_eq!(run_errors(&cycles(&runs), 1, 121).len(), 1);
+        assert_eq!(run_errors(&cycles(&runs), 2, (121, 40)).len(), 1);
         let mut runs = complete();
         runs.retain(|(id, _)| *id != 9);
         runs.push((10, 1));
-        assert_eq!(run_errors(&cycles(&runs), 1, 121).len(), 1);
-        assert_eq!(run_errors(&cycles(&complete()), 1, 122).len(), 1);
-        assert_eq!(run_errors(&cycles(&complete()), 2, 121).len(), 1);
+        assert_eq!(run_errors(&cycles(&runs), 2, (121, 40)).len(), 1);
+        assert_eq!(run_errors(&cycles(&complete()), 2, (122, 40)).len(), 1);
+        assert_eq!(run_errors(&cycles(&complete()), 2, (121, 41)).len(), 1);
+        let mut runs = complete();
+        runs.retain(|(id, _)| *id != 12);
+        // No told-goal measurement, and its count wrong.
+        assert_eq!(run_errors(&cycles(&runs), 2, (121, 40)).len(), 2);
+        assert_eq!(run_errors(&cycles(&complete()), 3, (121, 40)).len(), 1);
         let mut runs = complete();
         runs.push((8, 1));
-        assert_eq!(run_errors(&cycles(&runs), 1, 121).len(), 1);
+        assert_eq!(run_errors(&cycles(&runs), 2, (121, 40)).len(), 1);
     }
 
     #[test]
@@ -464,6 +528,8 @@ mod tests {
             "f.elf",
             "--maze",
             "m.maze",
+            "--known-maze",
+            "k.maze",
             "--budget",
             "tick_max_cycles=150000",
         ])

@@ -18,9 +18,11 @@
 //! | 9 | one pulse after each mission of benchmark 4 that finished (`Motion::Done`) |
 //! | 10 | one pulse after each mission of benchmark 4 that failed or ran out of decisions |
 //! | 11 | each later part of a decision that yielded ([`Mission::resume`]), in its own tick |
+//! | 12 | as 4, on the micromouse maze `benches/micromouse-13ye.maze` with the goal told (the micromouse rules: the centre's four cells and the maze's bounds) |
+//! | 13 | as 11, for the decisions of 12 |
 //!
-//! The runner fails unless every benchmark pulsed, every mission of benchmark 4 finished and
-//! timed as many decisions as the same missions make on the PC.
+//! The runner fails unless every benchmark pulsed, every mission of benchmarks 4 and 12
+//! finished and timed as many decisions as the same missions make on the PC.
 #![no_std]
 #![no_main]
 
@@ -29,8 +31,8 @@ use core::hint::black_box;
 use core::task::Poll;
 use labyrint_core::control::robot::{Inputs, Params, Robot, CALIBRATION_SAMPLES};
 use labyrint_core::{
-    Cell, FillMode, Flood, Heading, Knowledge, Map, Mission, Motion, Observation, Proof,
-    SensorFrame, Stop, StopRule, Strategy, Turn,
+    Bounds, Cell, FillMode, Flood, Goal, Heading, Knowledge, Map, Mission, Motion, Observation,
+    Proof, SensorFrame, Stop, StopRule, Strategy, Turn,
 };
 
 static HALF: &[u8; 1024] = include_bytes!("../../benches/half-explored.map");
@@ -40,6 +42,8 @@ static MAZES: [&str; 3] = [
     include_str!("../../benches/tsea56-001.maze"),
     include_str!("../../benches/tsea56-004.maze"),
 ];
+/// The told-goal decision benchmark's maze (16 x 16 micromouse cells, 31 x 31 whole cells).
+static KNOWN: &str = include_str!("../../benches/micromouse-13ye.maze");
 
 #[panic_handler]
 fn panic(_: &core::panic::PanicInfo) -> ! {
@@ -182,14 +186,17 @@ fn bench_fills(b: &mut Bench) {
 #[inline(never)]
 fn bench_decisions(b: &mut Bench) {
     for text in MAZES {
-        bench_mission(b, text);
+        bench_mission(b, text, None);
     }
+    let told = Goal::micromouse_centre(16).map(|g| (g, Bounds::micromouse(16)));
+    bench_mission(b, KNOWN, told);
 }
 
-/// One mission of benchmark 4.
+/// One mission of benchmark 4, or with the goal told, of benchmark 12.
 #[inline(never)]
-fn bench_mission(b: &mut Bench, text: &'static str) {
-    b.id(4);
+fn bench_mission(b: &mut Bench, text: &'static str, told: Option<(Goal, Option<Bounds>)>) {
+    let (first, later) = if told.is_some() { (12, 13) } else { (4, 11) };
+    b.id(first);
     let mut grid = Grid {
         text,
         rows: 0,
@@ -206,15 +213,18 @@ fn bench_mission(b: &mut Bench, text: &'static str) {
         }
     }
     let mut mission = Mission::new(Strategy::Best, StopRule::Proven);
+    if let Some((goal, bounds)) = told {
+        mission = mission.with_goal(goal, bounds);
+    }
     let mut heading_maze = h;
     let mut finished = false;
-    for _ in 0..400 {
+    for _ in 0..3000 {
         let obs = grid.observe(r, c, heading_maze);
         let mut poll = b.measure(|| mission.begin(&obs));
         while poll.is_pending() {
-            b.id(11);
+            b.id(later);
             poll = b.measure(|| mission.resume());
-            b.id(4);
+            b.id(first);
         }
         let Poll::Ready(motion) = poll else {
             break;

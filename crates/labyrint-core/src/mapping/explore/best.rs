@@ -55,7 +55,7 @@ impl Explorer {
             &mut k.map,
             k.start,
             FillMode::Known,
-            |c, _, d| {
+            &mut |c, _, d| {
                 // Candidates are unvisited: most cells are not, and cost no scan of the slots.
                 if visited.contains(c) {
                     return Visit::Pass;
@@ -92,7 +92,7 @@ impl Explorer {
             &mut k.map,
             k.cell,
             FillMode::Optimistic,
-            |c, _, _| {
+            &mut |c, _, _| {
                 if goal.contains(c) {
                     Visit::Stop
                 } else {
@@ -154,7 +154,7 @@ impl Explorer {
             &mut k.map,
             k.cell,
             FillMode::Known,
-            |c, unexplored, d| {
+            &mut |c, unexplored, d| {
                 let n = *count as usize;
                 // Unexplored cells are offered once per numbered neighbour: count each once.
                 if !wanted(c, unexplored) || cands[..n].iter().any(|x| x.cell == c) {
@@ -358,7 +358,7 @@ impl Explorer {
             &mut self.reached,
             goal,
             FillMode::Optimistic,
-            |c, unexplored, k| {
+            &mut |c, unexplored, k| {
                 let within = match map.number(c) {
                     Some(v) if k < known => {
                         let lo = lo_len.saturating_sub(k);
@@ -405,7 +405,7 @@ impl Explorer {
                 &mut k.map,
                 k.start,
                 FillMode::Optimistic,
-                |c, _, d| {
+                &mut |c, _, d| {
                     if relevant.contains(c) {
                         if let Some(x) = cands.iter_mut().find(|x| x.cell == c && x.depth == 0) {
                             x.depth = d;

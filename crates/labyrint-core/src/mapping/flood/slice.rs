@@ -122,7 +122,7 @@ impl Flood {
         map: &mut Map,
         source: Cell,
         mode: FillMode,
-        visit: impl FnMut(Cell, bool, u16) -> Visit,
+        visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut MapMarks(map);
         match mode {
@@ -144,7 +144,7 @@ impl Flood {
         reached: &mut CellSet,
         source: Cell,
         mode: FillMode,
-        visit: impl FnMut(Cell, bool, u16) -> Visit,
+        visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut SetMarks { map, reached };
         match mode {
