@@ -32,7 +32,10 @@ impl<'a> SimRobot<'a> {
         link.boot(cfg.params, Source::Blank);
         SimRobot {
             world: World::new(maze, &cfg),
-            robot: Robot::new(Mission::new(cfg.strategy, cfg.stop), cfg.params),
+            robot: Robot::new(
+                cfg.brief.brief(maze, Mission::new(cfg.strategy, cfg.stop)),
+                cfg.params,
+            ),
             link,
         }
     }

@@ -215,3 +215,21 @@ fn serial_link_over_a_pseudo_terminal() {
     assert_eq!(s.seq_gaps, 0, "no telemetry frame lost on the line: {s:?}");
     drop(station_end);
 }
+
+#[test]
+fn the_simulated_robot_is_told_what_the_briefing_says() {
+    use labyrint_sim::goal::{Briefing, Rules};
+    let maze = parse("micro", "G....\n.#.#.\n.....\n.#.#.\nS....\n").unwrap();
+    let brief = Briefing::new(&maze, None, Rules::Micromouse).unwrap();
+    let told = SimRobot::new(
+        &maze,
+        &Config {
+            brief,
+            ..Config::default()
+        },
+    );
+    let goal = told.robot().mission().known().goal_cells().copied();
+    assert!(goal.is_some_and(|g| g.is_told() && g.cells().len() == 1));
+    let blind = SimRobot::new(&maze, &Config::default());
+    assert!(blind.robot().mission().known().goal_cells().is_none());
+}

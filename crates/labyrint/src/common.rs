@@ -119,6 +119,11 @@ pub struct BriefArgs {
 }
 
 impl BriefArgs {
+    /// Whether either option was given (not the seed's defaults).
+    pub fn given(&self) -> bool {
+        self.goal.is_some() || self.rules != Rules::Seed
+    }
+
     /// The briefing for the maze `name`.
     ///
     /// # Errors

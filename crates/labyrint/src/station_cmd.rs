@@ -1,6 +1,6 @@
 //! `labyrint station` and `labyrint replay`: the ground station in the browser.
 
-use crate::common::load;
+use crate::common::{load, BriefArgs};
 use crate::options;
 use crate::robot_cmd::RobotArg;
 use clap::Args;
@@ -57,6 +57,10 @@ pub struct StationArgs {
     /// The simulated robot (not with --serial; with --hil, the firmware must be built from the same description).
     #[command(flatten)]
     robot: RobotArg,
+    /// What the simulated robot is told before it starts (not with --serial or --hil: the
+    /// firmware's mission is told nothing).
+    #[command(flatten)]
+    brief: BriefArgs,
 }
 
 /// The folder, in the current directory, that sessions are recorded into by default.
@@ -123,6 +127,13 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
                 .into(),
         );
     }
+    if (args.serial.is_some() || args.hil) && args.brief.given() {
+        return Err(
+            "--goal and --rules brief the simulated robot: the firmware's mission (--serial, \
+             --hil) is told nothing before it starts and sees the goal on the floor"
+                .into(),
+        );
+    }
     let (name, link) = match &args.serial {
         Some(path) => (
             format!("serial {path} at {} baud", args.baud),
@@ -148,11 +159,16 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             let (name, maze) = load(args.maze.as_deref())?;
             let mut cfg = Config {
                 seed: args.seed,
+                brief: args.brief.briefing(&name, &maze)?,
                 ..Config::default()
             };
             let robot = args.robot.apply(&mut cfg)?;
+            let told = match cfg.brief.told() {
+                true => format!(", goal told ({} rules)", cfg.brief.rules_name()),
+                false => String::new(),
+            };
             (
-                format!("simulated robot {} on {name}", robot.summary()),
+                format!("simulated robot {} on {name}{told}", robot.summary()),
                 link::simulated(maze, cfg, args.time_scale),
             )
         }

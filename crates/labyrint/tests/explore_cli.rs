@@ -145,3 +145,88 @@ fn bench_prints_a_table_and_one_json_object_per_run() {
         String::from_utf8_lossy(&missing.stderr).contains("/nonexistent/dir.maze:1:1: cannot read")
     );
 }
+
+#[test]
+fn micromouse_rules_tell_the_goal_and_are_refused_where_they_do_not_fit() {
+    let micro = corpus("micromouse/13ye.maze");
+    let micro = micro.to_str().unwrap();
+    let json = |out: &Output| -> serde_json::Value {
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let told = json(&labyrint(&[
+        "explore",
+        "--maze",
+        micro,
+        "--rules",
+        "micromouse",
+        "--json",
+    ]));
+    let seen = json(&labyrint(&["explore", "--maze", micro, "--json"]));
+    assert_eq!(
+        (told["goal"].as_str(), told["rules"].as_str()),
+        (Some("known"), Some("micromouse"))
+    );
+    assert_eq!(
+        (seen["goal"].as_str(), seen["rules"].as_str()),
+        (Some("seen"), Some("seed"))
+    );
+    assert_eq!(told["on_shortest"], true);
+    assert!(
+        told["search_return_moves"].as_u64() < seen["search_return_moves"].as_u64(),
+        "told {told} seen {seen}"
+    );
+    // The rules need a square micromouse layout; the error names the file.
+    let course = corpus("handmade/two-routes.maze");
+    let out = labyrint(&[
+        "explore",
+        "--maze",
+        course.to_str().unwrap(),
+        "--rules",
+        "micromouse",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        err.contains("two-routes.maze") && err.contains("square"),
+        "{err}"
+    );
+    let out = labyrint(&[
+        "explore",
+        "--maze",
+        micro,
+        "--rules",
+        "micromouse",
+        "--goal",
+        "seen",
+    ]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--goal seen"));
+    let out = labyrint(&["explore", "--maze", micro, "--goal", "where"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("unknown goal mode"));
+    // The peer beside ours, told: its figure joined by the file's name (13ye: 290 steps in
+    // the CSV), and the ratio of our moves, halved, to it.
+    let peer = corpus("../peers/kerikun11-search.csv");
+    let out = labyrint(&[
+        "bench",
+        "--mazes",
+        micro,
+        "--strategies",
+        "best",
+        "--rules",
+        "micromouse",
+        "--peer",
+        peer.to_str().unwrap(),
+        "--json",
+    ]);
+    let row = json(&out);
+    assert_eq!(row["rules"], "micromouse");
+    assert_eq!(row["peer_steps"], 290);
+    let ours = row["search_return_moves"].as_f64().unwrap() / 2.0;
+    let ratio = row["ratio"].as_f64().unwrap();
+    assert!((ratio - ours / 290.0).abs() < 0.001, "{row}");
+}
