@@ -48,7 +48,7 @@ proptest! {
         let (mut whole_map, mut sliced_map) = (map.clone(), map);
         let (mut whole_log, mut sliced_log) = (Vec::new(), Vec::new());
         let whole = Flood::new()
-            .fill_with(&mut whole_map, source, mode(optimistic), visit(&mut whole_log, stop))
+            .fill_with(&mut whole_map, source, mode(optimistic), &mut visit(&mut whole_log, stop))
             .unwrap();
         let mut flood = Flood::new();
         let mut calls = 0u32;
@@ -56,7 +56,7 @@ proptest! {
             flood.begin_slice(pops);
             calls += 1;
             let poll = flood
-                .fill_sliced(9, &mut sliced_map, source, mode(optimistic), visit(&mut sliced_log, stop))
+                .fill_sliced(9, &mut sliced_map, source, mode(optimistic), &mut visit(&mut sliced_log, stop))
                 .unwrap();
             if let Poll::Ready(f) = poll {
                 break f;
@@ -82,13 +82,13 @@ proptest! {
         let (mut whole_set, mut sliced_set) = (CellSet::new(), CellSet::new());
         let (mut whole_log, mut sliced_log) = (Vec::new(), Vec::new());
         let whole = Flood::new()
-            .search(&map, &mut whole_set, source, mode(optimistic), visit(&mut whole_log, 2000))
+            .search(&map, &mut whole_set, source, mode(optimistic), &mut visit(&mut whole_log, 2000))
             .unwrap();
         let mut flood = Flood::new();
         let sliced = loop {
             flood.begin_slice(pops);
             let poll = flood
-                .search_sliced(3, &map, &mut sliced_set, source, mode(optimistic), visit(&mut sliced_log, 2000))
+                .search_sliced(3, &map, &mut sliced_set, source, mode(optimistic), &mut visit(&mut sliced_log, 2000))
                 .unwrap();
             if let Poll::Ready(f) = poll {
                 break f;
@@ -126,7 +126,9 @@ fn another_fill_or_another_tag_starts_afresh() {
         let mut flood = Flood::new();
         flood.begin_slice(50);
         let first = flood
-            .fill_sliced(1, &mut map, source, FillMode::Known, |_, _, _| Visit::Pass)
+            .fill_sliced(1, &mut map, source, FillMode::Known, &mut |_, _, _| {
+                Visit::Pass
+            })
             .unwrap();
         assert!(first.is_pending() && flood.is_paused());
         match interloper {
@@ -143,7 +145,7 @@ fn another_fill_or_another_tag_starts_afresh() {
             1 => {
                 flood.begin_slice(10);
                 let other = flood
-                    .fill_sliced(2, &mut map, source, FillMode::Known, |c, _, _| {
+                    .fill_sliced(2, &mut map, source, FillMode::Known, &mut |c, _, _| {
                         if c.col() % 2 == 1 {
                             Visit::Prune
                         } else {

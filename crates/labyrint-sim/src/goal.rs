@@ -116,7 +116,7 @@ impl Briefing {
             ),
             Rules::Micromouse => {
                 let (rows, cols) = (maze.rows(), maze.cols());
-                let side = (rows + 1) / 2;
+                let side = rows.div_ceil(2);
                 if rows != cols || rows % 2 == 0 || side > Bounds::MAX_SIDE as usize {
                     return Err(format!(
                         "--rules micromouse needs a square maze of 2N - 1 whole cells (N up to {}); this one is {rows} x {cols}",

@@ -70,7 +70,7 @@ fn every_strategy_proves_a_true_shortest_path_to_a_told_goal() {
         let r = mission(&maze, &brief, Strategy::Best, StopRule::Explored);
         assert!(r.completed, "{name} explored: {:?}", r.failure);
         assert!(
-            r.route.last().is_some_and(|&p| brief.is_goal(maze, p)),
+            r.route.last().is_some_and(|&p| brief.is_goal(&maze, p)),
             "{name}"
         );
     }

@@ -155,11 +155,10 @@ impl Known {
         self.visited.insert(self.cell);
         match self.goal {
             // Told: standing on a goal cell is reaching it, whatever the floor sensor says.
-            Some(g) if g.is_told() => {
-                if self.found.is_none() && g.contains(self.cell) {
-                    self.found = Some(self.cell);
-                }
+            Some(g) if g.is_told() && self.found.is_none() && g.contains(self.cell) => {
+                self.found = Some(self.cell);
             }
+            Some(g) if g.is_told() => {}
             None if obs.on_goal => {
                 self.goal = Some(Goal::seen(self.cell));
                 self.found = Some(self.cell);
