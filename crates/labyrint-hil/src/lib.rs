@@ -24,9 +24,10 @@
 pub mod chip;
 pub use chip::{Chip, Halt};
 use labyrint_core::control::robot::{MotorCommand, State};
+use labyrint_core::link::remote::brief_message;
 use labyrint_core::Phase;
 use labyrint_maze::Maze;
-use labyrint_proto::{Decoder, ToPc};
+use labyrint_proto::{encode, Decoder, ToPc, MAX_FRAME};
 use labyrint_sim::physics::{Config, PhysicsRun, Report, World};
 use std::path::Path;
 
@@ -109,6 +110,9 @@ pub struct Session<'a> {
     bytes_corrupted: u64,
     /// Samples run.
     samples: u64,
+    /// Bytes for USART0 before the first sample's: the briefing's frame, if it tells the
+    /// robot anything (as a ground station would send it before the start).
+    brief: Vec<u8>,
 }
 
 impl<'a> Session<'a> {
@@ -121,6 +125,12 @@ impl<'a> Session<'a> {
         let mut avr = Chip::load(elf)?;
         // Start-up: the stack is painted (about 3 ms) before the USARTs are on.
         avr.run_for(START_CYCLES);
+        let mut brief = Vec::new();
+        if let Some((goal, bounds)) = cfg.brief.told_goal(maze) {
+            let mut buf = [0u8; MAX_FRAME];
+            let n = encode(&brief_message(&goal, bounds), 0, &mut buf);
+            brief.extend_from_slice(&buf[..n]);
+        }
         Ok(Session {
             avr,
             world: World::new(maze, cfg),
@@ -142,6 +152,7 @@ impl<'a> Session<'a> {
             corrupt: None,
             bytes_corrupted: 0,
             samples: 0,
+            brief,
         })
     }
 
@@ -162,6 +173,9 @@ impl<'a> Session<'a> {
         let avr = &mut self.avr;
         avr.set_pin('D', 4, !(world_buttons && inputs.start));
         avr.set_pin('D', 5, !(world_buttons && inputs.loaded));
+        if !self.brief.is_empty() {
+            avr.uart_write(0, &std::mem::take(&mut self.brief));
+        }
         avr.uart_write(0, pc);
         let mut bytes = inputs.frame.to_bytes();
         if let Some((share, rng)) = &mut self.corrupt {

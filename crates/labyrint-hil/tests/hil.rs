@@ -290,3 +290,37 @@ fn a_corrupted_sensor_link() {
     let broken = budgets(&hil, static_ram(&elf()));
     assert!(broken.is_empty(), "{broken:?}");
 }
+
+/// A 4 x 4 micromouse maze in whole cells (posts `#` at odd row and column), the start in
+/// its south-west corner facing north; the file's `G` is a centre cell six moves away, the
+/// nearest centre cell (row 4, column 2) four.
+const MICRO: &str = "...#...\n.#.#.#.\n.#G....\n##.#.#.\n...#...\n.#.#.#.\n^......\n";
+
+/// The firmware told the goal over the PC link (`Brief`, as the station sends it): under the
+/// micromouse rules it delivers to the nearest centre cell, on the PC's route; seeing the
+/// goal, to the file's `G`. Seen failing with the briefing's frame not sent.
+#[test]
+fn a_told_goal_over_the_link() {
+    use labyrint_sim::goal::{Briefing, Rules};
+    let maze = labyrint_maze::parse("micro", MICRO).unwrap();
+    let brief = Briefing::new(&maze, None, Rules::Micromouse).unwrap();
+    let cfg = Config { brief, ..config() };
+    let hil = labyrint_hil::run(&maze, &cfg, &elf()).unwrap();
+    let pc = physics::run(&maze, &cfg);
+    let r = &hil.physics;
+    assert!(r.completed, "{:?}", r.failure);
+    assert_eq!(r.collisions, 0);
+    assert_eq!(r.route, pc.route, "the PC simulation's route");
+    assert_eq!((r.route.len() - 1) as u32, brief.shortest(&maze).unwrap());
+    assert_eq!(
+        r.route.len() - 1,
+        4,
+        "to the nearest centre cell: {:?}",
+        r.route
+    );
+    assert!(brief.is_goal(&maze, *r.route.last().unwrap()));
+    let seen = labyrint_hil::run(&maze, &config(), &elf()).unwrap();
+    assert_eq!(seen.physics.route.len() - 1, 6, "to the file's G");
+    let broken = budgets(&hil, static_ram(&elf()));
+    assert!(broken.is_empty(), "{broken:?}");
+}

@@ -228,6 +228,18 @@ pub enum ToRobot {
     RestoreDefaults,
     /// Reset the chip (its watchdog): the settings saved are loaded as at power-up.
     Reboot,
+    /// Before the start: where the goal is (known-goal mode), as cells ahead of the start and
+    /// to its right in the robot's own frame (negative: behind, left), any of which counts;
+    /// and the micromouse bounds. Taken only while the mission has not begun.
+    Brief {
+        /// Goal cells, `[ahead, right]`; the first `cells` count, the rest are zero.
+        goal: [[i8; 2]; 4],
+        /// How many of `goal` count, 1 to 4.
+        cells: u8,
+        /// The micromouse maze's side in micromouse cells (start in its south-west corner
+        /// facing north), 1 to 16; 0: no bounds told.
+        side: u8,
+    },
 }
 
 use crate::wire::{FrameError, Reader, Wire, Writer};
@@ -462,6 +474,7 @@ impl Wire for ToRobot {
             ToRobot::SaveSettings => 0x89,
             ToRobot::RestoreDefaults => 0x8A,
             ToRobot::Reboot => 0x8B,
+            ToRobot::Brief { .. } => 0x8C,
         }
     }
 
@@ -477,6 +490,14 @@ impl Wire for ToRobot {
                 w.i16(k_d);
             }
             ToRobot::SetSpeed { mm_s } | ToRobot::SetJunction { mm_s } => w.u16(mm_s),
+            ToRobot::Brief { goal, cells, side } => {
+                w.u8(cells);
+                for [ahead, right] in goal {
+                    w.u8(ahead as u8);
+                    w.u8(right as u8);
+                }
+                w.u8(side);
+            }
             ToRobot::StartMission
             | ToRobot::PackageLoaded
             | ToRobot::Heartbeat
@@ -507,6 +528,22 @@ impl Wire for ToRobot {
             0x89 => ToRobot::SaveSettings,
             0x8A => ToRobot::RestoreDefaults,
             0x8B => ToRobot::Reboot,
+            0x8C => {
+                let cells = r.u8()?;
+                let mut goal = [[0i8; 2]; 4];
+                for g in &mut goal {
+                    *g = [r.u8()? as i8, r.u8()? as i8];
+                }
+                let side = r.u8()?;
+                // Unused slots are zero, so that a message reads back to its own bytes.
+                if !(1..=4).contains(&cells)
+                    || side > 16
+                    || goal[cells as usize..].iter().any(|g| *g != [0, 0])
+                {
+                    return Err(FrameError::BadField);
+                }
+                ToRobot::Brief { goal, cells, side }
+            }
             _ => return Err(FrameError::UnknownKind),
         })
     }

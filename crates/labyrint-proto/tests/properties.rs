@@ -118,6 +118,12 @@ fn to_robot() -> impl Strategy<Value = ToRobot> {
         Just(ToRobot::StartMission),
         Just(ToRobot::PackageLoaded),
         Just(ToRobot::Heartbeat),
+        (1u8..=4, any::<[[i8; 2]; 4]>(), 0u8..=16).prop_map(|(cells, mut goal, side)| {
+            for g in &mut goal[cells as usize..] {
+                *g = [0, 0];
+            }
+            ToRobot::Brief { goal, cells, side }
+        }),
     ]
 }
 
@@ -237,4 +243,41 @@ fn other_version_is_dropped() {
     let mut d = Decoder::<ToRobot>::new();
     assert!(decode_all(&mut d, &f).is_empty());
     assert_eq!(d.stats().version, 1);
+}
+
+#[test]
+fn a_brief_out_of_its_ranges_is_refused() {
+    let mut good = ToRobot::Brief {
+        goal: [[14, 14], [14, 16], [0, 0], [0, 0]],
+        cells: 2,
+        side: 16,
+    };
+    let mut d = Decoder::<ToRobot>::new();
+    assert_eq!(decode_all(&mut d, &frame(&good, 1)), vec![(1, good)]);
+    for bad in [
+        ToRobot::Brief {
+            goal: [[1, 1]; 4],
+            cells: 0,
+            side: 0,
+        },
+        ToRobot::Brief {
+            goal: [[1, 1], [0, 0], [0, 0], [0, 0]],
+            cells: 1,
+            side: 17,
+        },
+        ToRobot::Brief {
+            goal: [[1, 1], [0, 0], [2, 2], [0, 0]],
+            cells: 1,
+            side: 0,
+        },
+    ] {
+        let mut d = Decoder::<ToRobot>::new();
+        assert!(decode_all(&mut d, &frame(&bad, 2)).is_empty(), "{bad:?}");
+        assert_eq!(d.stats().field, 1, "{bad:?}");
+    }
+    if let ToRobot::Brief { ref mut side, .. } = good {
+        *side = 0;
+    }
+    let mut d = Decoder::<ToRobot>::new();
+    assert_eq!(decode_all(&mut d, &frame(&good, 3)).len(), 1);
 }

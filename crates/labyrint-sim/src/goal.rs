@@ -192,18 +192,22 @@ impl Briefing {
         }
     }
 
-    /// `mission` told what the briefing says (nothing, if the goal is to be seen).
-    pub fn brief(&self, maze: &Maze, mission: Mission) -> Mission {
-        let Some(t) = self.told else {
-            return mission;
-        };
+    /// What the briefing tells the robot, in its map frame: the goal and the bounds
+    /// (`None` if the goal is to be seen).
+    pub fn told_goal(&self, maze: &Maze) -> Option<(Goal, Option<Bounds>)> {
+        let t = self.told?;
         let frame = Frame::of(maze);
         let cells: Vec<_> = t.cells[..t.len as usize]
             .iter()
             .map(|&p| frame.to_map(p))
             .collect();
-        match Goal::told(&cells) {
-            Some(g) => mission.with_goal(g, t.side.and_then(Bounds::micromouse)),
+        Some((Goal::told(&cells)?, t.side.and_then(Bounds::micromouse)))
+    }
+
+    /// `mission` told what the briefing says (nothing, if the goal is to be seen).
+    pub fn brief(&self, maze: &Maze, mission: Mission) -> Mission {
+        match self.told_goal(maze) {
+            Some((g, bounds)) => mission.with_goal(g, bounds),
             None => mission,
         }
     }

@@ -39,6 +39,10 @@ pub struct HilArgs {
     /// `cargo xtask firmware --robot FILE`).
     #[command(flatten)]
     robot: crate::robot_cmd::RobotArg,
+    /// What the firmware's mission is told before it starts (over the PC link, as a station
+    /// would tell it).
+    #[command(flatten)]
+    brief: crate::common::BriefArgs,
 }
 
 #[cfg(feature = "hil")]
@@ -78,6 +82,7 @@ pub fn hil(args: HilArgs) -> Result<ExitCode, String> {
         seed: args.seed,
         mismatch: args.mismatch,
         time_limit_s: args.time_limit,
+        brief: args.brief.briefing(&name, &maze)?,
         ..Config::default()
     };
     args.robot.apply(&mut cfg)?;

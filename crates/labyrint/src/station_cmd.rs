@@ -57,8 +57,9 @@ pub struct StationArgs {
     /// The simulated robot (not with --serial; with --hil, the firmware must be built from the same description).
     #[command(flatten)]
     robot: RobotArg,
-    /// What the simulated robot is told before it starts (not with --serial or --hil: the
-    /// firmware's mission is told nothing).
+    /// What the robot is told before it starts: the simulated one in its mission, the
+    /// firmware (--hil) over the link before the start (not with --serial: the maze is not
+    /// known there).
     #[command(flatten)]
     brief: BriefArgs,
 }
@@ -127,10 +128,10 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
                 .into(),
         );
     }
-    if (args.serial.is_some() || args.hil) && args.brief.given() {
+    if args.serial.is_some() && args.brief.given() {
         return Err(
-            "--goal and --rules brief the simulated robot: the firmware's mission (--serial, \
-             --hil) is told nothing before it starts and sees the goal on the floor"
+            "--goal and --rules take the goal from the maze file, which a robot on --serial \
+             does not have: give them with the simulated robot or --hil"
                 .into(),
         );
     }
@@ -143,6 +144,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             let (name, maze) = load(args.maze.as_deref())?;
             let mut cfg = Config {
                 seed: args.seed,
+                brief: args.brief.briefing(&name, &maze)?,
                 ..Config::default()
             };
             let robot = args.robot.apply(&mut cfg)?;

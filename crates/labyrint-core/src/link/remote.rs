@@ -9,8 +9,9 @@ use crate::control::hal::{ChipStats, PcLink};
 use crate::control::robot::{Inputs, ManualCommand, Mode, MotorCommand, Output, Params, Robot};
 use crate::control::sensor::T_S_MS;
 use crate::control::settings::{Request, Source};
+use crate::mapping::goal::{Bounds, Goal, GOAL_CELLS};
 use crate::mapping::mission::Phase;
-use crate::{Failure, Task};
+use crate::{Cell, Failure, Task};
 use labyrint_proto::{encode, Decoder, Drive, ToPc, ToRobot, MAX_FRAME, NO_CELL};
 
 /// Steps a button command from the PC is held for.
@@ -123,6 +124,7 @@ impl RemoteLink {
                 self.source = Source::Restored;
             }
             ToRobot::Reboot => self.reboot = true,
+            ToRobot::Brief { goal, cells, side } => brief(robot, &goal, cells, side),
         }
     }
 
@@ -131,6 +133,34 @@ impl RemoteLink {
         let n = encode(msg, self.seq, &mut buf);
         self.seq = self.seq.wrapping_add(1);
         send(&buf[..n]);
+    }
+}
+
+/// A `Brief` taken in: the robot told its goal (the decoder checked the counts; a robot
+/// already on its way ignores it). Out of line: it runs once a mission.
+#[inline(never)]
+fn brief(robot: &mut Robot, goal: &[[i8; 2]; 4], cells: u8, side: u8) {
+    let mut told = [Cell::ORIGIN; GOAL_CELLS];
+    for (t, &[ahead, right]) in told.iter_mut().zip(goal) {
+        *t = Goal::offset(ahead as i16, right as i16);
+    }
+    if let Some(g) = Goal::told(&told[..(cells as usize).min(GOAL_CELLS)]) {
+        robot.brief(g, Bounds::micromouse(side));
+    }
+}
+
+/// The link's message that tells a robot `goal` (and `bounds`) before it starts: the goal
+/// cells as offsets in the robot's own frame ([`Goal::offset_of`]).
+pub fn brief_message(goal: &Goal, bounds: Option<Bounds>) -> ToRobot {
+    let mut cells = [[0i8; 2]; 4];
+    for (slot, &c) in cells.iter_mut().zip(goal.cells()) {
+        let (ahead, right) = Goal::offset_of(c);
+        *slot = [ahead as i8, right as i8];
+    }
+    ToRobot::Brief {
+        goal: cells,
+        cells: goal.cells().len() as u8,
+        side: bounds.map_or(0, |b| b.side()),
     }
 }
 
@@ -391,5 +421,41 @@ mod tests {
             send(&mut link, &mut robot, &bad);
             assert_eq!(*robot.params(), kept, "{bad:?} taken");
         }
+    }
+
+    #[test]
+    fn a_brief_tells_an_idle_mission_its_goal_and_bounds() {
+        let mut robot = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        let mut link = RemoteLink::new(1);
+        let goal = Goal::micromouse_centre(16).unwrap();
+        send(
+            &mut link,
+            &mut robot,
+            &brief_message(&goal, Bounds::micromouse(16)),
+        );
+        let known = robot.mission().known();
+        assert_eq!(known.goal_cells(), Some(&goal));
+        // The bounds: the cell behind the start is outside.
+        let behind = Goal::offset(-1, 0);
+        assert_eq!(
+            robot.mission().map().knowledge(behind),
+            crate::Knowledge::Blocked
+        );
+        // Once the mission has seen a cell, a brief is ignored.
+        let mut m = Mission::new(Strategy::Best, StopRule::Proven);
+        let obs = crate::Observation {
+            left_blocked: true,
+            right_blocked: true,
+            ahead_open: 1,
+            ahead_blocked: false,
+            on_goal: false,
+            blind: (false, false),
+        };
+        let _ = m.step(&obs);
+        assert!(!m.tell(goal, None));
+        assert!(m.known().goal_cells().is_none());
     }
 }

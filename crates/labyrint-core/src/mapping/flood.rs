@@ -426,8 +426,10 @@ impl Flood {
         map: &mut Map,
         source: Cell,
         mode: FillMode,
-        visit: impl FnMut(Cell, bool, u16) -> Visit,
+        mut visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
+        // One fill loop per mode whatever the visitor (the firmware's flash).
+        let visit: &mut dyn FnMut(Cell, bool, u16) -> Visit = &mut visit;
         let marks = &mut MapMarks(map);
         match mode {
             FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),
@@ -450,8 +452,9 @@ impl Flood {
         reached: &mut CellSet,
         source: Cell,
         mode: FillMode,
-        visit: impl FnMut(Cell, bool, u16) -> Visit,
+        mut visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
+        let visit: &mut dyn FnMut(Cell, bool, u16) -> Visit = &mut visit;
         let marks = &mut SetMarks { map, reached };
         match mode {
             FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),

@@ -71,6 +71,17 @@ impl Goal {
         )
     }
 
+    /// The inverse of [`Goal::offset`]: `(ahead, right)` of `cell` from the start, each in
+    /// `-16..16` (the map is a 32 x 32 torus).
+    pub fn offset_of(cell: Cell) -> (i16, i16) {
+        let n = crate::mapping::cell::SIDE as i16;
+        let wrap = |d: i16| (d + n / 2).rem_euclid(n) - n / 2;
+        (
+            wrap(Cell::ORIGIN.row() as i16 - cell.row() as i16),
+            wrap(cell.col() as i16 - Cell::ORIGIN.col() as i16),
+        )
+    }
+
     /// The goal of the micromouse rules in an `n` x `n` micromouse maze with the start in
     /// its south-west corner facing north: the centre's 2 x 2 cells (`n` even) or its one
     /// cell (`n` odd), in whole cells (a micromouse cell is every second whole cell, see
@@ -160,15 +171,17 @@ impl Bounds {
 
     /// Whether `cell` (map terms) is known blocked by the bounds: outside the maze, or a post.
     pub fn blocks(&self, cell: Cell) -> bool {
-        let n = crate::mapping::cell::SIDE;
-        // Ahead and to the right of the start, on the torus.
-        let ahead = (Cell::ORIGIN.row() + n - cell.row()) % n;
-        let right = (cell.col() + n - Cell::ORIGIN.col()) % n;
+        // Ahead and to the right of the start, on the torus (32 a side: a mask, no division).
+        let mask = crate::mapping::cell::SIDE - 1;
+        let ahead = Cell::ORIGIN.row().wrapping_sub(cell.row()) & mask;
+        let right = cell.col().wrapping_sub(Cell::ORIGIN.col()) & mask;
         let span = 2 * self.side as u16 - 1;
-        ahead >= span || right >= span || (ahead % 2 == 1 && right % 2 == 1)
+        ahead >= span || right >= span || (ahead & right & 1 == 1)
     }
 
-    /// Writes what the bounds say into `map`: every cell they block, blocked.
+    /// Writes what the bounds say into `map`: every cell they block, blocked. Out of line:
+    /// it runs once a mission.
+    #[inline(never)]
     pub fn apply(&self, map: &mut Map) {
         for i in 0..crate::mapping::cell::CELLS as u16 {
             let c = Cell::from_index(i);
@@ -200,6 +213,9 @@ mod tests {
         assert_eq!(Goal::offset(3, 0), Cell::ORIGIN.steps(Heading::North, 3));
         assert_eq!(Goal::offset(0, -2), Cell::ORIGIN.steps(Heading::West, 2));
         assert_eq!(Goal::offset(1, 1).torus_distance(Cell::ORIGIN), 2);
+        for (a, r) in [(0, 0), (3, -2), (-16, 15), (15, -16), (30 - 32, 30 - 32)] {
+            assert_eq!(Goal::offset_of(Goal::offset(a, r)), (a, r));
+        }
     }
 
     #[test]

@@ -151,6 +151,16 @@ impl Mission {
         self
     }
 
+    /// [`Mission::with_goal`] on a mission in place, as the link tells it: taken only before
+    /// the first observation (`false`, and nothing changed, after it).
+    pub fn tell(&mut self, goal: Goal, bounds: Option<Bounds>) -> bool {
+        if !self.known.visited().is_empty() {
+            return false;
+        }
+        self.known.tell(goal, bounds);
+        true
+    }
+
     /// The same mission with other tuning of [`Strategy::Best`].
     pub fn with_params(mut self, params: BestParams) -> Mission {
         self.explorer.params = params;

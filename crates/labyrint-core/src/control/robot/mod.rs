@@ -49,6 +49,7 @@ use crate::control::junction::JunctionDetector;
 use crate::control::pd::PdTerms;
 use crate::control::sensor::T_S_MS;
 use crate::mapping::failure::Failure;
+use crate::mapping::goal::{Bounds, Goal};
 use crate::mapping::mission::{Mission, Motion};
 use crate::mapping::observe::Observation;
 use io::stopped;
@@ -255,6 +256,12 @@ impl Robot {
     /// The mission (map, pose, task).
     pub fn mission(&self) -> &Mission {
         &self.mission
+    }
+
+    /// Tells the mission where the goal is before it starts (known-goal mode): taken only
+    /// while the robot stands idle and the mission has seen nothing yet.
+    pub fn brief(&mut self, goal: Goal, bounds: Option<Bounds>) -> bool {
+        self.state == State::Idle && self.mission.tell(goal, bounds)
     }
 
     /// Why the robot failed, if it did: its own reason (a stall) or the mission's.
