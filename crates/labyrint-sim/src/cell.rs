@@ -140,7 +140,11 @@ pub fn run_with(maze: &Maze, mut mission: Mission, time: &TimeModel) -> Run {
                         break;
                     }
                 }
-                tally.forward();
+                if phase == Phase::Explore {
+                    tally.forward();
+                } else {
+                    tally.forward_on_route();
+                }
                 out.moves += 1;
                 out.phase_moves[slot(phase)] += 1;
                 out.path.push(pos);
@@ -213,6 +217,46 @@ pub fn lower_bound_ms(maze: &Maze, time: &TimeModel) -> u64 {
     4 * time.run_ms(d) as u64 + time.load_ms as u64
 }
 
+/// The robot's fastest profile: the default robot's speeds and accelerations with its known
+/// routes run at the top of their range, 9/10 of its wheels' speed at full duty (540 mm/s).
+pub fn fastest_profile() -> TimeModel {
+    let p = labyrint_core::Params::default();
+    TimeModel::for_robot(
+        p.speed_mm_s,
+        p.full_speed_mm_s * 9 / 10,
+        p.accel_mm_s2,
+        p.brake_mm_s2,
+    )
+}
+
+/// The mission's second bound: one true shortest route (`Maze::shortest_route`, straight on
+/// where it can) driven four times (to the goal, back, with the package, back) as it is, its
+/// straights from rest to rest at the run speed and braking of `fastest` and its turns on
+/// the spot (those within the route; not the turn-arounds), plus loading. It counts what
+/// [`lower_bound_ms`] leaves out, the route's turns and stops, at the robot's fastest
+/// profile ([`fastest_profile`]).
+pub fn route_bound_ms(maze: &Maze, fastest: &TimeModel) -> u64 {
+    let route = maze.shortest_route();
+    let mut leg = Tally::default();
+    let mut heading = None;
+    for w in route.windows(2) {
+        let Some(h) = labyrint_core::Heading::ALL
+            .into_iter()
+            .find(|&h| w[0].step(h) == Some(w[1]))
+        else {
+            continue;
+        };
+        if let Some(last) = heading.filter(|&l| l != h) {
+            let last: labyrint_core::Heading = last;
+            leg.turn(fastest, last.turn_to(h).quarter_turns_clockwise());
+        }
+        heading = Some(h);
+        leg.forward_on_route();
+    }
+    leg.stop(fastest);
+    4 * leg.ms + fastest.load_ms as u64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -239,6 +283,18 @@ mod tests {
             assert!(r.completed, "{}: {:?}", s.name(), r.failure);
             assert_eq!(r.route.len(), 3, "{}", s.name());
             assert!(r.mission_ms() >= lower_bound_ms(&m, &TimeModel::DEFAULT));
+            assert!(r.mission_ms() >= route_bound_ms(&m, &fastest_profile()));
         }
+    }
+
+    #[test]
+    fn the_route_bound_drives_the_route_four_times_with_its_turns() {
+        let m = maze("#####\n#>..#\n###.#\n###G#\n#####\n");
+        let f = fastest_profile();
+        assert_eq!(f.run_mm_s, 540);
+        // Two cells east, a right turn, two cells south.
+        let leg = 2 * (f.route_run_ms(2) + f.stop_ms) + f.turn90_ms;
+        assert_eq!(route_bound_ms(&m, &f), 4 * leg as u64 + f.load_ms as u64);
+        assert!(route_bound_ms(&m, &f) > lower_bound_ms(&m, &f));
     }
 }

@@ -2,7 +2,7 @@
 
 use labyrint_core::{Heading, StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
-use labyrint_sim::cell::{lower_bound_ms, run, Run, STEP_LIMIT};
+use labyrint_sim::cell::{fastest_profile, lower_bound_ms, route_bound_ms, run, Run, STEP_LIMIT};
 
 mod common;
 use common::{corpus, mazes};
@@ -41,6 +41,7 @@ fn proven_missions_deliver_on_a_true_shortest_path_everywhere() {
                 let r = run(&maze, s, StopRule::Proven, &time);
                 assert_true_shortest(&format!("{name} {}", s.name()), &maze, &r);
                 assert!(r.mission_ms() >= lower_bound_ms(&maze, &time));
+                assert!(r.mission_ms() >= route_bound_ms(&maze, &fastest_profile()));
                 runs += 1;
             }
         }

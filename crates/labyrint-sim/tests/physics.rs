@@ -194,18 +194,47 @@ fn golden_run_of_tsea56_000() {
     assert_eq!(r.junctions_true, 142);
 }
 
-/// The cell-level time model predicts the physics mission time within 10 % on every
-/// `tsea56/` maze (the calibration of `TimeModel::DEFAULT`).
+/// The cell-level time model predicts the physics mission time within 5 % on every
+/// `tsea56/` maze (the calibration of `TimeModel::DEFAULT`; measured 0.988 to 1.024), and so
+/// it does with the robot's known routes run at 450 mm/s (`TimeModel::for_robot`, the run
+/// speed and the braking of the known routes). Seen failing with the model's known-route
+/// runs timed at the exploring speed.
 #[test]
 fn cell_level_time_model_is_calibrated_against_physics() {
-    for (name, maze) in mazes("tsea56") {
-        let cell =
-            labyrint_sim::cell::run(&maze, Strategy::Best, StopRule::Proven, &TimeModel::DEFAULT);
-        let phys = run(&maze, &Config::default());
-        let ratio = cell.mission_ms() as f64 / 1000.0 / phys.mission_s();
-        assert!(
-            (0.9..=1.1).contains(&ratio),
-            "{name}: cell/physics = {ratio:.3}"
+    let fast = labyrint_core::Params {
+        run_speed_mm_s: 450,
+        ..labyrint_core::Params::default()
+    };
+    let p = fast;
+    let models = [
+        (Config::default(), TimeModel::DEFAULT),
+        (
+            Config {
+                params: fast,
+                ..Config::default()
+            },
+            TimeModel::for_robot(p.speed_mm_s, p.run_speed_mm_s, p.accel_mm_s2, p.brake_mm_s2),
+        ),
+    ];
+    for (cfg, model) in models {
+        let mut worst: (f64, String) = (1.0, String::new());
+        for (name, maze) in mazes("tsea56") {
+            let cell = labyrint_sim::cell::run(&maze, Strategy::Best, StopRule::Proven, &model);
+            let phys = run(&maze, &cfg);
+            assert!(phys.completed, "{name}: {:?}", phys.failure);
+            let ratio = cell.mission_ms() as f64 / 1000.0 / phys.mission_s();
+            if (ratio - 1.0).abs() > (worst.0 - 1.0).abs() {
+                worst = (ratio, name.clone());
+            }
+            assert!(
+                (0.95..=1.05).contains(&ratio),
+                "{name}, run speed {}: cell/physics = {ratio:.3}",
+                model.run_mm_s
+            );
+        }
+        eprintln!(
+            "run speed {}: worst cell/physics {:.3} ({})",
+            model.run_mm_s, worst.0, worst.1
         );
     }
 }

@@ -150,10 +150,10 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
             outln!("{}", serde_json::to_string(rep).map_err(|e| e.to_string())?);
         }
     } else if args.csv {
-        outln!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure,search_return_moves,peer_steps,ratio");
+        outln!("maze,strategy,stop,completed,on_shortest,mission_time_s,explore_time_s,lower_bound_time_s,cells_visited,open_cells,moves,turns,route_cells,true_shortest_cells,failure,search_return_moves,peer_steps,ratio,route_bound_time_s");
         for r in &reports {
             outln!(
-                "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{:.3},{:.3},{:.3},{},{},{},{},{},{},{},{},{},{},{:.3}",
                 r.maze,
                 r.strategy,
                 r.stop,
@@ -171,7 +171,8 @@ pub fn bench(args: BenchArgs) -> Result<ExitCode, String> {
                 r.failure.as_deref().unwrap_or("").replace(',', ";"),
                 r.search_return_moves,
                 r.peer_steps.map_or(String::new(), |n| n.to_string()),
-                r.ratio.map_or(String::new(), |x| x.to_string())
+                r.ratio.map_or(String::new(), |x| x.to_string()),
+                r.route_bound_time_s
             );
         }
     } else {
@@ -227,7 +228,7 @@ fn print_peer(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule
 
 fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRule], mazes: usize) {
     outln!(
-        "{:<11} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9}",
+        "{:<11} {:<9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>8} {:>8} {:>9}",
         "strategy",
         "stop",
         "completed",
@@ -236,6 +237,7 @@ fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRul
         "median s",
         "worst s",
         "x bound",
+        "x route",
         "visited"
     );
     for &stop in stops {
@@ -260,11 +262,16 @@ fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRul
                 .map(|r| r.mission_time_s / r.lower_bound_time_s)
                 .sum::<f64>()
                 / n;
+            let route = done
+                .iter()
+                .map(|r| r.mission_time_s / r.route_bound_time_s)
+                .sum::<f64>()
+                / n;
             let visited = done.iter().map(|r| r.cells_visited as f64).sum::<f64>() / n;
             let shortest = 100.0 * runs.iter().filter(|r| r.on_shortest).count() as f64
                 / runs.len().max(1) as f64;
             outln!(
-                "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2} {:>9.1}",
+                "{:<11} {:<9} {:>4}/{:<4} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8.2} {:>8.2} {:>9.1}",
                 s.name(),
                 stop.name(),
                 done.len(),
@@ -274,6 +281,7 @@ fn print_table(reports: &[CellReport], strategies: &[Strategy], stops: &[StopRul
                 median,
                 worst,
                 ratio,
+                route,
                 visited
             );
         }

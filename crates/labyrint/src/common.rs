@@ -6,7 +6,7 @@
 use labyrint_core::{Phase, StopRule, Strategy, TimeModel};
 use labyrint_maze::render::Svg;
 use labyrint_maze::{parse, parse_bytes, parse_bytes_unrouted, Maze};
-use labyrint_sim::cell::{lower_bound_ms, Run};
+use labyrint_sim::cell::{fastest_profile, lower_bound_ms, route_bound_ms, Run};
 use labyrint_sim::goal::{Briefing, GoalMode, Rules};
 use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
 use labyrint_sim::physics::ir::IrTiming;
@@ -418,6 +418,9 @@ pub struct CellReport {
     pub true_shortest_cells: u32,
     pub on_shortest: bool,
     pub lower_bound_time_s: f64,
+    /// The second bound: the true shortest route four times with its turns, at the robot's
+    /// fastest profile (`labyrint_sim::cell::route_bound_ms`).
+    pub route_bound_time_s: f64,
     /// The mission took longer than the course's 10 minutes ([`COURSE_LIMIT_S`]).
     pub over_course_limit: bool,
 }
@@ -460,6 +463,7 @@ pub fn cell_report(
         true_shortest_cells: true_shortest,
         on_shortest,
         lower_bound_time_s: lower_bound_ms(maze, time) as f64 / 1000.0,
+        route_bound_time_s: route_bound_ms(maze, &fastest_profile()) as f64 / 1000.0,
         over_course_limit: r.mission_ms() as f64 / 1000.0 > COURSE_LIMIT_S,
     }
 }

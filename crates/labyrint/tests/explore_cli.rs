@@ -63,6 +63,7 @@ fn explore_json_has_every_field() {
     assert_eq!(v["route_cells"], 8);
     assert_eq!(v["true_shortest_cells"], 8);
     assert!(v["mission_time_s"].as_f64().unwrap() > v["lower_bound_time_s"].as_f64().unwrap());
+    assert!(v["mission_time_s"].as_f64().unwrap() > v["route_bound_time_s"].as_f64().unwrap());
 }
 
 #[test]

@@ -6,10 +6,16 @@
 //! `n` cells covers `d = 0.4 n` m and takes `d / v + v / a` when it is long enough to reach
 //! the cruise speed `v` (`d >= v^2 / a`), else `2 sqrt(d / a)`.
 //!
+//! On a known route (returning, delivering, going home) the straights are run at the run
+//! speed and braked at the braking rate: with acceleration `a` and braking `b`, a run reaching
+//! `v` takes `d / v + v / 2a + v / 2b`, else `v_p / a + v_p / b` at its peak `v_p =
+//! sqrt(2 d a b / (a + b))`.
+//!
 //! Defaults (see [`TimeModel::DEFAULT`]) are those of a 2015 course robot driven carefully:
 //! cruise 0.30 m/s, acceleration 0.60 m/s^2, a 90-degree turn 0.9 s, 180 degrees 1.6 s,
 //! 0.15 s to settle at each stop, 10 s to load the package. The physics simulator is
-//! calibrated against these.
+//! calibrated against these; [`TimeModel::for_robot`] takes a robot's speeds and
+//! accelerations instead.
 
 /// Cell side in millimetres (SPEC 2).
 pub const CELL_MM: u32 = 400;
@@ -29,6 +35,10 @@ pub struct TimeModel {
     pub stop_ms: u32,
     /// Loading the package by hand at the start, ms.
     pub load_ms: u32,
+    /// Cruise speed on a known route (the run speed), mm/s.
+    pub run_mm_s: u32,
+    /// Braking at the end of a run on a known route, mm/s^2.
+    pub brake_mm_s2: u32,
 }
 
 impl Default for TimeModel {
@@ -46,7 +56,26 @@ impl TimeModel {
         turn180_ms: 1600,
         stop_ms: 150,
         load_ms: 10_000,
+        run_mm_s: 300,
+        brake_mm_s2: 600,
     };
+
+    /// The model of a robot driving at `speed` exploring and `run_speed` on known routes,
+    /// accelerating at `accel` and braking runs on known routes at `brake` (mm/s, mm/s^2; a
+    /// robot's `Params`): the default's turns, stops and loading. Braking counts at its
+    /// effective rate, as the default's calibration found it: the robot brakes along a root
+    /// curve at `brake` and creeps the last millimetres onto the centre, which the physics
+    /// measured as braking at 600 mm/s^2 where 900 were commanded, so `brake` counts two
+    /// thirds.
+    pub fn for_robot(speed: u32, run_speed: u32, accel: u32, brake: u32) -> TimeModel {
+        TimeModel {
+            cruise_mm_s: speed,
+            accel_mm_s2: accel,
+            run_mm_s: run_speed.max(speed),
+            brake_mm_s2: (brake as u64 * 600 / 900).max(1) as u32,
+            ..TimeModel::DEFAULT
+        }
+    }
 
     /// A run of `cells` straight cells from rest to rest, ms (the stop not included).
     pub fn run_ms(&self, cells: u32) -> u32 {
@@ -61,6 +90,27 @@ impl TimeModel {
             (d * 1000 / v + v * 1000 / a) as u32
         } else {
             (2 * isqrt(d * 1_000_000 / a)) as u32
+        }
+    }
+
+    /// A run of `cells` on a known route, from rest to rest: at the run speed, braked at the
+    /// braking rate, ms.
+    pub fn route_run_ms(&self, cells: u32) -> u32 {
+        let d = (CELL_MM * cells) as u64;
+        let (v, a, b) = (
+            self.run_mm_s.max(1) as u64,
+            self.accel_mm_s2.max(1) as u64,
+            self.brake_mm_s2.max(1) as u64,
+        );
+        // Distances to reach `v` and to brake from it, scaled by 2ab: v^2 b + v^2 a.
+        if d == 0 {
+            0
+        } else if 2 * d * a * b >= v * v * (a + b) {
+            (d * 1000 / v + v * 500 / a + v * 500 / b) as u32
+        } else {
+            let peak = isqrt(2 * d * a * b * 1_000_000 / (a + b));
+            // `peak` in um/s: the times in ms.
+            (peak / a + peak / b) as u32
         }
     }
 
@@ -121,6 +171,8 @@ pub fn isqrt_u32(n: u32) -> u32 {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Tally {
     run: u32,
+    /// The run under way is on a known route ([`Tally::forward_on_route`]).
+    on_route: bool,
     /// Time so far, ms (a run still being driven counts once it ends).
     pub ms: u64,
     /// Cells driven.
@@ -140,6 +192,13 @@ impl Tally {
         self.cells += 1;
     }
 
+    /// One straight cell on a known route: its run is timed at the run speed
+    /// ([`TimeModel::route_run_ms`]).
+    pub fn forward_on_route(&mut self) {
+        self.forward();
+        self.on_route = true;
+    }
+
     /// A turn of `quarter_turns` on the spot (ends the run first).
     pub fn turn(&mut self, model: &TimeModel, quarter_turns: u8) {
         self.stop(model);
@@ -154,9 +213,15 @@ impl Tally {
     /// Ends the current run, if any, and settles.
     pub fn stop(&mut self, model: &TimeModel) {
         if self.run > 0 {
-            self.ms += (model.run_ms(self.run) + model.stop_ms) as u64;
+            let run = if self.on_route {
+                model.route_run_ms(self.run)
+            } else {
+                model.run_ms(self.run)
+            };
+            self.ms += (run + model.stop_ms) as u64;
             self.stops += 1;
             self.run = 0;
+            self.on_route = false;
         }
     }
 
@@ -211,6 +276,30 @@ mod tests {
         // 400 mm at 100 mm/s^2 never reaches 300 mm/s: 2 sqrt(4) s = 4 s.
         assert_eq!(slow.run_ms(1), 4000);
         assert!(m.run_ms(2) < 2 * m.run_ms(1));
+    }
+
+    #[test]
+    fn a_route_run_is_the_trapezoid_at_the_run_speed() {
+        let m = TimeModel::DEFAULT;
+        // At the exploring speed, and braking as it accelerates: the same as a run.
+        for n in 1..20 {
+            assert_eq!(m.route_run_ms(n), m.run_ms(n), "{n}");
+        }
+        let fast = TimeModel::for_robot(300, 450, 600, 900);
+        assert_eq!((fast.run_mm_s, fast.brake_mm_s2), (450, 600));
+        // v^2 / a = 337.5 mm: four cells reach 450 mm/s, 1600 / 450 + 0.375 + 0.375 s.
+        assert_eq!(fast.route_run_ms(4), 1600 * 1000 / 450 + 375 + 375);
+        assert!(fast.route_run_ms(4) < m.route_run_ms(4));
+        // One cell too: the ramps up and down take 2 v^2 / 2a = 337.5 mm of its 400.
+        assert_eq!(fast.route_run_ms(1), 400 * 1000 / 450 + 375 + 375);
+        let slow = TimeModel {
+            accel_mm_s2: 100,
+            brake_mm_s2: 100,
+            run_mm_s: 450,
+            ..m
+        };
+        // 400 mm at 100 mm/s^2 up and down: the peak 200 mm/s, 2 + 2 s.
+        assert_eq!(slow.route_run_ms(1), 4000);
     }
 
     #[test]
