@@ -1,14 +1,14 @@
 //! Known-goal mode at cell level over the shared corpus: the robot told the goal (the maze
 //! file's `G`, or the micromouse centre with the maze's bounds) before it starts.
 
-use labyrint_core::{Heading, Mission, StopRule, Strategy, TimeModel};
+use labyrint_core::{Mission, StopRule, Strategy, TimeModel};
 use labyrint_maze::Maze;
 use labyrint_sim::cell::{run_with, Run};
 use labyrint_sim::goal::{Briefing, GoalMode, Rules};
 use std::collections::HashMap;
 
 mod common;
-use common::{corpus, mazes};
+use common::{assert_true_shortest, corpus, mazes};
 
 fn mission(maze: &Maze, brief: &Briefing, s: Strategy, stop: StopRule) -> Run {
     run_with(
@@ -16,27 +16,6 @@ fn mission(maze: &Maze, brief: &Briefing, s: Strategy, stop: StopRule) -> Run {
         brief.brief(maze, Mission::new(s, stop)),
         &TimeModel::DEFAULT,
     )
-}
-
-/// The delivered route is a path of open, adjacent cells from the start to a goal cell, as
-/// long as the true shortest path to the nearest goal cell.
-fn assert_true_shortest(name: &str, maze: &Maze, brief: &Briefing, r: &Run) {
-    assert!(r.completed, "{name}: {:?}", r.failure);
-    assert_eq!(r.route.first(), Some(&maze.start()), "{name}");
-    assert!(
-        r.route.last().is_some_and(|&p| brief.is_goal(maze, p)),
-        "{name}"
-    );
-    assert!(r.route.iter().all(|&p| maze.is_open(p)), "{name}");
-    for w in r.route.windows(2) {
-        let adjacent = Heading::ALL.iter().any(|&h| w[0].step(h) == Some(w[1]));
-        assert!(adjacent, "{name}: {:?} -> {:?}", w[0], w[1]);
-    }
-    assert_eq!(
-        (r.route.len() - 1) as u32,
-        brief.shortest(maze).unwrap(),
-        "{name}: not a true shortest path"
-    );
 }
 
 #[test]

@@ -1,28 +1,17 @@
 //! Whole missions at cell level over the shared corpus.
 
-use labyrint_core::{Heading, StopRule, Strategy, TimeModel};
+use labyrint_core::{StopRule, Strategy, TimeModel};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::cell::{fastest_profile, lower_bound_ms, route_bound_ms, run, Run, STEP_LIMIT};
+use labyrint_sim::goal::Briefing;
 
 mod common;
 use common::{corpus, mazes};
 
 /// The delivered route is a path of open, adjacent cells from start to goal, as long as the
-/// true shortest path.
+/// true shortest path (the goal seen, the seed's mode).
 fn assert_true_shortest(name: &str, maze: &Maze, r: &Run) {
-    assert!(r.completed, "{name}: {:?}", r.failure);
-    assert_eq!(r.route.first(), Some(&maze.start()), "{name}");
-    assert_eq!(r.route.last(), Some(&maze.goal()), "{name}");
-    assert!(r.route.iter().all(|&p| maze.is_open(p)), "{name}");
-    for w in r.route.windows(2) {
-        let adjacent = Heading::ALL.iter().any(|&h| w[0].step(h) == Some(w[1]));
-        assert!(adjacent, "{name}: {:?} -> {:?}", w[0], w[1]);
-    }
-    assert_eq!(
-        (r.route.len() - 1) as u32,
-        maze.shortest_path().unwrap(),
-        "{name}: not a true shortest path"
-    );
+    common::assert_true_shortest(name, maze, &Briefing::default(), r);
 }
 
 #[test]

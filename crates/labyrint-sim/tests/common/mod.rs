@@ -1,7 +1,10 @@
 //! The shared maze corpus for the integration tests (`../shared/mazes/` beside the
 //! repository; a test fails loudly where it is missing).
 
+use labyrint_core::Heading;
 use labyrint_maze::{parse_file, Maze};
+use labyrint_sim::cell::Run;
+use labyrint_sim::goal::Briefing;
 use std::path::{Path, PathBuf};
 
 /// The corpus folder.
@@ -22,4 +25,26 @@ pub fn mazes(sub: &str) -> Vec<(String, Maze)> {
         .into_iter()
         .map(|f| (f.display().to_string(), parse_file(&f).unwrap()))
         .collect()
+}
+
+/// The delivered route is a path of open, adjacent cells from the start to a cell of the goal
+/// as `brief` has it, as long as the true shortest path to its nearest cell.
+#[allow(dead_code)] // not every test crate that shares this module checks routes
+pub fn assert_true_shortest(name: &str, maze: &Maze, brief: &Briefing, r: &Run) {
+    assert!(r.completed, "{name}: {:?}", r.failure);
+    assert_eq!(r.route.first(), Some(&maze.start()), "{name}");
+    assert!(
+        r.route.last().is_some_and(|&p| brief.is_goal(maze, p)),
+        "{name}"
+    );
+    assert!(r.route.iter().all(|&p| maze.is_open(p)), "{name}");
+    for w in r.route.windows(2) {
+        let adjacent = Heading::ALL.iter().any(|&h| w[0].step(h) == Some(w[1]));
+        assert!(adjacent, "{name}: {:?} -> {:?}", w[0], w[1]);
+    }
+    assert_eq!(
+        (r.route.len() - 1) as u32,
+        brief.shortest(maze).unwrap(),
+        "{name}: not a true shortest path"
+    );
 }
