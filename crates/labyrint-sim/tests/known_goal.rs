@@ -46,12 +46,14 @@ fn every_strategy_proves_a_true_shortest_path_to_a_told_goal() {
             runs += 1;
         }
         // The contest rule: stop once a goal cell is stood on, deliver there.
-        let r = mission(&maze, &brief, Strategy::Best, StopRule::Explored);
-        assert!(r.completed, "{name} explored: {:?}", r.failure);
-        assert!(
-            r.route.last().is_some_and(|&p| brief.is_goal(&maze, p)),
-            "{name}"
-        );
+        for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
+            let r = mission(&maze, &brief, s, StopRule::Explored);
+            assert!(r.completed, "{name} {s:?} explored: {:?}", r.failure);
+            assert!(
+                r.route.last().is_some_and(|&p| brief.is_goal(&maze, p)),
+                "{name} {s:?}"
+            );
+        }
     }
     assert_eq!(runs, 395 * 3);
 }
