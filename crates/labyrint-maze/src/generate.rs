@@ -15,13 +15,19 @@ use crate::maze::{Maze, Pos, Start};
 use crate::rng::Rng;
 use labyrint_core::{Heading, Turn};
 
+/// The share of a course's inner walls knocked out for loops: 8 to 25 %.
+const COURSE_LOOPS: (f64, f64) = (0.08, 0.25);
+/// A micromouse maze's: 0 to 10 % (the classic mazes are mostly trees: `micromouse/`'s
+/// shortest paths are 4.3 times the corner-to-centre distance on average, these 2.1).
+const MICROMOUSE_LOOPS: (f64, f64) = (0.0, 0.10);
+
 /// Generates the course-like maze for `seed`. The same seed always gives the same maze.
 pub fn course(seed: u64) -> Maze {
     let mut rng = Rng::new(seed);
     // Enclosure side: odd, 7..=15 cells.
     let h = 2 * rng.range(3, 7) as usize + 1;
     let w = 2 * rng.range(3, 7) as usize + 1;
-    let inner = lattice(&mut rng, h, w, true);
+    let inner = lattice(&mut rng, h, w, true, COURSE_LOOPS);
     let idx = |r: usize, c: usize| r * w + c;
     // Entrance in the south wall, at a corridor column of the bottom row.
     let bottom: Vec<usize> = (0..w).filter(|&c| inner[idx(h - 1, c)]).collect();
@@ -56,10 +62,52 @@ pub fn course(seed: u64) -> Maze {
     rotate(&maze, turn)
 }
 
+/// Generates a micromouse maze for `seed`: `side` x `side` micromouse cells (2 to 16) in
+/// whole cells, `2 side - 1` square (micromouse cell `(r, c)` the whole cell `(2r, 2c)`, the
+/// posts blocked), a random depth-first maze with 0 to 10 % of its inner walls knocked out
+/// for loops, the centre's inner walls open (its 2 x 2 cells one room about the centre post,
+/// `side` even), the start in the south-west corner facing north and the goal the centre
+/// cell nearest it. For known-goal mode (`--rules micromouse`) on mazes no strategy was
+/// tuned on. `None` for a side out of range.
+pub fn micromouse(seed: u64, side: usize) -> Option<Maze> {
+    if !(2..=16).contains(&side) {
+        return None;
+    }
+    let mut rng = Rng::new(seed ^ 0x4D49_4352_4F4D);
+    let n = 2 * side - 1;
+    let mut open = lattice(&mut rng, n, n, false, MICROMOUSE_LOOPS);
+    let half = side / 2;
+    let middle: Vec<usize> = if side % 2 == 0 {
+        vec![2 * (half - 1), 2 * half]
+    } else {
+        vec![2 * half]
+    };
+    if side % 2 == 0 {
+        // The four walls about the centre post.
+        let post = 2 * half - 1;
+        for (r, c) in [
+            (post - 1, post),
+            (post + 1, post),
+            (post, post - 1),
+            (post, post + 1),
+        ] {
+            open[r * n + c] = true;
+        }
+    }
+    let start = Pos::new(n - 1, 0);
+    let probe = Maze::from_cells(n, n, open.clone(), start, Heading::North, start);
+    let dist = probe.distances_from(start);
+    let goal = middle
+        .iter()
+        .flat_map(|&r| middle.iter().map(move |&c| Pos::new(r, c)))
+        .min_by_key(|p| (dist[p.row * n + p.col].unwrap_or(u32::MAX), p.row, p.col))?;
+    Some(Maze::from_cells(n, n, open, start, Heading::North, goal))
+}
+
 /// A depth-first lattice maze on an `h` x `w` enclosure (corridor cells on even coordinates,
 /// wall cells between), a share of its inner walls knocked out to make loops, and, if `room`,
 /// perhaps one rectangular room cleared. Row-major, `true` open.
-fn lattice(rng: &mut Rng, h: usize, w: usize, room: bool) -> Vec<bool> {
+fn lattice(rng: &mut Rng, h: usize, w: usize, room: bool, loops: (f64, f64)) -> Vec<bool> {
     let mut inner = vec![false; h * w];
     let idx = |r: usize, c: usize| r * w + c;
     // Depth-first lattice maze on the even coordinates.
@@ -88,7 +136,7 @@ fn lattice(rng: &mut Rng, h: usize, w: usize, room: bool) -> Vec<bool> {
         }
     }
     // Loops: knock out some walls between two corridor cells.
-    let loop_share = 0.08 + rng.unit() * 0.17;
+    let loop_share = loops.0 + rng.unit() * (loops.1 - loops.0);
     for r in 0..h {
         for c in 0..w {
             let between = (r % 2) != (c % 2);
@@ -120,7 +168,7 @@ pub fn contest(seed: u64) -> Maze {
     let mut rng = Rng::new(seed ^ 0x0063_6f6e_7465_7374);
     let h = 2 * rng.range(3, 7) as usize + 1;
     let w = 2 * rng.range(3, 7) as usize + 1;
-    let inner = lattice(&mut rng, h, w, false);
+    let inner = lattice(&mut rng, h, w, false, COURSE_LOOPS);
     // The picture: the enclosure at (2, 2), its wall ring, and a ring of start places.
     let (rows, cols) = (h + 4, w + 4);
     let mut open = vec![false; rows * cols];
@@ -229,6 +277,41 @@ fn rotate_right(m: &Maze) -> Maze {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn micromouse_mazes_have_the_micromouse_layout() {
+        for seed in 0..40 {
+            for side in [2, 5, 16] {
+                let m = micromouse(seed, side).unwrap();
+                let n = 2 * side - 1;
+                assert_eq!((m.rows(), m.cols()), (n, n));
+                assert_eq!(
+                    (m.start(), m.heading()),
+                    (Pos::new(n - 1, 0), Heading::North)
+                );
+                let dist = m.distances_from(m.start());
+                for r in 0..n {
+                    for c in 0..n {
+                        let p = Pos::new(r, c);
+                        if r % 2 == 1 && c % 2 == 1 {
+                            assert!(!m.is_open(p), "a post at {p:?}");
+                        } else if r % 2 == 0 && c % 2 == 0 {
+                            assert!(dist[r * n + c].is_some(), "cell {p:?} reachable");
+                        }
+                    }
+                }
+                assert!(m.shortest_path().is_some());
+                assert_eq!(m.to_text(), micromouse(seed, side).unwrap().to_text());
+            }
+        }
+        let m = micromouse(3, 16).unwrap();
+        // The centre room: the four walls about the centre post are open.
+        for (r, c) in [(14, 15), (16, 15), (15, 14), (15, 16)] {
+            assert!(m.is_open(Pos::new(r, c)), "({r}, {c})");
+        }
+        assert!([14, 16].contains(&m.goal().row) && [14, 16].contains(&m.goal().col));
+        assert!(micromouse(1, 1).is_none() && micromouse(1, 17).is_none());
+    }
 
     #[test]
     fn generated_mazes_follow_the_course_rules() {

@@ -58,6 +58,35 @@ fn every_strategy_proves_a_true_shortest_path_to_a_told_goal() {
     assert_eq!(runs, 395 * 3);
 }
 
+/// Mazes no strategy was tuned on (`labyrint maze gen --micromouse 16`): under the
+/// micromouse rules every strategy proves a true shortest path, and `best` drives less than
+/// with the goal seen.
+#[test]
+fn generated_micromouse_mazes_are_proven_too() {
+    let (mut told, mut seen) = (0u64, 0u64);
+    for seed in 0..100 {
+        let maze = labyrint_maze::generate::micromouse(seed, 16).unwrap();
+        let name = format!("micromouse --seed {seed}");
+        let brief = Briefing::new(&maze, None, Rules::Micromouse).unwrap();
+        for s in [Strategy::Nearest, Strategy::Full, Strategy::Best] {
+            let r = mission(&maze, &brief, s, StopRule::Proven);
+            assert_true_shortest(&format!("{name} {s:?}"), &maze, &brief, &r);
+            if s == Strategy::Best {
+                told += (r.phase_moves[0] + r.phase_moves[1]) as u64;
+            }
+        }
+        let r = mission(
+            &maze,
+            &Briefing::default(),
+            Strategy::Best,
+            StopRule::Proven,
+        );
+        seen += (r.phase_moves[0] + r.phase_moves[1]) as u64;
+    }
+    eprintln!("generated: told {told} moves, seen {seen}");
+    assert!(told < seen, "told {told}, seen {seen}");
+}
+
 /// The peer's figures per maze (`../shared/peers/kerikun11-search.csv`, column
 /// `total_steps`).
 fn peer() -> HashMap<String, u32> {

@@ -45,7 +45,7 @@ pub enum MazeCommand {
         #[arg(long)]
         flood: bool,
     },
-    /// Generate course-like mazes (the 2015 TSEA56 rules).
+    /// Generate course-like mazes (the 2015 TSEA56 rules), or micromouse mazes.
     Gen {
         /// Seed of the first maze.
         #[arg(long)]
@@ -54,10 +54,14 @@ pub enum MazeCommand {
         /// numbered start squares outside the enclosure, one-cell corridors, loops.
         #[arg(long)]
         course: bool,
+        /// Micromouse mazes of SIDE x SIDE cells (2 to 16) in whole cells, the start in the
+        /// south-west corner, for `--rules micromouse`.
+        #[arg(long, value_name = "SIDE", conflicts_with = "course", value_parser = clap::value_parser!(u8).range(2..=16))]
+        micromouse: Option<u8>,
         /// How many mazes (seeds seed, seed + 1, ...), 1 to 100000.
         #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..=100_000))]
         count: u64,
-        /// Folder to write `course-SEED.maze` files into (made if missing), or with one maze
+        /// Folder to write `course-SEED.maze` (`micromouse-SEED.maze`) files into (made if missing), or with one maze
         /// a file ending in `.maze` or `.txt`; stdout if left out.
         #[arg(short, long)]
         output: Option<PathBuf>,
@@ -264,6 +268,7 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
         MazeCommand::Gen {
             seed,
             course,
+            micromouse,
             count,
             output,
         } => {
@@ -288,15 +293,29 @@ pub fn run(cmd: MazeCommand) -> Result<ExitCode, String> {
                 std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             }
             for s in seed..=last {
-                let (m, kind, what, flag) = if course {
+                let side = micromouse.map(usize::from);
+                let gen = side.and_then(|n| generate::micromouse(s, n).map(|m| (m, n)));
+                let (m, kind, what, flag) = if let Some((m, n)) = gen {
+                    (
+                        m,
+                        "micromouse",
+                        "micromouse maze",
+                        format!(" --micromouse {n}"),
+                    )
+                } else if course {
                     (
                         generate::contest(s),
                         "contest",
                         "contest course",
-                        " --course",
+                        " --course".to_string(),
                     )
                 } else {
-                    (generate::course(s), "course", "course-like maze", "")
+                    (
+                        generate::course(s),
+                        "course",
+                        "course-like maze",
+                        String::new(),
+                    )
                 };
                 let text = format!(
                     "; generated {what}, labyrint maze gen{flag} --seed {s}\n; shortest start-goal path: {} cells\n{}",

@@ -195,3 +195,33 @@ fn show_render_and_gen_work() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn gen_micromouse_writes_mazes_the_micromouse_rules_take() {
+    let out = labyrint(&["maze", "gen", "--micromouse", "4", "--seed", "3"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("labyrint maze gen --micromouse 4 --seed 3"));
+    let m = labyrint_maze::parse("gen", &text).unwrap();
+    assert_eq!((m.rows(), m.cols(), m.start()), (7, 7, Pos::new(6, 0)));
+    let b = labyrint_sim::goal::Briefing::new(&m, None, labyrint_sim::goal::Rules::Micromouse);
+    assert!(b.is_ok_and(|b| b.side() == Some(4)));
+    for bad in [["--micromouse", "17"], ["--micromouse", "1"]] {
+        let out = labyrint(&["maze", "gen", "--seed", "1", bad[0], bad[1]]);
+        assert!(!out.status.success());
+    }
+    let out = labyrint(&[
+        "maze",
+        "gen",
+        "--seed",
+        "1",
+        "--micromouse",
+        "4",
+        "--course",
+    ]);
+    assert!(!out.status.success());
+}
