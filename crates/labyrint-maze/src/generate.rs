@@ -15,8 +15,9 @@ use crate::maze::{Maze, Pos, Start};
 use crate::rng::Rng;
 use labyrint_core::{Heading, Turn};
 
-/// The share of a course's inner walls knocked out for loops: 8 to 25 %.
-const COURSE_LOOPS: (f64, f64) = (0.08, 0.25);
+/// The share of a course's inner walls knocked out for loops: 8 % and up to 17 % more (a
+/// base and a span: the sum as it always was, so that a seed gives the same maze).
+const COURSE_LOOPS: (f64, f64) = (0.08, 0.17);
 /// A micromouse maze's: 0 to 10 % (the classic mazes are mostly trees: `micromouse/`'s
 /// shortest paths are 4.3 times the corner-to-centre distance on average, these 2.1).
 const MICROMOUSE_LOOPS: (f64, f64) = (0.0, 0.10);
@@ -136,7 +137,7 @@ fn lattice(rng: &mut Rng, h: usize, w: usize, room: bool, loops: (f64, f64)) -> 
         }
     }
     // Loops: knock out some walls between two corridor cells.
-    let loop_share = loops.0 + rng.unit() * (loops.1 - loops.0);
+    let loop_share = loops.0 + rng.unit() * loops.1;
     for r in 0..h {
         for c in 0..w {
             let between = (r % 2) != (c % 2);
