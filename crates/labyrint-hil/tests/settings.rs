@@ -28,6 +28,7 @@ struct Seen {
     saving: bool,
     k_p: Option<i16>,
     k_d: Option<i16>,
+    run_speed: Option<u16>,
     reset_cause: Option<u8>,
 }
 
@@ -74,9 +75,15 @@ impl<'a> Station<'a> {
                             self.seen.source = Some(source);
                             self.seen.saving = saving;
                         }
-                        ToPc::Gains { k_p, k_d, .. } => {
+                        ToPc::Gains {
+                            k_p,
+                            k_d,
+                            run_speed_mm_s,
+                            ..
+                        } => {
                             self.seen.k_p = Some(k_p);
                             self.seen.k_d = Some(k_d);
+                            self.seen.run_speed = Some(run_speed_mm_s);
                         }
                         ToPc::Chip { reset_cause, .. } => self.seen.reset_cause = Some(reset_cause),
                         _ => {}
@@ -107,9 +114,12 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     let s = st.run(None, 30);
     assert_eq!(s.source, Some(0), "{s:?}");
     assert_eq!((s.k_p, s.k_d), (Some(320), Some(600)), "{s:?}");
+    assert_eq!(s.run_speed, Some(300), "{s:?}");
     // Tuned, then saved.
     st.run(Some(ToRobot::SetGains { k_p: 480, k_d: 900 }), 5);
-    // A byte a tick: the 20-byte block in 0.4 s.
+    let s = st.run(Some(ToRobot::SetRunSpeed { mm_s: 500 }), 5);
+    assert_eq!(s.run_speed, Some(500), "{s:?}");
+    // A byte a tick: the 22-byte block in 0.44 s.
     let s = st.run(Some(ToRobot::SaveSettings), 25);
     assert_eq!(s.source, Some(1), "{s:?}");
     assert!(!s.saving, "written within 25 ticks: {s:?}");
@@ -118,6 +128,7 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     assert_eq!(s.reset_cause.map(|c| c & WDRF), Some(WDRF), "{s:?}");
     assert_eq!(s.source, Some(1), "{s:?}");
     assert_eq!((s.k_p, s.k_d), (Some(480), Some(900)), "{s:?}");
+    assert_eq!(s.run_speed, Some(500), "{s:?}");
     // Restore defaults: at once, and after a reset (the saved block erased).
     let s = st.run(Some(ToRobot::RestoreDefaults), 10);
     assert_eq!((s.source, s.k_p), (Some(3), Some(320)), "{s:?}");

@@ -87,6 +87,9 @@ pub enum ToPc {
         speed_mm_s: u16,
         /// Junction threshold, mm/s.
         junction_mm_s: u16,
+        /// Cruise speed on known routes, mm/s (0 in recordings made before it was sent).
+        #[cfg_attr(feature = "serde", serde(default))]
+        run_speed_mm_s: u16,
     },
     /// The robot's side of the link: command frames taken and dropped.
     LinkStats {
@@ -211,6 +214,12 @@ pub enum ToRobot {
         /// mm/s.
         mm_s: u16,
     },
+    /// New cruise speed on known routes (from the cruise speed to 9/10 of the wheels'
+    /// speed at full duty; else refused).
+    SetRunSpeed {
+        /// mm/s.
+        mm_s: u16,
+    },
     /// New junction threshold.
     SetJunction {
         /// mm/s.
@@ -325,10 +334,12 @@ impl Wire for ToPc {
                 k_d,
                 speed_mm_s,
                 junction_mm_s,
+                run_speed_mm_s,
             } => {
                 w.i16(k_p);
                 w.i16(k_d);
                 w.u16(speed_mm_s);
+                w.u16(run_speed_mm_s);
                 w.u16(junction_mm_s);
             }
             ToPc::LinkStats { rx_ok, rx_dropped } => {
@@ -424,6 +435,7 @@ impl Wire for ToPc {
                 k_p: r.i16()?,
                 k_d: r.i16()?,
                 speed_mm_s: r.u16()?,
+                run_speed_mm_s: r.u16()?,
                 junction_mm_s: r.u16()?,
             },
             0x07 => ToPc::LinkStats {
@@ -475,6 +487,7 @@ impl Wire for ToRobot {
             ToRobot::RestoreDefaults => 0x8A,
             ToRobot::Reboot => 0x8B,
             ToRobot::Brief { .. } => 0x8C,
+            ToRobot::SetRunSpeed { .. } => 0x8D,
         }
     }
 
@@ -489,7 +502,9 @@ impl Wire for ToRobot {
                 w.i16(k_p);
                 w.i16(k_d);
             }
-            ToRobot::SetSpeed { mm_s } | ToRobot::SetJunction { mm_s } => w.u16(mm_s),
+            ToRobot::SetSpeed { mm_s }
+            | ToRobot::SetJunction { mm_s }
+            | ToRobot::SetRunSpeed { mm_s } => w.u16(mm_s),
             ToRobot::Brief { goal, cells, side } => {
                 w.u8(cells);
                 for [ahead, right] in goal {
@@ -528,6 +543,7 @@ impl Wire for ToRobot {
             0x89 => ToRobot::SaveSettings,
             0x8A => ToRobot::RestoreDefaults,
             0x8B => ToRobot::Reboot,
+            0x8D => ToRobot::SetRunSpeed { mm_s: r.u16()? },
             0x8C => {
                 let cells = r.u8()?;
                 let mut goal = [[0i8; 2]; 4];

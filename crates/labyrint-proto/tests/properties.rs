@@ -60,14 +60,15 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
             duty_right: v[4],
         }),
         (0u8..32, any::<[u8; 32]>()).prop_map(|(row, bytes)| ToPc::MapRow { row, bytes }),
-        any::<(i16, i16, u16, u16)>().prop_map(|(k_p, k_d, speed_mm_s, junction_mm_s)| {
-            ToPc::Gains {
+        any::<(i16, i16, u16, u16, u16)>().prop_map(
+            |(k_p, k_d, speed_mm_s, junction_mm_s, run_speed_mm_s)| ToPc::Gains {
                 k_p,
                 k_d,
                 speed_mm_s,
                 junction_mm_s,
+                run_speed_mm_s,
             }
-        }),
+        ),
         any::<(u16, u16)>().prop_map(|(rx_ok, rx_dropped)| ToPc::LinkStats { rx_ok, rx_dropped }),
         any::<[u32; 5]>().prop_map(|t| ToPc::PhaseTimes {
             explore_ms: t[0],
@@ -115,6 +116,7 @@ fn to_robot() -> impl Strategy<Value = ToRobot> {
         any::<(i16, i16)>().prop_map(|(k_p, k_d)| ToRobot::SetGains { k_p, k_d }),
         any::<u16>().prop_map(|mm_s| ToRobot::SetSpeed { mm_s }),
         any::<u16>().prop_map(|mm_s| ToRobot::SetJunction { mm_s }),
+        any::<u16>().prop_map(|mm_s| ToRobot::SetRunSpeed { mm_s }),
         Just(ToRobot::StartMission),
         Just(ToRobot::PackageLoaded),
         Just(ToRobot::Heartbeat),

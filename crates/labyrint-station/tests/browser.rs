@@ -244,6 +244,21 @@ async fn station_in_headless_chromium() {
         "the robot reports the new K_P",
     )
     .await;
+    // And the run speed slider the run speed (from the cruise speed to 540 mm/s).
+    js(
+        &c,
+        "const s = document.getElementById('run-speed'); s.value = 450; \
+         s.dispatchEvent(new Event('input')); return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        "return window.labyrint.st.gains && window.labyrint.st.gains.run_speed_mm_s === 450 \
+         && document.getElementById('run-speed-reported').textContent === '450'",
+        10,
+        "the robot reports the new run speed",
+    )
+    .await;
 
     // The proof, live, once the goal is found: the toggle beside the flood numbers.
     click(&c, "proof").await;

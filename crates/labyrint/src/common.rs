@@ -502,6 +502,9 @@ pub struct PhysicsReport {
     pub speed_mm_s: u32,
     /// Cruise speed on known routes, mm/s.
     pub run_speed_mm_s: u32,
+    pub accel_mm_s2: u32,
+    pub brake_mm_s2: u32,
+    pub turn_duty: u8,
     /// Motor gain mismatch (0.10: +-10 %).
     pub mismatch: f64,
     /// Sensor and gyro noise scale.
@@ -562,6 +565,9 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         k_d: cfg.params.gains.k_d,
         speed_mm_s: cfg.params.speed_mm_s,
         run_speed_mm_s: cfg.params.run_speed_mm_s,
+        accel_mm_s2: cfg.params.accel_mm_s2,
+        brake_mm_s2: cfg.params.brake_mm_s2,
+        turn_duty: cfg.params.turn_duty,
         mismatch: cfg.mismatch,
         noise: cfg.noise,
         lateral_samples: r.lateral_samples,
@@ -588,12 +594,15 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
 /// The settings a physics run was made with, as the reports name them.
 pub fn settings(cfg: &Config) -> String {
     format!(
-        "robot {}, K_P {}, K_D {}, speed {} mm/s, run {} mm/s, mismatch +-{:.0} %, noise x{}",
+        "robot {}, K_P {}, K_D {}, speed {} mm/s, run {} mm/s, accel {} / brake {} mm/s^2, turn duty {}, mismatch +-{:.0} %, noise x{}",
         cfg.robot,
         cfg.params.gains.k_p,
         cfg.params.gains.k_d,
         cfg.params.speed_mm_s,
         cfg.params.run_speed_mm_s,
+        cfg.params.accel_mm_s2,
+        cfg.params.brake_mm_s2,
+        cfg.params.turn_duty,
         cfg.mismatch * 100.0,
         cfg.noise
     )

@@ -75,6 +75,21 @@ pub fn speed(s: &str) -> Result<u32, String> {
     int(s, *r.start() as i64..=*r.end() as i64).map(|v| v as u32)
 }
 
+/// The accelerations and brakings a robot may be set to, mm/s^2: a robot file's range
+/// (`labyrint robot check`).
+pub const ACCEL_MM_S2: RangeInclusive<u32> = 100..=5000;
+
+/// `--accel`, `--brake` (mm/s^2), in [`ACCEL_MM_S2`].
+pub fn accel(s: &str) -> Result<u32, String> {
+    int(s, *ACCEL_MM_S2.start() as i64..=*ACCEL_MM_S2.end() as i64).map(|v| v as u32)
+}
+
+/// `--turn-duty` (0 to 255); the robot's dead band is checked once its description is read
+/// (`run_cmd::config`).
+pub fn duty(s: &str) -> Result<u8, String> {
+    int(s, 0..=255).map(|v| v as u8)
+}
+
 /// `--kp` (Q8), in [`Params::K_P`].
 pub fn kp(s: &str) -> Result<i16, String> {
     let r = Params::K_P;

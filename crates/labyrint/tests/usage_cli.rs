@@ -469,3 +469,54 @@ fn the_run_speed_is_checked_and_shown() {
         text(&out.stdout)
     );
 }
+
+#[test]
+fn acceleration_braking_and_turn_duty_are_checked_and_shown() {
+    for (flag, bad, says) in [
+        ("--accel", "99", "99 is out of range: 100 to 5000"),
+        ("--brake", "5001", "5001 is out of range: 100 to 5000"),
+        ("--turn-duty", "29", "--turn-duty 29: from 30"),
+        ("--turn-duty", "256", "256 is out of range"),
+    ] {
+        let out = labyrint(&["run", flag, bad]);
+        assert!(!out.status.success(), "{flag} {bad}");
+        assert!(
+            text(&out.stderr).contains(says),
+            "{flag} {bad}: {}",
+            text(&out.stderr)
+        );
+    }
+    let out = labyrint(&[
+        "run",
+        "--accel",
+        "1200",
+        "--brake",
+        "1500",
+        "--turn-duty",
+        "120",
+        "--json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (
+            &json["accel_mm_s2"],
+            &json["brake_mm_s2"],
+            &json["turn_duty"]
+        ),
+        (
+            &serde_json::json!(1200),
+            &serde_json::json!(1500),
+            &serde_json::json!(120)
+        )
+    );
+    // A faster profile is a faster mission than the defaults (the same maze and seed).
+    let slow = labyrint(&["run", "--json"]);
+    let slow: serde_json::Value = serde_json::from_slice(&slow.stdout).unwrap();
+    assert!(
+        json["mission_time_s"].as_f64() < slow["mission_time_s"].as_f64(),
+        "{} against {}",
+        json["mission_time_s"],
+        slow["mission_time_s"]
+    );
+}

@@ -11,12 +11,13 @@ use crate::control::robot::Params;
 use labyrint_proto::crc16;
 
 /// Bytes of the block.
-pub const LEN: usize = 20;
+pub const LEN: usize = 22;
 /// The block's first two bytes.
 pub const MAGIC: [u8; 2] = *b"LB";
 /// The block's layout. A firmware with another layout reads an older block as not its own
-/// and starts from its defaults.
-pub const VERSION: u8 = 1;
+/// and starts from its defaults. 2: the run speed added (a block of layout 1 reads as not
+/// its own: the defaults).
+pub const VERSION: u8 = 2;
 
 /// Where the settings in force came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -81,6 +82,7 @@ pub fn encode(p: &Params) -> [u8; LEN] {
     b[13..15].copy_from_slice(&clamp16(p.junction_mm_s).to_le_bytes());
     b[15] = p.turn_duty;
     b[16..18].copy_from_slice(&(p.heading_gain.clamp(0, u16::MAX as i32) as u16).to_le_bytes());
+    b[18..20].copy_from_slice(&clamp16(p.run_speed_mm_s).to_le_bytes());
     let crc = crc16(&b[..LEN - 2]);
     b[LEN - 2..].copy_from_slice(&crc.to_le_bytes());
     b
@@ -107,11 +109,13 @@ pub fn decode(b: &[u8; LEN], defaults: Params) -> (Params, Source) {
     p.junction_mm_s = u16_at(13) as u32;
     p.turn_duty = b[15];
     p.heading_gain = u16_at(16) as i32;
+    p.run_speed_mm_s = u16_at(18) as u32;
     // A whole block whose values the robot would refuse from the station is not taken
     // either.
     let sane = Params::K_P.contains(&p.gains.k_p)
         && Params::K_D.contains(&p.gains.k_d)
         && defaults.speed_range().contains(&p.speed_mm_s)
+        && p.run_speed_range().contains(&p.run_speed_mm_s)
         && p.accel_mm_s2 > 0
         && p.brake_mm_s2 > 0
         && p.junction_mm_s > 0
@@ -135,6 +139,7 @@ mod tests {
         p.gains.k_p = 500;
         p.gains.k_d = 900;
         p.speed_mm_s = 420;
+        p.run_speed_mm_s = 500;
         p.junction_mm_s = 3000;
         let b = encode(&p);
         assert_eq!(decode(&b, d), (p, Source::Saved));
@@ -150,10 +155,18 @@ mod tests {
         let crc = crc16(&other[..LEN - 2]);
         other[LEN - 2..].copy_from_slice(&crc.to_le_bytes());
         assert_eq!(decode(&other, d).1, Source::Corrupt);
-        // Whole, but a gain out of range.
+        // Whole, but a gain out of range, or a run speed under the cruise speed or over
+        // 9/10 of the wheels' top speed.
         let mut wild = p;
         wild.gains.k_p = 5000;
         assert_eq!(decode(&encode(&wild), d), (d, Source::Corrupt));
+        for run in [419, 541] {
+            let wild = Params {
+                run_speed_mm_s: run,
+                ..p
+            };
+            assert_eq!(decode(&encode(&wild), d), (d, Source::Corrupt), "{run}");
+        }
         for s in [
             Source::Blank,
             Source::Saved,

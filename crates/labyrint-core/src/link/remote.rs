@@ -27,7 +27,7 @@ pub struct RemoteLink {
     started_at: Option<u32>,
     next_row: u8,
     rows_per_step: u8,
-    last_gains: Option<(i16, i16, u16, u16)>,
+    last_gains: Option<(i16, i16, u16, u16, u16)>,
     phase_ms: [u32; 5],
     last_phase: u8,
     /// The robot's defaults (its description's), for "restore defaults".
@@ -104,9 +104,15 @@ impl RemoteLink {
             }
             ToRobot::SetSpeed { mm_s } if p.speed_range().contains(&(mm_s as u32)) => {
                 p.speed_mm_s = mm_s as u32;
+                // The known routes are never slower than exploring.
+                p.run_speed_mm_s = p.run_speed_mm_s.max(p.speed_mm_s);
                 robot.set_params(p);
             }
-            ToRobot::SetGains { .. } | ToRobot::SetSpeed { .. } => {}
+            ToRobot::SetRunSpeed { mm_s } if p.run_speed_range().contains(&(mm_s as u32)) => {
+                p.run_speed_mm_s = mm_s as u32;
+                robot.set_params(p);
+            }
+            ToRobot::SetGains { .. } | ToRobot::SetSpeed { .. } | ToRobot::SetRunSpeed { .. } => {}
             ToRobot::SetJunction { mm_s } => {
                 p.junction_mm_s = mm_s as u32;
                 robot.set_params(p);
@@ -281,6 +287,7 @@ impl PcLink for RemoteLink {
             p.gains.k_d,
             p.speed_mm_s.min(u16::MAX as u32) as u16,
             p.junction_mm_s.min(u16::MAX as u32) as u16,
+            p.run_speed_mm_s.min(u16::MAX as u32) as u16,
         );
         if self.last_gains != Some(gains) || now % 25 == 0 {
             self.last_gains = Some(gains);
@@ -290,6 +297,7 @@ impl PcLink for RemoteLink {
                     k_d: gains.1,
                     speed_mm_s: gains.2,
                     junction_mm_s: gains.3,
+                    run_speed_mm_s: gains.4,
                 },
                 &mut send,
             );
@@ -409,7 +417,15 @@ mod tests {
             (kept.speed_mm_s, kept.gains.k_p, kept.gains.k_d),
             (450, 400, 700)
         );
+        // The run speed: from the cruise speed to 540 (9/10 of 600 mm/s at full duty).
+        send(&mut link, &mut robot, &ToRobot::SetRunSpeed { mm_s: 540 });
+        assert_eq!(robot.params().run_speed_mm_s, 540);
+        send(&mut link, &mut robot, &ToRobot::SetRunSpeed { mm_s: 460 });
+        let kept = *robot.params();
+        assert_eq!(kept.run_speed_mm_s, 460);
         for bad in [
+            ToRobot::SetRunSpeed { mm_s: 449 },
+            ToRobot::SetRunSpeed { mm_s: 541 },
             ToRobot::SetSpeed { mm_s: 20 },
             ToRobot::SetSpeed { mm_s: 601 },
             ToRobot::SetGains { k_p: -1, k_d: 700 },
@@ -421,6 +437,9 @@ mod tests {
             send(&mut link, &mut robot, &bad);
             assert_eq!(*robot.params(), kept, "{bad:?} taken");
         }
+        // A cruise speed over the run speed takes the run speed with it.
+        send(&mut link, &mut robot, &ToRobot::SetSpeed { mm_s: 500 });
+        assert_eq!(robot.params().run_speed_mm_s, 500);
     }
 
     #[test]

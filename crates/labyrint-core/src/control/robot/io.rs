@@ -66,6 +66,13 @@ impl Params {
     pub fn speed_range(&self) -> core::ops::RangeInclusive<u32> {
         *Self::SPEED_MM_S.start()..=self.full_speed_mm_s.min(*Self::SPEED_MM_S.end())
     }
+    /// The run speeds this robot may be set to, mm/s: from its cruise speed (the known
+    /// routes are never slower than exploring) to 9/10 of its wheels' speed at full duty,
+    /// which leaves the PD law a tenth of the motors' authority.
+    pub fn run_speed_range(&self) -> core::ops::RangeInclusive<u32> {
+        let top = self.full_speed_mm_s.min(*Self::SPEED_MM_S.end()) * 9 / 10;
+        self.speed_mm_s..=top.max(self.speed_mm_s)
+    }
     /// The K_P a user may set, Q8 (as the station's slider).
     pub const K_P: core::ops::RangeInclusive<i16> = 0..=1200;
     /// The K_D a user may set, Q8 (as the station's slider).
