@@ -42,6 +42,9 @@ pub enum StationMsg {
         name: String,
         /// A replay: commands are not sent anywhere.
         replay: bool,
+        /// The map cells of the goal the robot was told before the start (`--goal known`,
+        /// `--rules micromouse`), drawn from the start; empty when it is to be seen.
+        told_goal: Vec<u16>,
     },
 }
 

@@ -10,6 +10,7 @@
 use fantoccini::actions::{InputSource, KeyAction, KeyActions};
 use fantoccini::key::Key;
 use fantoccini::{Client, ClientBuilder, Locator};
+use labyrint_sim::goal::{Briefing, GoalMode, Rules};
 use labyrint_sim::physics::Config;
 use labyrint_station::guard::Guard;
 use labyrint_station::hub::{Hub, StationMsg};
@@ -114,7 +115,17 @@ async fn station_in_headless_chromium() {
         include_str!("../../labyrint/mazes/default.maze"),
     )
     .expect("built-in maze");
-    let link = link::simulated(maze, Config::default(), 4.0);
+    // Told its goal (`--goal known`): the page draws it from the start.
+    let brief = Briefing::new(&maze, Some(GoalMode::Known), Rules::Seed).unwrap();
+    let told_goal: Vec<u16> = brief
+        .told_goal(&maze)
+        .map(|(g, _)| g.cells().iter().map(|c| c.index() as u16).collect())
+        .unwrap();
+    let cfg = Config {
+        brief,
+        ..Config::default()
+    };
+    let link = link::simulated(maze, cfg, 4.0);
     let record = target_dir().join("station-browser-test.jsonl");
     let hub = Hub::new(Some(Recorder::create(&record, "browser test").unwrap()));
     let listener = tokio::net::TcpListener::bind("127.0.0.1:0").await.unwrap();
@@ -122,6 +133,7 @@ async fn station_in_headless_chromium() {
     let source = StationMsg::Source {
         name: "browser test".into(),
         replay: false,
+        told_goal: told_goal.clone(),
     };
     let guard = Guard::new(addr, None).unwrap();
     tokio::spawn(server::serve(listener, link, hub, source, guard));
@@ -177,6 +189,18 @@ async fn station_in_headless_chromium() {
         "return window.labyrint.st.status !== null",
         20,
         "telemetry",
+    )
+    .await;
+    // The goal told is drawn and named before the robot reaches it.
+    wait_for(
+        &c,
+        &format!(
+            "return JSON.stringify(window.labyrint.st.toldGoal) === '{}' \
+             && document.getElementById('goal').textContent === 'told (1 cell), not reached'",
+            serde_json::to_string(&told_goal).unwrap()
+        ),
+        10,
+        "the told goal shown",
     )
     .await;
     let known_before = js(&c, "return window.labyrint.knownCells()")

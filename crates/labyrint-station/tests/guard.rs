@@ -23,6 +23,7 @@ async fn station(bind: &str, token: Option<&str>) -> SocketAddr {
     let source = StationMsg::Source {
         name: "guard test".into(),
         replay: false,
+        told_goal: Vec::new(),
     };
     tokio::spawn(server::serve(listener, link, Hub::new(None), source, guard));
     addr

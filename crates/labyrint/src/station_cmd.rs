@@ -135,9 +135,10 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
                 .into(),
         );
     }
-    let (name, link) = match &args.serial {
+    let (name, told_goal, link) = match &args.serial {
         Some(path) => (
             format!("serial {path} at {} baud", args.baud),
+            Vec::new(),
             link::serial(path, args.baud)?,
         ),
         None if args.hil => {
@@ -150,10 +151,12 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
             let robot = args.robot.apply(&mut cfg)?;
             (
                 format!(
-                    "firmware {} in simavr, robot {}, on {name}",
+                    "firmware {} in simavr, robot {}, on {name}{}",
                     args.elf.display(),
-                    robot.summary()
+                    robot.summary(),
+                    told_name(&cfg)
                 ),
+                told_cells(&cfg, &maze),
                 firmware_link(maze, cfg, args.elf.clone())?,
             )
         }
@@ -165,12 +168,13 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
                 ..Config::default()
             };
             let robot = args.robot.apply(&mut cfg)?;
-            let told = match cfg.brief.told() {
-                true => format!(", goal told ({} rules)", cfg.brief.rules_name()),
-                false => String::new(),
-            };
             (
-                format!("simulated robot {} on {name}{told}", robot.summary()),
+                format!(
+                    "simulated robot {} on {name}{}",
+                    robot.summary(),
+                    told_name(&cfg)
+                ),
+                told_cells(&cfg, &maze),
                 link::simulated(maze, cfg, args.time_scale),
             )
         }
@@ -186,6 +190,7 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
         StationMsg::Source {
             name,
             replay: false,
+            told_goal,
         },
         Options {
             listen,
@@ -195,6 +200,22 @@ pub fn station(args: StationArgs) -> Result<ExitCode, String> {
         },
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// `, goal told (RULES rules)` where the robot is told its goal, else nothing.
+fn told_name(cfg: &Config) -> String {
+    if cfg.brief.told() {
+        format!(", goal told ({} rules)", cfg.brief.rules_name())
+    } else {
+        String::new()
+    }
+}
+
+/// The map cells of the goal the robot is told (none if it is to see it).
+fn told_cells(cfg: &Config, maze: &labyrint_maze::Maze) -> Vec<u16> {
+    cfg.brief.told_goal(maze).map_or(Vec::new(), |(g, _)| {
+        g.cells().iter().map(|c| c.index() as u16).collect()
+    })
 }
 
 #[cfg(feature = "hil")]
@@ -226,7 +247,11 @@ pub fn replay(args: ReplayArgs) -> Result<ExitCode, String> {
     let name = format!("replay of {} ({})", args.file.display(), rec.header.source);
     labyrint_station::run(
         labyrint_station::replay(rec, args.time_scale),
-        StationMsg::Source { name, replay: true },
+        StationMsg::Source {
+            name,
+            replay: true,
+            told_goal: Vec::new(),
+        },
         Options {
             listen,
             token,
