@@ -134,6 +134,46 @@ impl BriefArgs {
     }
 }
 
+/// The speed profile's accelerations and turn speed: `--accel`, `--brake`, `--turn-duty` of
+/// `run`, `contest` and `faults`.
+#[derive(clap::Args, Clone, Copy, Debug, Default)]
+pub struct ProfileArgs {
+    /// Acceleration, mm/s^2, 100 to 5000 [default: the robot's, 600 for the built-in robot].
+    #[arg(long, value_parser = crate::options::accel)]
+    pub accel: Option<u32>,
+    /// Braking to a stop, mm/s^2, 100 to 5000 [default: the robot's, 900 for the built-in
+    /// robot].
+    #[arg(long, value_parser = crate::options::accel)]
+    pub brake: Option<u32>,
+    /// Duty of both motors turning on the spot (the turn speed), from 10 above the motors'
+    /// dead band to 255 [default: the robot's, 90 for the built-in robot].
+    #[arg(long, value_parser = crate::options::duty)]
+    pub turn_duty: Option<u8>,
+}
+
+impl ProfileArgs {
+    /// Puts what was given into `p`, the settings of `robot` (named in errors).
+    ///
+    /// # Errors
+    ///
+    /// A turn duty within 10 of the motors' dead band.
+    pub fn apply(&self, p: &mut labyrint_core::Params, robot: &str) -> Result<(), String> {
+        p.accel_mm_s2 = self.accel.unwrap_or(p.accel_mm_s2);
+        p.brake_mm_s2 = self.brake.unwrap_or(p.brake_mm_s2);
+        if let Some(d) = self.turn_duty {
+            let low = p.dead_duty.saturating_add(10);
+            if d < low {
+                return Err(format!(
+                    "--turn-duty {d}: from {low} (10 above robot {robot:?}'s dead band of {}) to 255",
+                    p.dead_duty
+                ));
+            }
+            p.turn_duty = d;
+        }
+        Ok(())
+    }
+}
+
 /// The fault options of `run` and the physics bench.
 #[derive(clap::Args, Clone, Debug)]
 pub struct FaultArgs {

@@ -35,6 +35,8 @@ pub struct ContestArgs {
     /// top speed [default: the robot's, the exploring speed for the built-in robot, and at least --speed].
     #[arg(long, value_parser = options::speed)]
     run_speed: Option<u32>,
+    #[command(flatten)]
+    profile: crate::common::ProfileArgs,
     /// Motor gain mismatch, 0 to 0.3.
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -124,6 +126,7 @@ pub fn contest(args: ContestArgs) -> Result<ExitCode, String> {
         .run_speed
         .unwrap_or(base.params.run_speed_mm_s.max(speed));
     crate::robot_cmd::run_speed_within(&robot, speed, run_speed)?;
+    args.profile.apply(&mut base.params, &robot.name)?;
     let results: Vec<Result<ContestRun, String>> = jobs
         .par_iter()
         .map(|&(n, seed)| {

@@ -43,6 +43,8 @@ pub struct FaultsArgs {
     /// motors' top speed [default: the robot's].
     #[arg(long, value_parser = options::speed)]
     run_speed: Option<u32>,
+    #[command(flatten)]
+    profile: crate::common::ProfileArgs,
     /// One JSON object per row instead of the table.
     #[arg(long)]
     json: bool,
@@ -121,6 +123,7 @@ pub fn faults(args: FaultsArgs) -> Result<ExitCode, String> {
         crate::robot_cmd::run_speed_within(&robot, base.params.speed_mm_s, v)?;
         base.params.run_speed_mm_s = v;
     }
+    args.profile.apply(&mut base.params, &robot.name)?;
     let runs: Vec<(usize, usize, u64, PhysicsRun)> = jobs
         .par_iter()
         .map(|&(row, m, seed)| {

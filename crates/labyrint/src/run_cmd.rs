@@ -2,7 +2,7 @@
 
 use crate::common::{
     load, load_all, maze_files, parse_stop, parse_strategy, physics_report, print_mission,
-    write_mission_svg, BriefArgs, FaultArgs, Format, MissionPicture, PhysicsReport,
+    write_mission_svg, BriefArgs, FaultArgs, Format, MissionPicture, PhysicsReport, ProfileArgs,
 };
 use crate::options;
 use crate::robot_cmd::RobotArg;
@@ -46,17 +46,8 @@ pub struct RunArgs {
     /// speed for the built-in robot, and at least --speed].
     #[arg(long, value_parser = options::speed)]
     run_speed: Option<u32>,
-    /// Acceleration, mm/s^2, 100 to 5000 [default: the robot's, 600 for the built-in robot].
-    #[arg(long, value_parser = options::accel)]
-    accel: Option<u32>,
-    /// Braking to a stop, mm/s^2, 100 to 5000 [default: the robot's, 900 for the built-in
-    /// robot].
-    #[arg(long, value_parser = options::accel)]
-    brake: Option<u32>,
-    /// Duty of both motors turning on the spot (the turn speed), from 10 above the motors'
-    /// dead band to 255 [default: the robot's, 90 for the built-in robot].
-    #[arg(long, value_parser = options::duty)]
-    turn_duty: Option<u8>,
+    #[command(flatten)]
+    profile: ProfileArgs,
     /// Motor gain mismatch, 0 to 0.3 (0.10: each motor's gain +-10 %).
     #[arg(long, default_value_t = 0.05, value_parser = options::mismatch)]
     mismatch: f64,
@@ -103,18 +94,7 @@ pub fn config(args: &RunArgs) -> Result<Config, String> {
     let p = &mut cfg.params;
     p.run_speed_mm_s = args.run_speed.unwrap_or(p.run_speed_mm_s.max(p.speed_mm_s));
     crate::robot_cmd::run_speed_within(&robot, p.speed_mm_s, p.run_speed_mm_s)?;
-    p.accel_mm_s2 = args.accel.unwrap_or(p.accel_mm_s2);
-    p.brake_mm_s2 = args.brake.unwrap_or(p.brake_mm_s2);
-    if let Some(d) = args.turn_duty {
-        let low = p.dead_duty.saturating_add(10);
-        if d < low {
-            return Err(format!(
-                "--turn-duty {d}: from {low} (10 above robot {:?}'s dead band of {}) to 255",
-                robot.name, p.dead_duty
-            ));
-        }
-        p.turn_duty = d;
-    }
+    args.profile.apply(p, &robot.name)?;
     Ok(cfg)
 }
 

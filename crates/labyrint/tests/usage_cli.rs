@@ -478,13 +478,12 @@ fn acceleration_braking_and_turn_duty_are_checked_and_shown() {
         ("--turn-duty", "29", "--turn-duty 29: from 30"),
         ("--turn-duty", "256", "256 is out of range"),
     ] {
-        let out = labyrint(&["run", flag, bad]);
-        assert!(!out.status.success(), "{flag} {bad}");
-        assert!(
-            text(&out.stderr).contains(says),
-            "{flag} {bad}: {}",
-            text(&out.stderr)
-        );
+        for cmd in ["run", "contest", "faults"] {
+            let out = labyrint(&[cmd, flag, bad]);
+            assert!(!out.status.success(), "{cmd} {flag} {bad}");
+            let err = text(&out.stderr);
+            assert!(err.contains(says), "{cmd} {flag} {bad}: {err}");
+        }
     }
     let out = labyrint(&[
         "run",
