@@ -8,7 +8,7 @@ use labyrint_sim::goal::{Briefing, GoalMode, Rules};
 use std::collections::HashMap;
 
 mod common;
-use common::{assert_true_shortest, corpus, mazes};
+use common::{assert_true_shortest, corpus, drive_sliced, mazes};
 
 fn mission(maze: &Maze, brief: &Briefing, s: Strategy, stop: StopRule) -> Run {
     run_with(
@@ -141,32 +141,9 @@ fn micromouse_rules_search_within_095_of_the_peer() {
 fn a_told_goal_decides_alike_in_slices() {
     use labyrint_core::mapping::flood::UNSLICED;
     use labyrint_core::mapping::mission::SLICE_POPS;
-    use labyrint_core::Motion;
-    use std::task::Poll;
     let drive = |maze: &Maze, brief: &Briefing, pops: u16| {
-        let mut m = brief.brief(
-            maze,
-            Mission::new(Strategy::Best, StopRule::Proven).with_slice(pops),
-        );
-        let (mut pos, mut heading) = (maze.start(), maze.heading());
-        let mut log = Vec::new();
-        for _ in 0..20_000 {
-            let mut poll = m.begin(&labyrint_sim::cell::observe(maze, pos, heading));
-            let motion = loop {
-                if let Poll::Ready(r) = poll {
-                    break r;
-                }
-                poll = m.resume();
-            };
-            log.push(format!("{motion:?}"));
-            match motion {
-                Ok(Motion::Forward) => pos = pos.step(heading).expect("inside"),
-                Ok(Motion::Turn(t)) => heading = heading.turned(t),
-                Ok(Motion::Done) | Err(_) => break,
-                Ok(_) => {}
-            }
-        }
-        log
+        let m = Mission::new(Strategy::Best, StopRule::Proven).with_slice(pops);
+        drive_sliced(maze, brief.brief(maze, m)).0
     };
     for (name, maze) in mazes("micromouse").into_iter().step_by(26) {
         let brief = Briefing::new(&maze, None, Rules::Micromouse).unwrap();

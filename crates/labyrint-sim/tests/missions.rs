@@ -138,35 +138,11 @@ fn best_beats_nearest_by_five_percent_on_tsea56_and_micromouse() {
     }
 }
 
-/// One mission driven call by call (a new observation, then `resume` while pending) with a
-/// slice of `pops`: its motions, the calls it took and the most calls one decision took.
+/// One mission of `strategy` driven call by call with a slice of `pops`
+/// ([`common::drive_sliced`]).
 fn sliced_mission(maze: &Maze, strategy: Strategy, pops: u16) -> (Vec<String>, u32, u32) {
-    use labyrint_core::{Mission, Motion};
-    use std::task::Poll;
-    let mut mission = Mission::new(strategy, StopRule::Proven).with_slice(pops);
-    let (mut pos, mut heading) = (maze.start(), maze.heading());
-    let (mut log, mut calls, mut most) = (Vec::new(), 0, 0);
-    for _ in 0..STEP_LIMIT {
-        let mut poll = mission.begin(&labyrint_sim::cell::observe(maze, pos, heading));
-        let mut parts = 1;
-        let motion = loop {
-            if let Poll::Ready(r) = poll {
-                break r;
-            }
-            poll = mission.resume();
-            parts += 1;
-        };
-        calls += parts;
-        most = most.max(parts);
-        log.push(format!("{motion:?}"));
-        match motion {
-            Ok(Motion::Forward) => pos = pos.step(heading).expect("inside the maze"),
-            Ok(Motion::Turn(t)) => heading = heading.turned(t),
-            Ok(Motion::Done) | Err(_) => break,
-            Ok(_) => {}
-        }
-    }
-    (log, calls, most)
+    let mission = labyrint_core::Mission::new(strategy, StopRule::Proven).with_slice(pops);
+    common::drive_sliced(maze, mission)
 }
 
 /// The chip spreads a decision over control ticks, a slice of flood fill each: whatever the

@@ -1,7 +1,7 @@
 //! The shared maze corpus for the integration tests (`../shared/mazes/` beside the
 //! repository; a test fails loudly where it is missing).
 
-use labyrint_core::Heading;
+use labyrint_core::{Heading, Mission, Motion};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::cell::Run;
 use labyrint_sim::goal::Briefing;
@@ -47,4 +47,35 @@ pub fn assert_true_shortest(name: &str, maze: &Maze, brief: &Briefing, r: &Run) 
         brief.shortest(maze).unwrap(),
         "{name}: not a true shortest path"
     );
+}
+
+/// `mission` driven call by call on `maze` (a new observation, then `resume` while
+/// pending), as the chip spreads its decisions over ticks: its motions, the calls it took
+/// and the most calls one decision took.
+#[allow(dead_code)] // not every test crate that shares this module drives slices
+pub fn drive_sliced(maze: &Maze, mut mission: Mission) -> (Vec<String>, u32, u32) {
+    use std::task::Poll;
+    let (mut pos, mut heading) = (maze.start(), maze.heading());
+    let (mut log, mut calls, mut most) = (Vec::new(), 0, 0);
+    for _ in 0..labyrint_sim::cell::STEP_LIMIT {
+        let mut poll = mission.begin(&labyrint_sim::cell::observe(maze, pos, heading));
+        let mut parts = 1;
+        let motion = loop {
+            if let Poll::Ready(r) = poll {
+                break r;
+            }
+            poll = mission.resume();
+            parts += 1;
+        };
+        calls += parts;
+        most = most.max(parts);
+        log.push(format!("{motion:?}"));
+        match motion {
+            Ok(Motion::Forward) => pos = pos.step(heading).expect("inside the maze"),
+            Ok(Motion::Turn(t)) => heading = heading.turned(t),
+            Ok(Motion::Done) | Err(_) => break,
+            Ok(_) => {}
+        }
+    }
+    (log, calls, most)
 }
