@@ -78,11 +78,6 @@ pub fn micromouse(seed: u64, side: usize) -> Option<Maze> {
     let n = 2 * side - 1;
     let mut open = lattice(&mut rng, n, n, false, MICROMOUSE_LOOPS);
     let half = side / 2;
-    let middle: Vec<usize> = if side % 2 == 0 {
-        vec![2 * (half - 1), 2 * half]
-    } else {
-        vec![2 * half]
-    };
     if side % 2 == 0 {
         // The four walls about the centre post.
         let post = 2 * half - 1;
@@ -98,9 +93,8 @@ pub fn micromouse(seed: u64, side: usize) -> Option<Maze> {
     let start = Pos::new(n - 1, 0);
     let probe = Maze::from_cells(n, n, open.clone(), start, Heading::North, start);
     let dist = probe.distances_from(start);
-    let goal = middle
-        .iter()
-        .flat_map(|&r| middle.iter().map(move |&c| Pos::new(r, c)))
+    let goal = crate::micromouse::centre(side)
+        .into_iter()
         .min_by_key(|p| (dist[p.row * n + p.col].unwrap_or(u32::MAX), p.row, p.col))?;
     Some(Maze::from_cells(n, n, open, start, Heading::North, goal))
 }

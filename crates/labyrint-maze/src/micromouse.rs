@@ -24,6 +24,32 @@ use labyrint_core::Heading;
 
 type Error = (usize, usize, String);
 
+/// The whole cells of the micromouse centre in a `side` x `side` maze of this format (the
+/// start in the south-west corner facing north): the core's
+/// [`labyrint_core::Goal::micromouse_centre`], from the robot's frame into the maze's.
+/// Empty unless `side` is 1 to 16.
+pub fn centre(side: usize) -> Vec<Pos> {
+    let Some(g) = u8::try_from(side)
+        .ok()
+        .and_then(labyrint_core::Goal::micromouse_centre)
+    else {
+        return Vec::new();
+    };
+    let last = 2 * side as i16 - 2;
+    g.cells()
+        .iter()
+        .map(|&c| {
+            // Ahead and to the right of the corner, 0 to 30 (`offset_of` answers on the
+            // torus, -16 to 15).
+            let (ahead, right) = labyrint_core::Goal::offset_of(c);
+            Pos::new(
+                (last - ahead.rem_euclid(32)) as usize,
+                right.rem_euclid(32) as usize,
+            )
+        })
+        .collect()
+}
+
 /// Parses the lines (comment lines removed) of a micromouse file. Returns the maze and the
 /// line and column of its goal's `G`.
 pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usize)), Error> {
@@ -145,4 +171,19 @@ pub(crate) fn parse_lines(lines: &[(usize, &str)]) -> Result<(Maze, (usize, usiz
         Maze::from_cells(wr, wc, open, start, Heading::North, goal).with_places(places),
         (gl, gc),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_centre_in_whole_cells() {
+        let mut c = centre(16);
+        c.sort();
+        let want = [(14, 14), (14, 16), (16, 14), (16, 16)].map(|(r, c)| Pos::new(r, c));
+        assert_eq!(c, want);
+        assert_eq!(centre(3), vec![Pos::new(2, 2)]);
+        assert!(centre(0).is_empty() && centre(17).is_empty());
+    }
 }

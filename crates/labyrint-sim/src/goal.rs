@@ -131,21 +131,10 @@ impl Briefing {
                         maze.start().col
                     ));
                 }
-                let half = side / 2;
-                let middle: &[usize] = if side % 2 == 0 {
-                    &[half - 1, half]
-                } else {
-                    &[half]
-                };
-                // Micromouse cell (row, col) is whole cell (2 row, 2 col).
                 let mut cells = [maze.goal(); GOAL_CELLS];
-                let mut len = 0;
-                for &r in middle {
-                    for &c in middle {
-                        cells[len] = Pos::new(2 * r, 2 * c);
-                        len += 1;
-                    }
-                }
+                let centre = labyrint_maze::micromouse::centre(side);
+                cells[..centre.len()].copy_from_slice(&centre);
+                let len = centre.len();
                 Ok(Briefing {
                     told: Some(Told {
                         cells,
