@@ -79,39 +79,13 @@ impl TimeModel {
 
     /// A run of `cells` straight cells from rest to rest, ms (the stop not included).
     pub fn run_ms(&self, cells: u32) -> u32 {
-        let d = (CELL_MM * cells) as u64;
-        let (v, a) = (
-            self.cruise_mm_s.max(1) as u64,
-            self.accel_mm_s2.max(1) as u64,
-        );
-        if d == 0 {
-            0
-        } else if d * a >= v * v {
-            (d * 1000 / v + v * 1000 / a) as u32
-        } else {
-            (2 * isqrt(d * 1_000_000 / a)) as u32
-        }
+        trapezoid_ms(cells, self.cruise_mm_s, self.accel_mm_s2, self.accel_mm_s2)
     }
 
     /// A run of `cells` on a known route, from rest to rest: at the run speed, braked at the
     /// braking rate, ms.
     pub fn route_run_ms(&self, cells: u32) -> u32 {
-        let d = (CELL_MM * cells) as u64;
-        let (v, a, b) = (
-            self.run_mm_s.max(1) as u64,
-            self.accel_mm_s2.max(1) as u64,
-            self.brake_mm_s2.max(1) as u64,
-        );
-        // Distances to reach `v` and to brake from it, scaled by 2ab: v^2 b + v^2 a.
-        if d == 0 {
-            0
-        } else if 2 * d * a * b >= v * v * (a + b) {
-            (d * 1000 / v + v * 500 / a + v * 500 / b) as u32
-        } else {
-            let peak = isqrt(2 * d * a * b * 1_000_000 / (a + b));
-            // `peak` in um/s: the times in ms.
-            (peak / a + peak / b) as u32
-        }
+        trapezoid_ms(cells, self.run_mm_s, self.accel_mm_s2, self.brake_mm_s2)
     }
 
     /// A turn of `quarter_turns` (1 or 2; 3 counts as 1 the other way), ms.
@@ -126,6 +100,22 @@ impl TimeModel {
     /// Mean time of one cell in a long straight run, ms: what a route's length costs per cell.
     pub fn cell_ms(&self) -> u32 {
         CELL_MM * 1000 / self.cruise_mm_s.max(1)
+    }
+}
+
+/// `cells` from rest to rest, ms: accelerating at `a` up to `v`, braking at `b` (mm/s,
+/// mm/s^2). With `d` to go, a run reaching `v` (`2 d a b >= v^2 (a + b)`) takes `d / v + v
+/// (a + b) / 2ab`, else `sqrt(2 d (a + b) / ab)`; each in one division, so that `a = b`
+/// gives the symmetric trapezoid exactly (`d / v + v / a`).
+fn trapezoid_ms(cells: u32, v: u32, a: u32, b: u32) -> u32 {
+    let d = (CELL_MM * cells) as u64;
+    let (v, a, b) = (v.max(1) as u64, a.max(1) as u64, b.max(1) as u64);
+    if d == 0 {
+        0
+    } else if 2 * d * a * b >= v * v * (a + b) {
+        (d * 1000 / v + v * 1000 * (a + b) / (2 * a * b)) as u32
+    } else {
+        isqrt(2 * d * (a + b) * 1_000_000 / (a * b)) as u32
     }
 }
 
