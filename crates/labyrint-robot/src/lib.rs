@@ -18,6 +18,7 @@
 //! | `control.kp`, `control.kd` | Q8 | the PD gains |
 //! | `control.speed_mm_s`, `control.accel_mm_s2`, `control.brake_mm_s2` | | cruise speed exploring, acceleration, braking |
 //! | `control.run_speed_mm_s` | mm/s | optional: cruise speed on known routes, from `speed_mm_s` (the default) to 9/10 of the motors' top speed |
+//! | `control.arc_turns` | bool | optional (`false`): quarter turns on known routes driven as arcs in motion (not in the firmware, which builds without them); `false`, stops and turns on the spot |
 //! | `control.junction_mm_s` | mm/s | the junction detector's threshold on `Dx` |
 //! | `control.turn_duty`, `control.heading_gain` | | turns on the spot, the gyro's heading hold |
 //! | `link.pc_baud`, `link.sensor_baud` | baud | the PC link (USART0) and the sensor module (USART1) |
@@ -164,6 +165,9 @@ pub struct Control {
     /// [`Description::run_speed_mm_s`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run_speed_mm_s: Option<u32>,
+    /// Quarter turns on known routes as arcs in motion (optional: `false`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arc_turns: Option<bool>,
     /// Acceleration, mm/s^2.
     pub accel_mm_s2: u32,
     /// Braking, mm/s^2.
@@ -258,6 +262,7 @@ impl Description {
             dead_duty: self.motors.dead_duty.min(255) as u8,
             full_speed_mm_s: self.motors.top_speed_mm_s,
             geometry: self.geometry(),
+            arc_turns: c.arc_turns.unwrap_or(false),
         }
     }
 
@@ -277,6 +282,7 @@ impl Description {
             d_mm: s.spacing_mm.min(u16::MAX as u32) as u16,
             side_offset_mm: s.offset_mm.min(u16::MAX as u32) as u16,
             um_per_tick: self.encoders.um_per_tick.min(u16::MAX as u32) as u16,
+            track_mm: self.body.track_mm.min(u16::MAX as u32) as u16,
         }
     }
 
@@ -314,7 +320,8 @@ impl Description {
              speed_mm_s: {},\n    run_speed_mm_s: {},\n    accel_mm_s2: {},\n    brake_mm_s2: {},\n    \
              junction_mm_s: {},\n    turn_duty: {},\n    heading_gain: {},\n    \
              dead_duty: {},\n    full_speed_mm_s: {},\n    \
-             geometry: Geometry {{ d_mm: {}, side_offset_mm: {}, um_per_tick: {} }},\n}});\n\
+             geometry: Geometry {{ d_mm: {}, side_offset_mm: {}, um_per_tick: {}, track_mm: {} }},\n    \
+             arc_turns: {},\n}});\n\
              /// The baud-rate registers (20 MHz, U2X) of the PC link and the sensor link.\n\
              pub const BUILT_UBRR: Option<(u16, u16)> = Some(({}, {}));\n",
             p.gains.k_p,
@@ -331,6 +338,8 @@ impl Description {
             g.d_mm,
             g.side_offset_mm,
             g.um_per_tick,
+            g.track_mm,
+            p.arc_turns,
             pc_ubrr,
             sensor_ubrr
         )

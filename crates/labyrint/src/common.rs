@@ -149,6 +149,19 @@ pub struct ProfileArgs {
     /// dead band to 255 [default: the robot's, 90 for the built-in robot].
     #[arg(long, value_parser = crate::options::duty)]
     pub turn_duty: Option<u8>,
+    /// Quarter turns on known routes (returning, delivering, going home): spot (a stop and a
+    /// turn on the spot) or arc (in motion, along a quarter circle of half a cell) [default:
+    /// the robot's, spot for the built-in robot].
+    #[arg(
+        long,
+        value_name = "TURNS",
+        action = clap::ArgAction::Set,
+        value_parser = clap::builder::TypedValueParser::map(
+            clap::builder::PossibleValuesParser::new(["spot", "arc"]),
+            |s: String| s == "arc"
+        )
+    )]
+    pub turns: Option<bool>,
 }
 
 impl ProfileArgs {
@@ -169,6 +182,9 @@ impl ProfileArgs {
                 ));
             }
             p.turn_duty = d;
+        }
+        if let Some(arc) = self.turns {
+            p.arc_turns = arc;
         }
         Ok(())
     }
@@ -545,6 +561,8 @@ pub struct PhysicsReport {
     pub accel_mm_s2: u32,
     pub brake_mm_s2: u32,
     pub turn_duty: u8,
+    /// Quarter turns on known routes: `"spot"` or `"arc"`.
+    pub turns: &'static str,
     /// Motor gain mismatch (0.10: +-10 %).
     pub mismatch: f64,
     /// Sensor and gyro noise scale.
@@ -608,6 +626,7 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
         accel_mm_s2: cfg.params.accel_mm_s2,
         brake_mm_s2: cfg.params.brake_mm_s2,
         turn_duty: cfg.params.turn_duty,
+        turns: turns_name(&cfg.params),
         mismatch: cfg.mismatch,
         noise: cfg.noise,
         lateral_samples: r.lateral_samples,
@@ -631,10 +650,19 @@ pub fn physics_report(name: &str, maze: &Maze, cfg: &Config, r: &PhysicsRun) -> 
     }
 }
 
+/// How the robot takes quarter turns on known routes, as the reports name it.
+pub fn turns_name(p: &labyrint_core::Params) -> &'static str {
+    if p.arc_turns {
+        "arc"
+    } else {
+        "spot"
+    }
+}
+
 /// The settings a physics run was made with, as the reports name them.
 pub fn settings(cfg: &Config) -> String {
     format!(
-        "robot {}, K_P {}, K_D {}, speed {} mm/s, run {} mm/s, accel {} / brake {} mm/s^2, turn duty {}, mismatch +-{:.0} %, noise x{}",
+        "robot {}, K_P {}, K_D {}, speed {} mm/s, run {} mm/s, accel {} / brake {} mm/s^2, turn duty {}, turns {}, mismatch +-{:.0} %, noise x{}",
         cfg.robot,
         cfg.params.gains.k_p,
         cfg.params.gains.k_d,
@@ -643,6 +671,7 @@ pub fn settings(cfg: &Config) -> String {
         cfg.params.accel_mm_s2,
         cfg.params.brake_mm_s2,
         cfg.params.turn_duty,
+        turns_name(&cfg.params),
         cfg.mismatch * 100.0,
         cfg.noise
     )

@@ -73,6 +73,15 @@ impl JunctionDetector {
         *self = JunctionDetector::default();
     }
 
+    /// Forgets the last sample and reports no edge for the next `samples` (out of a turn in
+    /// motion: the IR units still hold readings taken while the robot turned).
+    pub fn reset_holding(&mut self, samples: u8) {
+        *self = JunctionDetector {
+            hold: (samples, samples),
+            ..JunctionDetector::default()
+        };
+    }
+
     /// Takes one sample `[x_v1, x_v2, x_h1, x_h2]`; returns the edges passed on each side
     /// (left, right) when `Dx_v` or `Dx_h` exceeds `threshold_mm_s`.
     pub fn update(

@@ -31,6 +31,8 @@ pub const SIDE_MAX_MM: u16 = 300;
 pub const FRONT_MAX_MM: u16 = 800;
 /// Encoder resolution: micrometres of wheel travel per tick (60 mm wheel, 360 ticks a turn).
 pub const UM_PER_TICK: u32 = 524;
+/// Wheel track: the distance between the wheels, mm (what an arc's wheel speeds need).
+pub const TRACK_MM: u32 = 170;
 
 /// The robot's own geometry, as its description gives it (`robots/*.toml`): what the control
 /// module needs to know of the body it drives. The constants above are the default robot's.
@@ -42,6 +44,8 @@ pub struct Geometry {
     pub side_offset_mm: u16,
     /// Encoder resolution: micrometres of wheel travel per tick.
     pub um_per_tick: u16,
+    /// Wheel track: the distance between the wheels, mm.
+    pub track_mm: u16,
 }
 
 impl Geometry {
@@ -50,6 +54,7 @@ impl Geometry {
         d_mm: D_MM as u16,
         side_offset_mm: SIDE_OFFSET_MM as u16,
         um_per_tick: UM_PER_TICK as u16,
+        track_mm: TRACK_MM as u16,
     };
     /// The side sensor spacings the control law is made for, mm: at least 40 mm (below it the
     /// pair's difference is lost in the readings' noise), at most 240 mm (the pair must see

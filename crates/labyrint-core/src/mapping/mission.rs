@@ -317,10 +317,19 @@ impl Mission {
         if let Some(f) = self.failure {
             return Poll::Ready(Err(f));
         }
-        self.known.begin_decision();
-        self.explorer.begin_decision();
-        self.known.observe(obs);
+        self.begin_decision(obs);
         self.resume()
+    }
+
+    /// Takes in what the robot sees where it stands and starts the decision without working
+    /// on it: [`Mission::resume`] does, from the next call on ([`Mission::begin`] is this and
+    /// a first `resume`). After a failure it does nothing (`resume` returns the failure).
+    pub fn begin_decision(&mut self, obs: &Observation) {
+        if self.failure.is_none() {
+            self.known.begin_decision();
+            self.explorer.begin_decision();
+            self.known.observe(obs);
+        }
     }
 
     /// Goes on with the decision [`Mission::begin`] left pending (without one, decides

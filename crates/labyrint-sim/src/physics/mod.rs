@@ -297,8 +297,20 @@ impl<'a> World<'a> {
         } else {
             self.pickup_since = None;
         }
-        if self.clock(state, r.phase) {
-            self.delivering = r.phase == Phase::Deliver;
+        // The delivery lasts until the robot drops the package in the goal: the mission turns
+        // to the way home when it decides to drop it, which on a known route it may do before
+        // the goal cell (where an arc may follow, 240 mm before its centre); the drive into
+        // the cell is still the delivery's, and so are the cells it enters.
+        let phase = if self.last_phase == Phase::Deliver
+            && r.phase != Phase::Deliver
+            && state != State::Drop
+        {
+            Phase::Deliver
+        } else {
+            r.phase
+        };
+        if self.clock(state, phase) {
+            self.delivering = phase == Phase::Deliver;
         }
         let (maze, body, out) = (self.maze, &self.body, &mut self.out);
         // Ground truth in straight driving.

@@ -8,6 +8,7 @@
 //! switches to `step_forward` (centring off, the gyro holds the heading the walls last gave)
 //! and back on the far side.
 
+use super::arc::{ARC_LATE_MM, ARC_READ_MM, ARC_R_MM};
 use super::io::{duty_for, forward, stopped};
 use super::recentre::OFF_CENTRE_MM;
 use super::tracking::Tracking;
@@ -15,6 +16,7 @@ use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
 use crate::control::checks::{blind, unsure_sides};
 use crate::control::pd::{apply, pd, Gains, WALL_MM};
 use crate::control::sensor::{SensorFrame, SIDE_MAX_MM, T_S_MS};
+use crate::mapping::cell::Turn;
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
 use crate::mapping::time::{isqrt_u32, CELL_MM};
@@ -56,13 +58,14 @@ const SQUARE_MRAD: i32 = 100;
 /// hundreds of cycles). In `u32` (at most 2 x 5000 mm/s^2 x 102 m, and 3000 mm/s squared):
 /// 64-bit products cost the chip's flash a library routine.
 #[inline(never)] // out of line on the chip: see `control::robot`
-pub(super) fn run_limit(run: i32, brake: i32, to_end: i32, v_ref: i32) -> i32 {
-    let room = 2 * brake.max(0) as u32 * to_end.max(0) as u32;
+pub(super) fn run_limit(run: i32, brake: i32, to_end: i32, v_end: i32, v_ref: i32) -> i32 {
+    let v_end = v_end.clamp(0, run.max(0)) as u32;
+    let room = v_end * v_end + 2 * brake.max(0) as u32 * to_end.max(0) as u32;
     let v = (v_ref.max(0) + 40).min(run).max(0) as u32;
     if v * v <= room {
         run
     } else {
-        (isqrt_u32(room) as i32).clamp(40, run.max(40))
+        (isqrt_u32(room) as i32).clamp(40.max(v_end as i32), run.max(40))
     }
 }
 
@@ -110,7 +113,7 @@ impl Robot {
         tele.junction = (jl.is_some(), jr.is_some());
         // A wall edge stands on the boundary halfway to the next centre.
         for e in [jl, jr].into_iter().flatten() {
-            self.track.wall_edge(e, cell, self.params.geometry());
+            self.anchored |= self.track.wall_edge(e, cell, self.params.geometry());
         }
         // The wall ahead puts the robot farther along, if the odometry lags; not past the
         // reading point of a cell not read yet.
@@ -127,19 +130,43 @@ impl Robot {
         }
         let s = self.track.s_mm();
         self.lone_open_track(f.side_mm);
-        // Read the next cell and decide, 70 mm before its centre; a decision the mission left
-        // pending goes on, one part a tick.
-        let poll = if !self.decided && s >= cell - DECIDE_BEFORE_MM && self.state != State::Stop {
+        if cfg!(feature = "arcs") && self.follow && self.planning.is_some() {
+            // An arc's follow-up decision, not in by the arc's end.
+            self.arc_follow();
+            if self.state == State::Failed {
+                return (stopped(), stopped());
+            }
+        }
+        // Read the next cell and decide, 70 mm before its centre (where an arc may follow,
+        // before the arc's start); a decision the mission left pending goes on, one part a
+        // tick.
+        let arc_read = self.arc_may_follow();
+        let read_at = if arc_read {
+            cell - ARC_READ_MM
+        } else {
+            cell - DECIDE_BEFORE_MM
+        };
+        let poll = if !self.decided
+            && s >= read_at
+            && self.state != State::Stop
+            && self.planning.is_none()
+        {
             self.decided = true;
+            self.arc_read = arc_read;
             self.cell_reached();
             let (bl, br) = self.unseen_sides();
             let (al, ar) = self.askew_pairs(f.side_mm);
             let (ol, or) = self.lone_open_doubtful(f.side_mm, s);
             let (sl, sr) = unsure_sides(&self.faulty, f);
+            // Before the arc's start the two sensors of a side face different cells: the
+            // sides are not read there.
             let mut obs = observe(
                 f,
-                DECIDE_BEFORE_MM,
-                (bl || al || ol || sl, br || ar || or || sr),
+                if arc_read { cell - s } else { DECIDE_BEFORE_MM },
+                (
+                    arc_read || bl || al || ol || sl,
+                    arc_read || br || ar || or || sr,
+                ),
             );
             if self.anchor.knocked {
                 // Knocked since the last centre: the robot may stand askew, its front sensor
@@ -155,28 +182,62 @@ impl Robot {
                 self.planning = Some(obs);
                 Some(self.mission.begin(&obs))
             }
-        } else if self.planning.is_some() {
+        } else if self.planning.is_some() && !(cfg!(feature = "arcs") && self.follow) {
             Some(self.mission.resume())
         } else {
             None
         };
         if let (Some(Poll::Ready(r)), Some(obs)) = (poll, self.planning) {
             self.planning = None;
+            let arc_read = core::mem::take(&mut self.arc_read);
             match r {
                 Ok(Motion::Forward) => {
                     tele.decision = Some((obs, Motion::Forward));
                     // Decided before the centre of its cell: the straight from there.
                     self.run_end = self.mission.straight();
                 }
+                Ok(m @ Motion::Turn(t @ (Turn::Left | Turn::Right)))
+                    if arc_read
+                        && s <= cell - ARC_R_MM + ARC_LATE_MM
+                        && !self.anchor.knocked
+                        && !self.tight(f) =>
+                {
+                    // A quarter turn where the arc can still begin: in motion.
+                    tele.decision = Some((obs, m));
+                    self.arc = Some(t);
+                }
                 Ok(m) => {
                     tele.decision = Some((obs, m));
                     self.pending = Some(m);
-                    self.state = State::Stop;
+                    // Decided early (an arc might have followed): the brake to the centre
+                    // begins where it always does, 70 mm before it.
+                    if !arc_read || s >= cell - DECIDE_BEFORE_MM {
+                        self.state = State::Stop;
+                    }
                 }
                 Err(e) => {
                     self.fail(e);
                     return (stopped(), stopped());
                 }
+            }
+        }
+        if cfg!(feature = "arcs")
+            && self.pending.is_some()
+            && self.state != State::Stop
+            && self.track.s_mm() >= cell - DECIDE_BEFORE_MM
+        {
+            self.state = State::Stop;
+        }
+        // The arc's start: half a cell before the turn cell's centre, by the odometry or by
+        // a wall ahead (the centre 200 mm from it), whichever comes first.
+        if let (true, Some(t)) = (cfg!(feature = "arcs"), self.arc) {
+            let mut to_centre = cell - self.track.s_mm();
+            if f.front_mm < 450 {
+                to_centre = to_centre.min(f.front_mm as i32 - cell / 2);
+            }
+            if to_centre <= ARC_R_MM {
+                self.state = self.begin_arc(t, to_centre);
+                return self.arc();
             }
         }
         // Past the centre while rolling on: the next segment.
@@ -189,13 +250,20 @@ impl Robot {
         // while a decision is pending (it may be one). On a known route the cruise is the run
         // speed and the brake is for where the straight ends; a decision pending there with
         // straight cells left will be a cell forward, and does not brake.
+        // Where an arc may end the straight, it is braked to the arc's speed for the arc's
+        // start (a stop on the centre brakes on from there).
         let on_route = self.mission.task() != Task::Explore;
         let mut v_max = if on_route {
-            let to_end = cell - self.track.s_mm() + self.run_end as i32 * cell;
+            let (to_end, v_end) = if arc_read || (cfg!(feature = "arcs") && self.arc.is_some()) {
+                (cell - ARC_R_MM - self.track.s_mm(), p.arc_speed_mm_s())
+            } else {
+                (cell - self.track.s_mm() + self.run_end as i32 * cell, 0)
+            };
             run_limit(
                 p.run_speed_mm_s as i32,
                 p.brake_mm_s2 as i32,
                 to_end,
+                v_end,
                 self.v_ref_mm_s,
             )
         } else {
@@ -566,16 +634,22 @@ mod tests {
     #[test]
     fn a_straight_is_run_until_its_braking_curve_and_braked_along_it() {
         // 450 mm/s, braking at 900 mm/s^2: the curve allows 450 from 112.5 mm before the end.
-        assert_eq!(run_limit(450, 900, 1200, 450), 450);
-        assert_eq!(run_limit(450, 900, 200, 300), 450);
+        assert_eq!(run_limit(450, 900, 1200, 0, 450), 450);
+        assert_eq!(run_limit(450, 900, 200, 0, 300), 450);
         // On the curve: sqrt(2 x 900 x 50) = 300.
-        assert_eq!(run_limit(450, 900, 50, 450), 300);
-        assert_eq!(run_limit(450, 900, 50, 300), 300);
+        assert_eq!(run_limit(450, 900, 50, 0, 450), 300);
+        assert_eq!(run_limit(450, 900, 50, 0, 300), 300);
         // Near the end, a crawl, never a stop short of it.
-        assert_eq!(run_limit(450, 900, 0, 100), 40);
-        assert_eq!(run_limit(450, 900, -5, 100), 40);
+        assert_eq!(run_limit(450, 900, 0, 0, 100), 40);
+        assert_eq!(run_limit(450, 900, -5, 0, 100), 40);
         // Accelerating toward the curve stops short of it (a margin of 40 mm/s).
-        assert_eq!(run_limit(450, 900, 60, 300), 328);
+        assert_eq!(run_limit(450, 900, 60, 0, 300), 328);
+        // Braked to an arc's 300 mm/s: sqrt(300^2 + 2 x 900 x 50) = 424; at the arc's
+        // start, and past it, the arc's speed, not a crawl.
+        assert_eq!(run_limit(540, 900, 50, 300, 540), 424);
+        assert_eq!(run_limit(540, 900, 0, 300, 540), 300);
+        assert_eq!(run_limit(540, 900, -30, 300, 540), 300);
+        assert_eq!(run_limit(540, 900, 500, 300, 300), 540);
     }
 
     #[test]

@@ -50,8 +50,12 @@ pub struct Params {
     pub dead_duty: u8,
     /// Wheel speed at full duty, mm/s (feed-forward).
     pub full_speed_mm_s: u32,
-    /// The robot's sensor spacing, side offset and encoder scale.
+    /// The robot's sensor spacing, side offset, encoder scale and wheel track.
     pub geometry: Geometry,
+    /// Quarter turns on known routes driven as arcs in motion (`control::robot::arc`; not in
+    /// a build without the `arcs` feature, the firmware's); off (the default), every turn is
+    /// a stop and a turn on the spot.
+    pub arc_turns: bool,
 }
 
 impl Params {
@@ -122,6 +126,7 @@ impl Default for Params {
             dead_duty: 20,
             full_speed_mm_s: 600,
             geometry: Geometry::DEFAULT,
+            arc_turns: false,
         }
     }
 }

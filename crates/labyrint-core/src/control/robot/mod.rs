@@ -15,6 +15,7 @@
 //! | [`io`] | `Inputs`, `Params`, `MotorCommand`, `Telemetry`, `Output`, `ManualCommand` |
 //! | `drive.rs` | `drive_and_map`, `drive_forward`, `step_forward`, `stop`; [`observe`] |
 //! | `turn.rs` | `turn_left`, `turn_right`, `turn_around` |
+//! | [`arc`] | `arc_left`, `arc_right`: quarter turns in motion on known routes |
 //! | `tasks.rs` | `idle`, `decide`, `pick_up`, `drop`, `manual` |
 //! | `tracking.rs` | odometry (`s` from the encoders), the gyro's yaw and bias, wall-edge corrections |
 //! | `recentre.rs` | moving back to the cell's centre before a turn on the spot |
@@ -30,6 +31,7 @@
 //! 19,621 with the wall ahead's correction and the unsure sides).
 
 mod anchor;
+pub mod arc;
 mod drive;
 mod ease;
 pub mod io;
@@ -54,6 +56,7 @@ use crate::mapping::mission::{Mission, Motion};
 use crate::mapping::observe::Observation;
 use io::stopped;
 use tracking::Tracking;
+use turn::QUARTER_MRAD;
 
 /// The top level of the state machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -99,11 +102,15 @@ pub enum State {
     Recover,
     /// Moving back to the cell's centre before a turn on the spot.
     Recentre,
+    /// A quarter turn left in motion, on a known route ([`arc`]).
+    ArcLeft,
+    /// A quarter turn right in motion, on a known route.
+    ArcRight,
 }
 
 impl State {
     /// Every state, in the order of their codes (`state as u8`).
-    pub const ALL: [State; 16] = [
+    pub const ALL: [State; 18] = [
         State::Idle,
         State::Decide,
         State::DriveAndMap,
@@ -120,6 +127,8 @@ impl State {
         State::Manual,
         State::Recover,
         State::Recentre,
+        State::ArcLeft,
+        State::ArcRight,
     ];
 
     /// The state with this code, as sent on the status link.
@@ -208,6 +217,16 @@ pub struct Robot {
     /// Frames dropped as implausible ([`Robot::plausible`]), in all and in a row.
     implausible_frames: u16,
     implausible_run: u8,
+    /// An arc decided for the end of this straight, waiting for its start.
+    arc: Option<crate::mapping::cell::Turn>,
+    /// The decision under way was taken where an arc may follow ([`arc::ARC_READ_MM`]).
+    arc_read: bool,
+    /// The decision under way is an arc's follow-up (the turn cell's next motion).
+    follow: bool,
+    /// The position along the corridor was set since the last arc: by a wall edge, or by a
+    /// start from rest on a centre. An arc needs it (one begun from odometry alone after
+    /// another arc starts where the last one's error left it).
+    anchored: bool,
 }
 
 impl Robot {
@@ -250,6 +269,10 @@ impl Robot {
             along_um: 0,
             implausible_frames: 0,
             implausible_run: 0,
+            arc: None,
+            arc_read: false,
+            follow: false,
+            anchored: false,
         }
     }
 
@@ -389,6 +412,8 @@ impl Robot {
             State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate),
             State::Recover => self.recover(f),
             State::Recentre => self.recentre(f, rate),
+            State::ArcLeft | State::ArcRight if cfg!(feature = "arcs") => self.arc(),
+            State::ArcLeft | State::ArcRight => (stopped(), stopped()),
             State::PickUp => self.pick_up(inputs),
             State::Drop => self.drop_package(),
             State::Done | State::Failed => (stopped(), stopped()),
@@ -404,6 +429,8 @@ impl Robot {
                 | State::TurnRight
                 | State::TurnAround
                 | State::Recentre
+                | State::ArcLeft
+                | State::ArcRight
         );
         let (left, right) = if moving && self.mode == Mode::Autonomous {
             self.check_stall((left, right), self.track.wheels_um())
@@ -435,6 +462,7 @@ impl Robot {
                 // `straight` cells on, one of them this segment's.
                 self.run_end = self.mission.straight().saturating_sub(1);
                 self.track.s_um = core::mem::take(&mut self.along_um);
+                self.anchored = true;
                 self.lone_open_um = [0; 2];
                 self.decided = false;
                 self.junction.reset();

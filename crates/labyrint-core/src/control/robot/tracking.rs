@@ -243,9 +243,10 @@ impl Tracking {
     /// A wall edge seen by the front or rear sensor of a pair: it stands on the boundary
     /// halfway to the next centre (`cell_mm / 2`), so `s` is corrected when it is near there
     /// (to where the robot was a sample ago, when the edge was passed, and the travel since):
-    /// within 60 mm at once, within 150 mm when the next edge agrees.
+    /// within 60 mm at once, within 150 mm when the next edge agrees. Returns whether it
+    /// was taken.
     #[inline(never)] // out of line on the chip: see `control::robot`
-    pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32, geo: Geometry) {
+    pub(super) fn wall_edge(&mut self, e: Edge, cell_mm: i32, geo: Geometry) -> bool {
         // The edge was passed one sample (the checks' outlier filter) and half an IR
         // measurement period (the unit's held output) before the sample its reading left its
         // level, and that was `ramp` samples ago: the robot has gone on by that time's travel
@@ -285,6 +286,7 @@ impl Tracking {
             };
             self.s_um = corrected_um + since_um;
         }
+        take
     }
 }
 
@@ -400,14 +402,14 @@ mod tests {
     #[test]
     fn an_edge_near_where_odometry_puts_it_corrects_s_at_once() {
         let mut t = at_front_edge(40);
-        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
+        assert!(t.wall_edge(edge(true), 400, Geometry::DEFAULT));
         assert_eq!(t.s_um, (200 - HALF_D) * 1000);
     }
 
     #[test]
     fn a_far_correction_waits_for_the_rear_sensor_of_the_pair() {
         let mut t = at_front_edge(100);
-        t.wall_edge(edge(true), 400, Geometry::DEFAULT);
+        assert!(!t.wall_edge(edge(true), 400, Geometry::DEFAULT));
         assert_eq!(
             t.s_um,
             (200 - HALF_D + 100) * 1000,
@@ -415,7 +417,7 @@ mod tests {
         );
         // 120 mm on, the rear sensor passes the same edge, still 100 mm ahead.
         t.s_um += 2 * HALF_D * 1000;
-        t.wall_edge(edge(false), 400, Geometry::DEFAULT);
+        assert!(t.wall_edge(edge(false), 400, Geometry::DEFAULT));
         assert_eq!(t.s_um, (200 + HALF_D) * 1000);
     }
 

@@ -1,0 +1,219 @@
+//! Smooth turns (`arc_left`, `arc_right`): a quarter turn driven in motion on a known route,
+//! along a quarter circle of [`ARC_R_MM`] (half a cell) from the boundary before the turn
+//! cell's centre to the boundary after it, instead of a stop on the centre, a turn on the
+//! spot and a start.
+//!
+//! Where it is used: on a known route (returning, delivering, going home) at the end of a
+//! straight, when the route turns left or right there ([`Params::arc_turns`]). The decision
+//! for the turn cell is taken earlier than usual, [`ARC_READ_MM`] before its centre (the
+//! sides are not read there: both sensors of a side face different cells), and the straight
+//! is braked to the arc's speed for the arc's start. A dead end, the route's ends (drop,
+//! load, done) and a robot knocked since its last centre or beside a wall keep the stop and
+//! the turn on the spot.
+//!
+//! In the arc the centring and the junction detector are off; the outer wheel runs at
+//! `v (1 + b / 2R)`, the inner at `v (1 - b / 2R)` (`b` the wheel track), and the gyro holds
+//! the heading to the arc's, `travel / R`, from the encoders. The arc ends once the quarter
+//! is driven and the gyro is within [`ARC_DONE_MRAD`] of the new corridor's heading (the
+//! heading the walls last gave plus a quarter); the robot is then on the boundary after the
+//! turn cell, [`ARC_R_MM`] past its centre in the new direction, and the walls and their
+//! edges take over the centring and the cell tracking again.
+//!
+//! The mission's decision for the turn cell's next motion (a cell forward along the new
+//! corridor) is taken during the arc, from an observation that reads nothing (the robot is
+//! not where that cell's walls are read).
+
+use super::io::{duty_for, forward, MotorCommand, Params};
+use super::{Robot, State, QUARTER_MRAD};
+use crate::mapping::cell::Turn;
+use crate::mapping::mission::{Motion, Task};
+use crate::mapping::observe::Observation;
+use core::task::Poll;
+
+/// The arc's radius, mm: half a cell, so that the robot's centre runs from the boundary
+/// before the turn cell's centre to the one after it. The body's outer corner sweeps 325 mm
+/// from the inner post (the outer walls are 400 mm from it), its inner side 100 mm.
+pub const ARC_R_MM: i32 = 200;
+
+/// The quarter circle's length, um (`pi / 2 x 200 mm`).
+pub const ARC_QUARTER_UM: i32 = 314_159;
+
+/// Where the decision for a turn cell is taken when an arc may follow, mm before its
+/// centre: the arc's start, and the 40 mm a decision takes at the arc's speed (a route's
+/// fill is a call of its own: two ticks at least).
+pub const ARC_READ_MM: i32 = ARC_R_MM + 40;
+
+/// A decision for an arc that comes in later than this past the arc's start, mm, is carried
+/// out by a stop and a turn on the spot instead.
+pub const ARC_LATE_MM: i32 = 10;
+
+/// The arc is done once the gyro is within this of the new corridor's heading, mrad.
+pub const ARC_DONE_MRAD: i32 = 30;
+
+/// Samples after an arc in which the junction detector reports no edge: the IR units still
+/// hold readings taken in the arc (one measurement period, 38 ms, and the checks' sample).
+pub const ARC_HOLD_SAMPLES: u8 = 3;
+
+/// Past the quarter by this, mm, the arc ends whatever the gyro says (the heading hold then
+/// goes on in the corridor).
+pub const ARC_OVERRUN_MM: i32 = 60;
+
+impl Params {
+    /// The speed an arc is driven at, mm/s: the exploring speed, or less where the outer
+    /// wheel (`1 + b / 2R` times as fast) would pass 9/10 of the motors' top speed (the rest
+    /// is the heading hold's).
+    pub fn arc_speed_mm_s(&self) -> i32 {
+        let top = self.full_speed_mm_s as i32 * 9 / 10;
+        let b = self.geometry().track_mm as i32;
+        let limit = top * 2 * ARC_R_MM / (2 * ARC_R_MM + b).max(1);
+        (self.speed_mm_s as i32).min(limit).max(40)
+    }
+}
+
+/// An observation that tells the map nothing: taken where the robot does not stand to read
+/// a cell (in an arc).
+pub(super) const fn unseen() -> Observation {
+    Observation {
+        left_blocked: false,
+        right_blocked: false,
+        ahead_open: 0,
+        ahead_blocked: false,
+        on_goal: false,
+        blind: (true, true),
+    }
+}
+
+impl Robot {
+    /// Whether the straight under way may end in an arc: arcs on, a known route, its last
+    /// cell, not knocked since the last centre, the position along the corridor set since
+    /// the last arc (a wall edge, or a start from rest), and every side sensor working (with
+    /// one down the corridor's heading, the arc's base, is less sure: a stuck sensor left
+    /// one 10 degrees off, and the arc ended in the wall).
+    pub(super) fn arc_may_follow(&self) -> bool {
+        cfg!(feature = "arcs")
+            && self.params.arc_turns
+            && self.mission.task() != Task::Explore
+            && self.run_end == 0
+            && !self.anchor.knocked
+            && self.anchored
+            && self.faulty == [false; 4]
+    }
+
+    /// Starts the arc `t` (left or right) `to_centre` mm before the turn cell's centre (the
+    /// arc beginning at [`ARC_R_MM`]), and the mission's decision for the turn cell.
+    #[inline(never)] // out of line on the chip: see `control::robot`
+    pub(super) fn begin_arc(&mut self, t: Turn, to_centre: i32) -> State {
+        self.arc = None;
+        self.turn_start_mrad = self.yaw_goal_mrad;
+        self.turn_target_mrad = self.yaw_goal_mrad + super::turn::quarters(t) * QUARTER_MRAD;
+        // The travel since the arc's start.
+        self.track.s_um = (ARC_R_MM - to_centre).max(0) * 1000;
+        self.track.front_wall_forget();
+        self.junction.reset();
+        let obs = unseen();
+        self.planning = Some(obs);
+        self.follow = true;
+        self.mission.begin_decision(&obs);
+        if t == Turn::Left {
+            State::ArcLeft
+        } else {
+            State::ArcRight
+        }
+    }
+
+    /// One part of the follow-up decision, and its answer if it is in: a cell forward (the
+    /// new corridor's straight, counted from the turn cell), or a failure.
+    #[inline(never)] // out of line on the chip: see `control::robot`
+    pub(super) fn arc_follow(&mut self) {
+        let Poll::Ready(r) = self.mission.resume() else {
+            return;
+        };
+        self.planning = None;
+        self.follow = false;
+        match r {
+            // From the turn cell: the straight ends `straight` cells on, one of them this
+            // segment's.
+            Ok(Motion::Forward) => self.run_end = self.mission.straight().saturating_sub(1),
+            Ok(_) => self.fail(crate::Failure::Route(
+                crate::mapping::route::RouteError::Broken(self.mission.pose().0),
+            )),
+            Err(e) => self.fail(e),
+        }
+    }
+
+    /// `arc_left`, `arc_right`: one tick of the arc.
+    #[inline(never)] // out of line on the chip: see `control::robot`
+    pub(super) fn arc(&mut self) -> (MotorCommand, MotorCommand) {
+        if self.planning.is_some() {
+            self.arc_follow();
+            if self.state == State::Failed {
+                return (super::io::stopped(), super::io::stopped());
+            }
+        }
+        let p = self.params;
+        let left = self.state == State::ArcLeft;
+        let travel = self.track.s_um.max(0);
+        // The heading the arc has reached, from the travel: um over mm is mrad.
+        let swept = (travel / ARC_R_MM).min(QUARTER_MRAD);
+        let sign = if left { 1 } else { -1 };
+        let theta_ref = self.turn_start_mrad + sign * swept;
+        let err = self.track.yaw_mrad - self.turn_target_mrad;
+        if travel >= ARC_QUARTER_UM
+            && (err.abs() < ARC_DONE_MRAD || travel >= ARC_QUARTER_UM + ARC_OVERRUN_MM * 1000)
+        {
+            return self.end_arc(travel);
+        }
+        // The speed: the arc's, reached at the robot's acceleration (from rest after a
+        // stall's back-off).
+        let v_arc = p.arc_speed_mm_s();
+        let step = (p.accel_mm_s2 as i32 * super::T_S_MS as i32 / 1000).max(1);
+        self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_arc);
+        let v = self.v_ref_mm_s;
+        // Outer and inner wheels while the quarter lasts, then straight.
+        let diff = if travel < ARC_QUARTER_UM {
+            v * p.geometry().track_mm as i32 / (2 * ARC_R_MM)
+        } else {
+            0
+        };
+        let (vl, vr) = if left { (v - diff, v + diff) } else { (v + diff, v - diff) };
+        // The gyro holds the arc's heading (u > 0 turns the nose left), twice as stiff as
+        // the heading hold of a straight, on top of the steering trim learnt for the motors'
+        // mismatch.
+        let u = -(2 * p.heading_gain * (self.track.yaw_mrad - theta_ref)) / 1000;
+        let u = (u + (self.trim_acc >> 8)).clamp(-(v_arc / 4), v_arc / 4);
+        let duty = |v: i32| duty_for(&p, v.max(0));
+        let l = (duty(vl) as i32 - u).clamp(0, 255) as u8;
+        let r = (duty(vr) as i32 + u).clamp(0, 255) as u8;
+        (forward(l), forward(r))
+    }
+
+    /// The arc is done: on the boundary after the turn cell, along the new corridor.
+    fn end_arc(&mut self, travel: i32) -> (MotorCommand, MotorCommand) {
+        self.yaw_goal_mrad = self.turn_target_mrad;
+        self.track.s_um = ARC_R_MM * 1000 + (travel - ARC_QUARTER_UM).max(0);
+        self.decided = false;
+        self.anchored = false;
+        self.quiet = 0;
+        self.lone_open_um = [0; 2];
+        self.junction.reset_holding(ARC_HOLD_SAMPLES);
+        self.anchor.drive_begins();
+        self.state = self.drive_state();
+        let v = duty_for(&self.params, self.v_ref_mm_s);
+        (forward(v), forward(v))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_arc_speed_keeps_the_outer_wheel_within_the_motors() {
+        let mut p = Params::default();
+        // 300 mm/s: the outer wheel at 300 x 285 / 200 = 427 mm/s, under 540.
+        assert_eq!(p.arc_speed_mm_s(), 300);
+        // 500 mm/s exploring: the outer wheel would run 712; held to 540 x 400 / 570.
+        p.speed_mm_s = 500;
+        assert_eq!(p.arc_speed_mm_s(), 378);
+    }
+}
