@@ -175,7 +175,11 @@ impl Robot {
         } else {
             0
         };
-        let (vl, vr) = if left { (v - diff, v + diff) } else { (v + diff, v - diff) };
+        let (vl, vr) = if left {
+            (v - diff, v + diff)
+        } else {
+            (v + diff, v - diff)
+        };
         // The gyro holds the arc's heading (u > 0 turns the nose left), twice as stiff as
         // the heading hold of a straight, on top of the steering trim learnt for the motors'
         // mismatch.

@@ -1,0 +1,92 @@
+//! Quarter turns in motion on known routes (`labyrint_core::control::robot::arc`,
+//! `Params::arc_turns`, `labyrint run --turns arc`): against the stops and turns on the spot
+//! of the same missions, every run clean on the same true shortest path, the missions and
+//! the deliveries shorter, and the junction detector as good.
+
+use labyrint_core::control::robot::State;
+use labyrint_maze::Maze;
+use labyrint_sim::physics::{run, Config, PhysicsRun};
+
+mod common;
+use common::mazes;
+
+fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
+    r.route.first() == Some(&maze.start())
+        && r.route.last() == Some(&maze.goal())
+        && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
+}
+
+/// The physics rows' mazes (`tsea56/`, `handmade/`), three seeds, +-10 % mismatch, the
+/// default placement and data-sheet IR model: 195 runs each way. Measured 2026-12-21:
+/// missions 177.5 s against 199.2 s on average (0.891), deliveries 0.77 of the spot's,
+/// junction edges 4 missed and 5 invented (the spot's: 0 and 5).
+#[test]
+fn arcs_on_known_routes_are_clean_and_save_time() {
+    let (mut spot_s, mut arc_s) = (0.0, 0.0);
+    let (mut spot_deliver, mut arc_deliver) = (0.0, 0.0);
+    let (mut missed, mut invented) = (0, 0);
+    let mut seen = Vec::new();
+    for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
+        for seed in 1..=3 {
+            let spot = Config {
+                seed,
+                mismatch: 0.10,
+                ..Config::default()
+            };
+            let mut arc = spot;
+            arc.params.arc_turns = true;
+            let (s, a) = (run(&maze, &spot), run(&maze, &arc));
+            let what = format!("{name} seed {seed}");
+            assert!(
+                a.completed && a.collisions == 0 && on_shortest(&maze, &a),
+                "{what}: {} contacts, {:?}, route {} cells",
+                a.collisions,
+                a.failure,
+                a.route.len().saturating_sub(1)
+            );
+            assert!(!a.false_proof && !a.timed_out, "{what}");
+            assert_eq!(a.route, s.route, "{what}: another route than the spot's");
+            spot_s += s.mission_s();
+            arc_s += a.mission_s();
+            spot_deliver += s.phase_s[3];
+            arc_deliver += a.phase_s[3];
+            missed += a.junctions_missed;
+            invented += a.junctions_false;
+            for t in a.transitions {
+                if !seen.contains(&t) {
+                    seen.push(t);
+                }
+            }
+        }
+    }
+    let ratio = arc_s / spot_s;
+    let deliver = arc_deliver / spot_deliver;
+    eprintln!(
+        "arcs: missions {ratio:.3} of the spot's, deliveries {deliver:.3}, edges {missed} missed, {invented} invented"
+    );
+    assert!(ratio <= 0.90, "missions {ratio:.3} of the spot turns' time");
+    assert!(
+        deliver <= 0.80,
+        "deliveries {deliver:.3} of the spot turns'"
+    );
+    assert!(missed <= 4, "{missed} junction edges missed, documented 4");
+    assert!(
+        invented <= 5,
+        "{invented} junction edges invented, documented 5"
+    );
+    use State::*;
+    for t in [
+        (DriveForward, ArcLeft),
+        (DriveForward, ArcRight),
+        (StepForward, ArcLeft),
+        (StepForward, ArcRight),
+        (ArcLeft, DriveForward),
+        (ArcRight, DriveForward),
+        // Where the route ends (drop, load) or turns around, the stop on the centre stays.
+        (DriveForward, Stop),
+        (Stop, Drop),
+        (Stop, PickUp),
+    ] {
+        assert!(seen.contains(&t), "{t:?} never happened; seen {seen:?}");
+    }
+}
