@@ -218,7 +218,8 @@ pub fn lower_bound_ms(maze: &Maze, time: &TimeModel) -> u64 {
 }
 
 /// The robot's fastest profile: the default robot's speeds and accelerations with its known
-/// routes run at the top of their range, 9/10 of its wheels' speed at full duty (540 mm/s).
+/// routes run at the top of their range, 9/10 of its wheels' speed at full duty (540 mm/s),
+/// and their quarter turns driven as arcs (`--turns arc`, at the arcs' speed).
 pub fn fastest_profile() -> TimeModel {
     let p = labyrint_core::Params::default();
     TimeModel::for_robot(
@@ -227,12 +228,14 @@ pub fn fastest_profile() -> TimeModel {
         p.accel_mm_s2,
         p.brake_mm_s2,
     )
+    .with_arcs(p.arc_speed_mm_s() as u32)
 }
 
 /// The mission's second bound: one true shortest route (`Maze::shortest_route`, straight on
 /// where it can) driven four times (to the goal, back, with the package, back) as it is, its
-/// straights from rest to rest at the run speed and braking of `fastest` and its turns on
-/// the spot (those within the route; not the turn-arounds), plus loading. It counts what
+/// straights at the run speed and braking of `fastest` and its turns (those within the
+/// route; not the turn-arounds) as `fastest` takes them (arcs, or stops and turns on the
+/// spot), plus loading. It counts what
 /// [`lower_bound_ms`] leaves out, the route's turns and stops, at the robot's fastest
 /// profile ([`fastest_profile`]).
 pub fn route_bound_ms(maze: &Maze, fastest: &TimeModel) -> u64 {
@@ -291,10 +294,14 @@ mod tests {
     fn the_route_bound_drives_the_route_four_times_with_its_turns() {
         let m = maze("#####\n#>..#\n###.#\n###G#\n#####\n");
         let f = fastest_profile();
-        assert_eq!(f.run_mm_s, 540);
-        // Two cells east, a right turn, two cells south.
-        let leg = 2 * (f.route_run_ms(2) + f.stop_ms) + f.turn90_ms;
-        assert_eq!(route_bound_ms(&m, &f), 4 * leg as u64 + f.load_ms as u64);
-        assert!(route_bound_ms(&m, &f) > lower_bound_ms(&m, &f));
+        assert_eq!((f.run_mm_s, f.arc_mm_s), (540, 300));
+        // Two cells east, a right turn, two cells south: on the spot, ...
+        let spot = f.with_arcs(0);
+        let leg = 2 * (spot.route_run_ms(2) + spot.stop_ms) + spot.turn90_ms;
+        assert_eq!(route_bound_ms(&m, &spot), 4 * leg as u64 + f.load_ms as u64);
+        // ... and in an arc, faster.
+        assert!(route_bound_ms(&m, &f) < route_bound_ms(&m, &spot));
+        // An arc is still slower than no turn at all: four cells straight at the run speed.
+        assert!(route_bound_ms(&m, &f) > 4 * f.route_run_ms(4) as u64 + f.load_ms as u64);
     }
 }

@@ -206,7 +206,18 @@ fn cell_level_time_model_is_calibrated_against_physics() {
         ..labyrint_core::Params::default()
     };
     let p = fast;
+    let arcs = labyrint_core::Params {
+        arc_turns: true,
+        ..labyrint_core::Params::default()
+    };
     let models = [
+        (
+            Config {
+                params: arcs,
+                ..Config::default()
+            },
+            TimeModel::DEFAULT.with_arcs(arcs.arc_speed_mm_s() as u32),
+        ),
         (Config::default(), TimeModel::DEFAULT),
         (
             Config {
@@ -228,8 +239,9 @@ fn cell_level_time_model_is_calibrated_against_physics() {
             }
             assert!(
                 (0.95..=1.05).contains(&ratio),
-                "{name}, run speed {}: cell/physics = {ratio:.3}",
-                model.run_mm_s
+                "{name}, run speed {}, arcs at {}: cell/physics = {ratio:.3}",
+                model.run_mm_s,
+                model.arc_mm_s
             );
         }
         eprintln!(

@@ -39,6 +39,9 @@ pub struct TimeModel {
     pub run_mm_s: u32,
     /// Braking at the end of a run on a known route, mm/s^2.
     pub brake_mm_s2: u32,
+    /// The speed of the quarter turns in motion on known routes (`control::robot::arc`),
+    /// mm/s; 0: none, every turn on the spot.
+    pub arc_mm_s: u32,
 }
 
 impl Default for TimeModel {
@@ -58,6 +61,7 @@ impl TimeModel {
         load_ms: 10_000,
         run_mm_s: 300,
         brake_mm_s2: 600,
+        arc_mm_s: 0,
     };
 
     /// The model of a robot driving at `speed` exploring and `run_speed` on known routes,
@@ -75,6 +79,15 @@ impl TimeModel {
             brake_mm_s2: (brake as u64 * 600 / 900).max(1) as u32,
             ..TimeModel::DEFAULT
         }
+    }
+
+    /// The same with the quarter turns of known routes driven as arcs at `arc_mm_s` (0:
+    /// none): a run on a route that ends in one is braked to the arc's speed half a cell
+    /// before the turn cell's centre, the quarter circle of half a cell takes its length at
+    /// that speed, and the next run starts from it half a cell past the centre, without a
+    /// stop.
+    pub const fn with_arcs(self, arc_mm_s: u32) -> TimeModel {
+        TimeModel { arc_mm_s, ..self }
     }
 
     /// A run of `cells` straight cells from rest to rest, ms (the stop not included).
@@ -100,6 +113,23 @@ impl TimeModel {
     /// Mean time of one cell in a long straight run, ms: what a route's length costs per cell.
     pub fn cell_ms(&self) -> u32 {
         CELL_MM * 1000 / self.cruise_mm_s.max(1)
+    }
+}
+
+/// `d` mm from `v0` to `v1`, ms: accelerating at `a` up to `v`, braking at `b` (mm/s,
+/// mm/s^2; `v0`, `v1` at most `v`). Reaching `v`, the two ramps and the cruise between;
+/// else the peak `vp`, `vp^2 = (2 a b d + b v0^2 + a v1^2) / (a + b)`, and the two ramps.
+fn segment_ms(d: u32, v0: u32, v1: u32, v: u32, a: u32, b: u32) -> u32 {
+    let (d, v, a, b) = (d as u64, v.max(1) as u64, a.max(1) as u64, b.max(1) as u64);
+    let (v0, v1) = ((v0 as u64).min(v), (v1 as u64).min(v));
+    // The ramps' lengths, mm x 2ab (no fraction lost): (v^2 - v0^2) b + (v^2 - v1^2) a.
+    let ramps = (v * v - v0 * v0) * b + (v * v - v1 * v1) * a;
+    if 2 * a * b * d >= ramps {
+        let cruise_ms = (2 * a * b * d - ramps) * 1000 / (2 * a * b * v);
+        ((v - v0) * 1000 / a + (v - v1) * 1000 / b + cruise_ms) as u32
+    } else {
+        let vp = isqrt((2 * a * b * d + b * v0 * v0 + a * v1 * v1) / (a + b)).max(v0.max(v1));
+        ((vp - v0) * 1000 / a + (vp - v1) * 1000 / b) as u32
     }
 }
 
@@ -163,6 +193,9 @@ pub struct Tally {
     run: u32,
     /// The run under way is on a known route ([`Tally::forward_on_route`]).
     on_route: bool,
+    /// The run under way began out of an arc, half a cell past its first centre, at the
+    /// arc's speed.
+    from_arc: bool,
     /// Time so far, ms (a run still being driven counts once it ends).
     pub ms: u64,
     /// Cells driven.
@@ -189,8 +222,30 @@ impl Tally {
         self.on_route = true;
     }
 
-    /// A turn of `quarter_turns` on the spot (ends the run first).
+    /// A turn of `quarter_turns` on the spot (ends the run first); on a known route, a
+    /// quarter turn after a run is an arc in motion where the model has them
+    /// ([`TimeModel::with_arcs`]).
     pub fn turn(&mut self, model: &TimeModel, quarter_turns: u8) {
+        let quarter = quarter_turns & 1 == 1;
+        if quarter && self.on_route && self.run > 0 && model.arc_mm_s > 0 {
+            let v_arc = model.arc_mm_s.min(model.run_mm_s.max(1));
+            let half = CELL_MM / 2;
+            let (d, v0) = self.run_start(model);
+            self.ms += segment_ms(
+                (CELL_MM * self.run).saturating_sub(half + d),
+                v0,
+                v_arc,
+                model.run_mm_s,
+                model.accel_mm_s2,
+                model.brake_mm_s2,
+            ) as u64;
+            // The quarter circle of half a cell: pi / 2 x 200 mm.
+            self.ms += (314_159 / v_arc.max(1)) as u64;
+            self.turns90 += 1;
+            self.run = 0;
+            self.from_arc = true;
+            return;
+        }
         self.stop(model);
         match quarter_turns & 3 {
             0 => {}
@@ -200,10 +255,29 @@ impl Tally {
         self.ms += model.turn_ms(quarter_turns) as u64;
     }
 
+    /// Where the run under way began, mm past its first centre, and its speed there.
+    fn run_start(&self, model: &TimeModel) -> (u32, u32) {
+        if self.from_arc {
+            (CELL_MM / 2, model.arc_mm_s.min(model.run_mm_s))
+        } else {
+            (0, 0)
+        }
+    }
+
     /// Ends the current run, if any, and settles.
     pub fn stop(&mut self, model: &TimeModel) {
         if self.run > 0 {
-            let run = if self.on_route {
+            let run = if self.from_arc {
+                let (d, v0) = self.run_start(model);
+                segment_ms(
+                    (CELL_MM * self.run).saturating_sub(d),
+                    v0,
+                    0,
+                    model.run_mm_s,
+                    model.accel_mm_s2,
+                    model.brake_mm_s2,
+                )
+            } else if self.on_route {
                 model.route_run_ms(self.run)
             } else {
                 model.run_ms(self.run)
@@ -212,6 +286,7 @@ impl Tally {
             self.stops += 1;
             self.run = 0;
             self.on_route = false;
+            self.from_arc = false;
         }
     }
 
@@ -225,6 +300,52 @@ impl Tally {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_segment_between_speeds_is_its_ramps_and_its_cruise() {
+        // From rest to rest it is the trapezoid.
+        assert_eq!(segment_ms(800, 0, 0, 300, 600, 600), trapezoid_ms(2, 300, 600, 600));
+        assert_eq!(segment_ms(800, 0, 0, 540, 600, 400), trapezoid_ms(2, 540, 600, 400));
+        // At the cruise speed throughout: d / v.
+        assert_eq!(segment_ms(600, 300, 300, 300, 600, 600), 2000);
+        // 600 mm from rest to 300 mm/s at 600 mm/s^2: 0.5 s over 75 mm, 525 mm at 300.
+        assert_eq!(segment_ms(600, 0, 300, 300, 600, 600), 2250);
+        // Too short to reach the cruise: the peak's ramps only (100 mm from 300 to 300 at
+        // 600: a peak of sqrt(300^2 + 600 x 100) = 387).
+        assert_eq!(segment_ms(100, 300, 300, 540, 600, 600), 290);
+    }
+
+    #[test]
+    fn quarter_turns_on_a_route_are_arcs_where_the_model_has_them() {
+        // Two cells, a quarter turn, two cells, a stop: on the spot ...
+        let spot = TimeModel::DEFAULT;
+        let drive = |m: &TimeModel| {
+            let mut t = Tally::default();
+            t.forward_on_route();
+            t.forward_on_route();
+            t.turn(m, 1);
+            t.forward_on_route();
+            t.forward_on_route();
+            t.stop(m);
+            t
+        };
+        let s = drive(&spot);
+        assert_eq!(s.ms, 2 * (spot.route_run_ms(2) + spot.stop_ms) as u64 + 900);
+        // ... and in an arc at 300 mm/s: 600 mm up to the arc's speed (2.25 s), the quarter
+        // circle (1.047 s), 600 mm from it to rest (2.25 s), one stop.
+        let arc = spot.with_arcs(300);
+        let a = drive(&arc);
+        assert_eq!(a.ms, 2250 + 1047 + 2250 + 150);
+        assert_eq!((a.turns90, a.stops), (1, 1));
+        // Exploring (not on a route), or from rest, a turn stays on the spot.
+        let mut t = Tally::default();
+        t.forward();
+        t.turn(&arc, 1);
+        assert_eq!(t.stops, 1);
+        let mut t = Tally::default();
+        t.turn(&arc, 1);
+        assert_eq!(t.ms, 900);
+    }
 
     #[test]
     fn isqrt_is_the_floor_of_the_root() {
