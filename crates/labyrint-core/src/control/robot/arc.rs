@@ -104,6 +104,12 @@ impl Robot {
     #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn begin_arc(&mut self, t: Turn, to_centre: i32) -> State {
         self.arc = None;
+        // The wheels' duties by the feed-forward: `v (1 +- b / 2R)`.
+        let p = &self.params;
+        let v = p.arc_speed_mm_s();
+        let diff = v * p.geometry().track_mm as i32 / (2 * ARC_R_MM);
+        self.arc_duty = (duty_for(p, v + diff), duty_for(p, (v - diff).max(0)));
+        self.v_ref_mm_s = v;
         self.turn_start_mrad = self.yaw_goal_mrad;
         self.turn_target_mrad = self.yaw_goal_mrad + super::turn::quarters(t) * QUARTER_MRAD;
         // The travel since the arc's start.
@@ -150,44 +156,35 @@ impl Robot {
                 return (super::io::stopped(), super::io::stopped());
             }
         }
-        let p = self.params;
         let left = self.state == State::ArcLeft;
         let travel = self.track.s_um.max(0);
-        // The heading the arc has reached, from the travel: um over mm is mrad.
-        let swept = (travel / ARC_R_MM).min(QUARTER_MRAD);
-        let sign = if left { 1 } else { -1 };
-        let theta_ref = self.turn_start_mrad + sign * swept;
+        // The heading the arc has reached, from the travel: um over mm is mrad, and 41 / 8192
+        // is 1 / 200 within 0.1 % (no division on the chip).
+        let swept = ((travel * 41) >> 13).min(QUARTER_MRAD);
+        let theta_ref = self.turn_start_mrad + if left { swept } else { -swept };
         let err = self.track.yaw_mrad - self.turn_target_mrad;
         if travel >= ARC_QUARTER_UM
             && (err.abs() < ARC_DONE_MRAD || travel >= ARC_QUARTER_UM + ARC_OVERRUN_MM * 1000)
         {
             return self.end_arc(travel);
         }
-        // The speed: the arc's, reached at the robot's acceleration (from rest after a
-        // stall's back-off).
-        let v_arc = p.arc_speed_mm_s();
-        let step = (p.accel_mm_s2 as i32 * super::T_S_MS as i32 / 1000).max(1);
-        self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_arc);
-        let v = self.v_ref_mm_s;
-        // Outer and inner wheels while the quarter lasts, then straight.
-        let diff = if travel < ARC_QUARTER_UM {
-            v * p.geometry().track_mm as i32 / (2 * ARC_R_MM)
+        // Outer and inner wheels (the duties [`Robot::begin_arc`] set) while the quarter
+        // lasts, then straight (their mean: the feed-forward is linear in the speed).
+        let (outer, inner) = self.arc_duty;
+        let (outer, inner) = if travel < ARC_QUARTER_UM {
+            (outer, inner)
         } else {
-            0
+            let mean = ((outer as u16 + inner as u16) / 2) as u8;
+            (mean, mean)
         };
-        let (vl, vr) = if left {
-            (v - diff, v + diff)
-        } else {
-            (v + diff, v - diff)
-        };
+        let (l, r) = if left { (inner, outer) } else { (outer, inner) };
         // The gyro holds the arc's heading (u > 0 turns the nose left), twice as stiff as
-        // the heading hold of a straight, on top of the steering trim learnt for the motors'
-        // mismatch.
-        let u = -(2 * p.heading_gain * (self.track.yaw_mrad - theta_ref)) / 1000;
-        let u = (u + (self.trim_acc >> 8)).clamp(-(v_arc / 4), v_arc / 4);
-        let duty = |v: i32| duty_for(&p, v.max(0));
-        let l = (duty(vl) as i32 - u).clamp(0, 255) as u8;
-        let r = (duty(vr) as i32 + u).clamp(0, 255) as u8;
+        // the heading hold of a straight (the hold's law at twice the error), on top of the
+        // steering trim learnt for the motors' mismatch.
+        let u = self.heading_hold(2 * theta_ref - self.track.yaw_mrad, inner.max(outer) / 2)
+            + (self.trim_acc >> 8);
+        let l = (l as i32 - u).clamp(0, 255) as u8;
+        let r = (r as i32 + u).clamp(0, 255) as u8;
         (forward(l), forward(r))
     }
 

@@ -426,7 +426,7 @@ impl Robot {
 
     /// The gyro holding `target`, mrad: the steering, within half of `v` (`u > 0` turns the
     /// nose left).
-    fn heading_hold(&self, target: i32, v: u8) -> i32 {
+    pub(super) fn heading_hold(&self, target: i32, v: u8) -> i32 {
         let err = self.track.yaw_mrad - target;
         (-(self.params.heading_gain * err) / 1000).clamp(-(v as i32) / 2, v as i32 / 2)
     }

@@ -223,6 +223,8 @@ pub struct Robot {
     arc_read: bool,
     /// The decision under way is an arc's follow-up (the turn cell's next motion).
     follow: bool,
+    /// The arc's outer and inner wheel duties.
+    arc_duty: (u8, u8),
     /// The position along the corridor was set since the last arc: by a wall edge, or by a
     /// start from rest on a centre. An arc needs it (one begun from odometry alone after
     /// another arc starts where the last one's error left it).
@@ -272,6 +274,7 @@ impl Robot {
             arc: None,
             arc_read: false,
             follow: false,
+            arc_duty: (0, 0),
             anchored: false,
         }
     }
