@@ -417,6 +417,14 @@ fn robot_rs(robot: Option<&Path>) -> Result<PathBuf, String> {
             "robots/default.toml (built in)".to_string(),
         ),
     };
+    if d.params().arc_turns {
+        // The firmware builds the core without its `arcs` feature (flash): a robot that asks
+        // for arcs would silently turn on the spot.
+        return Err(format!(
+            "{source}: control.arc_turns = true, but the firmware has no arcs (their code does \
+             not fit the flash budget: docs/firmware.md); set it false or leave it out"
+        ));
+    }
     let dir = firmware_dir().join("target");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let path = dir.join("robot.rs");
