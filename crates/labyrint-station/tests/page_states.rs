@@ -19,7 +19,10 @@ fn snake(s: State) -> String {
 #[test]
 fn the_page_names_every_state_in_code_order() {
     let page = include_str!("../page/index.html");
-    let start = page.find("const STATES = [").expect("the page's STATES list") + 16;
+    let start = page
+        .find("const STATES = [")
+        .expect("the page's STATES list")
+        + 16;
     let end = start + page[start..].find(']').expect("the end of STATES");
     let names: Vec<String> = page[start..end]
         .split(',')

@@ -304,8 +304,14 @@ mod tests {
     #[test]
     fn a_segment_between_speeds_is_its_ramps_and_its_cruise() {
         // From rest to rest it is the trapezoid.
-        assert_eq!(segment_ms(800, 0, 0, 300, 600, 600), trapezoid_ms(2, 300, 600, 600));
-        assert_eq!(segment_ms(800, 0, 0, 540, 600, 400), trapezoid_ms(2, 540, 600, 400));
+        assert_eq!(
+            segment_ms(800, 0, 0, 300, 600, 600),
+            trapezoid_ms(2, 300, 600, 600)
+        );
+        assert_eq!(
+            segment_ms(800, 0, 0, 540, 600, 400),
+            trapezoid_ms(2, 540, 600, 400)
+        );
         // At the cruise speed throughout: d / v.
         assert_eq!(segment_ms(600, 300, 300, 300, 600, 600), 2000);
         // 600 mm from rest to 300 mm/s at 600 mm/s^2: 0.5 s over 75 mm, 525 mm at 300.
