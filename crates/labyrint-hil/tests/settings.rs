@@ -29,6 +29,8 @@ struct Seen {
     k_p: Option<i16>,
     k_d: Option<i16>,
     run_speed: Option<u16>,
+    /// Acceleration, braking, turn duty.
+    profile: Option<(u16, u16, u8)>,
     reset_cause: Option<u8>,
 }
 
@@ -79,11 +81,15 @@ impl<'a> Station<'a> {
                             k_p,
                             k_d,
                             run_speed_mm_s,
+                            accel_mm_s2,
+                            brake_mm_s2,
+                            turn_duty,
                             ..
                         } => {
                             self.seen.k_p = Some(k_p);
                             self.seen.k_d = Some(k_d);
                             self.seen.run_speed = Some(run_speed_mm_s);
+                            self.seen.profile = Some((accel_mm_s2, brake_mm_s2, turn_duty));
                         }
                         ToPc::Chip { reset_cause, .. } => self.seen.reset_cause = Some(reset_cause),
                         _ => {}
@@ -119,6 +125,16 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     st.run(Some(ToRobot::SetGains { k_p: 480, k_d: 900 }), 5);
     let s = st.run(Some(ToRobot::SetRunSpeed { mm_s: 500 }), 5);
     assert_eq!(s.run_speed, Some(500), "{s:?}");
+    assert_eq!(s.profile, Some((600, 900, 90)), "{s:?}");
+    let s = st.run(
+        Some(ToRobot::SetProfile {
+            accel_mm_s2: 1200,
+            brake_mm_s2: 1500,
+            turn_duty: 110,
+        }),
+        5,
+    );
+    assert_eq!(s.profile, Some((1200, 1500, 110)), "{s:?}");
     // A byte a tick: the 22-byte block in 0.44 s.
     let s = st.run(Some(ToRobot::SaveSettings), 25);
     assert_eq!(s.source, Some(1), "{s:?}");
@@ -129,6 +145,7 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     assert_eq!(s.source, Some(1), "{s:?}");
     assert_eq!((s.k_p, s.k_d), (Some(480), Some(900)), "{s:?}");
     assert_eq!(s.run_speed, Some(500), "{s:?}");
+    assert_eq!(s.profile, Some((1200, 1500, 110)), "{s:?}");
     // Restore defaults: at once, and after a reset (the saved block erased).
     let s = st.run(Some(ToRobot::RestoreDefaults), 10);
     assert_eq!((s.source, s.k_p), (Some(3), Some(320)), "{s:?}");

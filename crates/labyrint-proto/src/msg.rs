@@ -90,6 +90,15 @@ pub enum ToPc {
         /// Cruise speed on known routes, mm/s (0 in recordings made before it was sent).
         #[cfg_attr(feature = "serde", serde(default))]
         run_speed_mm_s: u16,
+        /// Acceleration, mm/s^2 (0 in recordings made before it was sent).
+        #[cfg_attr(feature = "serde", serde(default))]
+        accel_mm_s2: u16,
+        /// Braking, mm/s^2 (0 in recordings made before it was sent).
+        #[cfg_attr(feature = "serde", serde(default))]
+        brake_mm_s2: u16,
+        /// Duty of the turns on the spot (0 in recordings made before it was sent).
+        #[cfg_attr(feature = "serde", serde(default))]
+        turn_duty: u8,
     },
     /// The robot's side of the link: command frames taken and dropped.
     LinkStats {
@@ -220,6 +229,16 @@ pub enum ToRobot {
         /// mm/s.
         mm_s: u16,
     },
+    /// New acceleration, braking and turn speed (accelerations 100 to 5000 mm/s^2, the duty
+    /// from 10 above the motors' dead band to 255; else refused).
+    SetProfile {
+        /// Acceleration, mm/s^2.
+        accel_mm_s2: u16,
+        /// Braking, mm/s^2.
+        brake_mm_s2: u16,
+        /// Duty of both motors turning on the spot.
+        turn_duty: u8,
+    },
     /// New junction threshold.
     SetJunction {
         /// mm/s.
@@ -335,12 +354,18 @@ impl Wire for ToPc {
                 speed_mm_s,
                 junction_mm_s,
                 run_speed_mm_s,
+                accel_mm_s2,
+                brake_mm_s2,
+                turn_duty,
             } => {
                 w.i16(k_p);
                 w.i16(k_d);
                 w.u16(speed_mm_s);
                 w.u16(run_speed_mm_s);
                 w.u16(junction_mm_s);
+                w.u16(accel_mm_s2);
+                w.u16(brake_mm_s2);
+                w.u8(turn_duty);
             }
             ToPc::LinkStats { rx_ok, rx_dropped } => {
                 w.u16(rx_ok);
@@ -437,6 +462,9 @@ impl Wire for ToPc {
                 speed_mm_s: r.u16()?,
                 run_speed_mm_s: r.u16()?,
                 junction_mm_s: r.u16()?,
+                accel_mm_s2: r.u16()?,
+                brake_mm_s2: r.u16()?,
+                turn_duty: r.u8()?,
             },
             0x07 => ToPc::LinkStats {
                 rx_ok: r.u16()?,
@@ -488,6 +516,7 @@ impl Wire for ToRobot {
             ToRobot::Reboot => 0x8B,
             ToRobot::Brief { .. } => 0x8C,
             ToRobot::SetRunSpeed { .. } => 0x8D,
+            ToRobot::SetProfile { .. } => 0x8E,
         }
     }
 
@@ -505,6 +534,15 @@ impl Wire for ToRobot {
             ToRobot::SetSpeed { mm_s }
             | ToRobot::SetJunction { mm_s }
             | ToRobot::SetRunSpeed { mm_s } => w.u16(mm_s),
+            ToRobot::SetProfile {
+                accel_mm_s2,
+                brake_mm_s2,
+                turn_duty,
+            } => {
+                w.u16(accel_mm_s2);
+                w.u16(brake_mm_s2);
+                w.u8(turn_duty);
+            }
             ToRobot::Brief { goal, cells, side } => {
                 w.u8(cells);
                 for [ahead, right] in goal {
@@ -544,6 +582,11 @@ impl Wire for ToRobot {
             0x8A => ToRobot::RestoreDefaults,
             0x8B => ToRobot::Reboot,
             0x8D => ToRobot::SetRunSpeed { mm_s: r.u16()? },
+            0x8E => ToRobot::SetProfile {
+                accel_mm_s2: r.u16()?,
+                brake_mm_s2: r.u16()?,
+                turn_duty: r.u8()?,
+            },
             0x8C => {
                 let cells = r.u8()?;
                 let mut goal = [[0i8; 2]; 4];

@@ -5,8 +5,9 @@ use crate::crc::crc16;
 use core::marker::PhantomData;
 
 /// The protocol version in every frame (2: the `Chip` frame carries the whole tick, its
-/// overruns and missed ticks, and the frames the chip dropped).
-pub const VERSION: u8 = 4;
+/// overruns and missed ticks, and the frames the chip dropped; 5: `SetProfile`, and `Gains`
+/// carries the acceleration, braking and turn duty).
+pub const VERSION: u8 = 5;
 /// The longest frame before COBS: version, seq, kind, the longest body (33 bytes), CRC.
 pub const MAX_PAYLOAD: usize = 40;
 /// The longest frame on the wire: COBS adds one byte, then the `0x00` delimiter.

@@ -60,13 +60,19 @@ fn to_pc() -> impl Strategy<Value = ToPc> {
             duty_right: v[4],
         }),
         (0u8..32, any::<[u8; 32]>()).prop_map(|(row, bytes)| ToPc::MapRow { row, bytes }),
-        any::<(i16, i16, u16, u16, u16)>().prop_map(
-            |(k_p, k_d, speed_mm_s, junction_mm_s, run_speed_mm_s)| ToPc::Gains {
+        any::<((i16, i16, u16, u16, u16), (u16, u16, u8))>().prop_map(
+            |(
+                (k_p, k_d, speed_mm_s, junction_mm_s, run_speed_mm_s),
+                (accel_mm_s2, brake_mm_s2, turn_duty),
+            )| ToPc::Gains {
                 k_p,
                 k_d,
                 speed_mm_s,
                 junction_mm_s,
                 run_speed_mm_s,
+                accel_mm_s2,
+                brake_mm_s2,
+                turn_duty,
             }
         ),
         any::<(u16, u16)>().prop_map(|(rx_ok, rx_dropped)| ToPc::LinkStats { rx_ok, rx_dropped }),
@@ -117,6 +123,13 @@ fn to_robot() -> impl Strategy<Value = ToRobot> {
         any::<u16>().prop_map(|mm_s| ToRobot::SetSpeed { mm_s }),
         any::<u16>().prop_map(|mm_s| ToRobot::SetJunction { mm_s }),
         any::<u16>().prop_map(|mm_s| ToRobot::SetRunSpeed { mm_s }),
+        any::<(u16, u16, u8)>().prop_map(|(accel_mm_s2, brake_mm_s2, turn_duty)| {
+            ToRobot::SetProfile {
+                accel_mm_s2,
+                brake_mm_s2,
+                turn_duty,
+            }
+        }),
         Just(ToRobot::StartMission),
         Just(ToRobot::PackageLoaded),
         Just(ToRobot::Heartbeat),

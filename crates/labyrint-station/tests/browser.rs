@@ -283,6 +283,19 @@ async fn station_in_headless_chromium() {
         "the robot reports the new run speed",
     )
     .await;
+    // And the profile's sliders the acceleration, the braking and the turn duty.
+    js(
+        &c,
+        "for (const [id, v] of [['accel', 900], ['brake', 1200], ['turn-duty', 100]]) {          const s = document.getElementById(id); s.value = v;          s.dispatchEvent(new Event('input')); } return true;",
+    )
+    .await;
+    wait_for(
+        &c,
+        "const g = window.labyrint.st.gains; return !!g && g.accel_mm_s2 === 900          && g.brake_mm_s2 === 1200 && g.turn_duty === 100          && document.getElementById('turn-duty-reported').textContent === '100'",
+        10,
+        "the robot reports the new profile",
+    )
+    .await;
 
     // The proof, live, once the goal is found: the toggle beside the flood numbers.
     click(&c, "proof").await;

@@ -77,6 +77,7 @@ impl RemoteLink {
         self.reboot
     }
 
+    #[inline(never)] // out of line on the chip: the main loop stays smaller
     fn apply(&mut self, cmd: ToRobot, robot: &mut Robot) {
         robot.link_heard();
         let mut p = *robot.params();
@@ -112,7 +113,23 @@ impl RemoteLink {
                 p.run_speed_mm_s = mm_s as u32;
                 robot.set_params(p);
             }
-            ToRobot::SetGains { .. } | ToRobot::SetSpeed { .. } | ToRobot::SetRunSpeed { .. } => {}
+            ToRobot::SetProfile {
+                accel_mm_s2,
+                brake_mm_s2,
+                turn_duty,
+            } if Params::ACCEL_MM_S2.contains(&(accel_mm_s2 as u32))
+                && Params::ACCEL_MM_S2.contains(&(brake_mm_s2 as u32))
+                && p.turn_duty_range().contains(&turn_duty) =>
+            {
+                p.accel_mm_s2 = accel_mm_s2 as u32;
+                p.brake_mm_s2 = brake_mm_s2 as u32;
+                p.turn_duty = turn_duty;
+                robot.set_params(p);
+            }
+            ToRobot::SetGains { .. }
+            | ToRobot::SetSpeed { .. }
+            | ToRobot::SetRunSpeed { .. }
+            | ToRobot::SetProfile { .. } => {}
             ToRobot::SetJunction { mm_s } => {
                 p.junction_mm_s = mm_s as u32;
                 robot.set_params(p);
@@ -298,6 +315,11 @@ impl PcLink for RemoteLink {
                     speed_mm_s: gains.2,
                     junction_mm_s: gains.3,
                     run_speed_mm_s: gains.4,
+                    // (A new profile shows within the half second of the frame's period:
+                    // compared for a change too, it cost the chip 208 B of flash.)
+                    accel_mm_s2: p.accel_mm_s2.min(u16::MAX as u32) as u16,
+                    brake_mm_s2: p.brake_mm_s2.min(u16::MAX as u32) as u16,
+                    turn_duty: p.turn_duty,
                 },
                 &mut send,
             );
@@ -421,9 +443,32 @@ mod tests {
         send(&mut link, &mut robot, &ToRobot::SetRunSpeed { mm_s: 540 });
         assert_eq!(robot.params().run_speed_mm_s, 540);
         send(&mut link, &mut robot, &ToRobot::SetRunSpeed { mm_s: 460 });
+        // The profile: accelerations 100 to 5000 mm/s^2, the turn duty from 30 (10 above
+        // the dead band of 20) to 255.
+        send(
+            &mut link,
+            &mut robot,
+            &ToRobot::SetProfile {
+                accel_mm_s2: 1200,
+                brake_mm_s2: 100,
+                turn_duty: 30,
+            },
+        );
         let kept = *robot.params();
         assert_eq!(kept.run_speed_mm_s, 460);
+        assert_eq!(
+            (kept.accel_mm_s2, kept.brake_mm_s2, kept.turn_duty),
+            (1200, 100, 30)
+        );
+        let profile = |accel_mm_s2, brake_mm_s2, turn_duty| ToRobot::SetProfile {
+            accel_mm_s2,
+            brake_mm_s2,
+            turn_duty,
+        };
         for bad in [
+            profile(99, 900, 90),
+            profile(600, 5001, 90),
+            profile(600, 900, 29),
             ToRobot::SetRunSpeed { mm_s: 449 },
             ToRobot::SetRunSpeed { mm_s: 541 },
             ToRobot::SetSpeed { mm_s: 20 },

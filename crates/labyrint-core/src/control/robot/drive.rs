@@ -59,7 +59,12 @@ const SQUARE_MRAD: i32 = 100;
 /// 64-bit products cost the chip's flash a library routine.
 #[inline(never)] // out of line on the chip: see `control::robot`
 pub(super) fn run_limit(run: i32, brake: i32, to_end: i32, v_end: i32, v_ref: i32) -> i32 {
-    let v_end = v_end.clamp(0, run.max(0)) as u32;
+    // (Without arcs, the firmware's build, no straight ends at a speed.)
+    let v_end = if cfg!(feature = "arcs") {
+        v_end.clamp(0, run.max(0)) as u32
+    } else {
+        0
+    };
     let room = v_end * v_end + 2 * brake.max(0) as u32 * to_end.max(0) as u32;
     let v = (v_ref.max(0) + 40).min(run).max(0) as u32;
     if v * v <= room {
@@ -113,7 +118,10 @@ impl Robot {
         tele.junction = (jl.is_some(), jr.is_some());
         // A wall edge stands on the boundary halfway to the next centre.
         for e in [jl, jr].into_iter().flatten() {
-            self.anchored |= self.track.wall_edge(e, cell, self.params.geometry());
+            let taken = self.track.wall_edge(e, cell, self.params.geometry());
+            if cfg!(feature = "arcs") {
+                self.anchored |= taken;
+            }
         }
         // The wall ahead puts the robot farther along, if the odometry lags; not past the
         // reading point of a cell not read yet.
@@ -149,10 +157,12 @@ impl Robot {
         let poll = if !self.decided
             && s >= read_at
             && self.state != State::Stop
-            && self.planning.is_none()
+            && (!cfg!(feature = "arcs") || self.planning.is_none())
         {
             self.decided = true;
-            self.arc_read = arc_read;
+            if cfg!(feature = "arcs") {
+                self.arc_read = arc_read;
+            }
             self.cell_reached();
             let (bl, br) = self.unseen_sides();
             let (al, ar) = self.askew_pairs(f.side_mm);
@@ -189,7 +199,7 @@ impl Robot {
         };
         if let (Some(Poll::Ready(r)), Some(obs)) = (poll, self.planning) {
             self.planning = None;
-            let arc_read = core::mem::take(&mut self.arc_read);
+            let arc_read = cfg!(feature = "arcs") && core::mem::take(&mut self.arc_read);
             match r {
                 Ok(Motion::Forward) => {
                     tele.decision = Some((obs, Motion::Forward));

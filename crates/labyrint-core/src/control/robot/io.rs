@@ -77,6 +77,14 @@ impl Params {
         let top = self.full_speed_mm_s.min(*Self::SPEED_MM_S.end()) * 9 / 10;
         self.speed_mm_s..=top.max(self.speed_mm_s)
     }
+    /// The accelerations and brakings a user may set, mm/s^2 (as a robot description and
+    /// the command line).
+    pub const ACCEL_MM_S2: core::ops::RangeInclusive<u32> = 100..=5000;
+    /// The turn duties this robot may be set to: from 10 above its motors' dead band (below
+    /// it a turn on the spot barely moves) to 255.
+    pub fn turn_duty_range(&self) -> core::ops::RangeInclusive<u8> {
+        self.dead_duty.saturating_add(10)..=255
+    }
     /// The K_P a user may set, Q8 (as the station's slider).
     pub const K_P: core::ops::RangeInclusive<i16> = 0..=1200;
     /// The K_D a user may set, Q8 (as the station's slider).

@@ -465,7 +465,7 @@ impl Robot {
                 // `straight` cells on, one of them this segment's.
                 self.run_end = self.mission.straight().saturating_sub(1);
                 self.track.s_um = core::mem::take(&mut self.along_um);
-                self.anchored = true;
+                self.anchored = cfg!(feature = "arcs");
                 self.lone_open_um = [0; 2];
                 self.decided = false;
                 self.junction.reset();
