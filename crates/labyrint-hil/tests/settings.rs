@@ -132,7 +132,8 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
             brake_mm_s2: 1500,
             turn_duty: 110,
         }),
-        5,
+        // A new profile is reported with the next periodic `Gains` (every 25 ticks).
+        30,
     );
     assert_eq!(s.profile, Some((1200, 1500, 110)), "{s:?}");
     // A byte a tick: the 22-byte block in 0.44 s.
