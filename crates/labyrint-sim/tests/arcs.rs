@@ -90,3 +90,49 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
         assert!(seen.contains(&t), "{t:?} never happened; seen {seen:?}");
     }
 }
+
+/// The same mazes and seeds with the known routes run at 540 mm/s (9/10 of the motors' top
+/// speed) into the arcs: every run clean on a true shortest path, missions 157.8 s on average
+/// (measured 2026-12-21), junction edges 15 missed and 8 invented. The steering trim the
+/// straights learnt at their duty goes into the arcs scaled to theirs; unscaled, the left
+/// arcs ran wide and 246 edges were missed.
+#[test]
+fn arcs_after_fast_straights_keep_the_junction_edges() {
+    let (mut missed, mut invented, mut total_s, mut n) = (0, 0, 0.0, 0.0);
+    for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
+        for seed in 1..=3 {
+            let mut cfg = Config {
+                seed,
+                mismatch: 0.10,
+                ..Config::default()
+            };
+            cfg.params.arc_turns = true;
+            cfg.params.run_speed_mm_s = 540;
+            let r = run(&maze, &cfg);
+            let what = format!("{name} seed {seed}");
+            assert!(
+                r.completed && r.collisions == 0 && on_shortest(&maze, &r),
+                "{what}: {} contacts, {:?}",
+                r.collisions,
+                r.failure
+            );
+            missed += r.junctions_missed;
+            invented += r.junctions_false;
+            total_s += r.mission_s();
+            n += 1.0;
+        }
+    }
+    let mean = total_s / n;
+    eprintln!(
+        "arcs at run speed 540: mean {mean:.1} s, edges {missed} missed, {invented} invented"
+    );
+    assert!(mean <= 160.0, "mean mission {mean:.1} s, documented 157.8");
+    assert!(
+        missed <= 15,
+        "{missed} junction edges missed, documented 15"
+    );
+    assert!(
+        invented <= 8,
+        "{invented} junction edges invented, documented 8"
+    );
+}

@@ -109,6 +109,12 @@ impl Robot {
         let v = p.arc_speed_mm_s();
         let diff = v * p.geometry().track_mm as i32 / (2 * ARC_R_MM);
         self.arc_duty = (duty_for(p, v + diff), duty_for(p, (v - diff).max(0)));
+        // The steering trim, learnt on the straights at their duty (the run speed's on a
+        // route), at the arc's: the motors' mismatch is a gain, its trim in proportion to the
+        // duty (at a run speed of 540 the trim of the straights turned the left arcs 50 mm
+        // wide).
+        let run = duty_for(p, p.run_speed_mm_s as i32).max(1) as i32;
+        self.arc_trim = ((self.trim_acc >> 8) * duty_for(p, v) as i32 / run) as i16;
         self.v_ref_mm_s = v;
         self.turn_start_mrad = self.yaw_goal_mrad;
         self.turn_target_mrad = self.yaw_goal_mrad + super::turn::quarters(t) * QUARTER_MRAD;
@@ -180,9 +186,9 @@ impl Robot {
         let (l, r) = if left { (inner, outer) } else { (outer, inner) };
         // The gyro holds the arc's heading (u > 0 turns the nose left), twice as stiff as
         // the heading hold of a straight (the hold's law at twice the error), on top of the
-        // steering trim learnt for the motors' mismatch.
+        // steering trim scaled to the arc's duty ([`Robot::begin_arc`]).
         let u = self.heading_hold(2 * theta_ref - self.track.yaw_mrad, inner.max(outer) / 2)
-            + (self.trim_acc >> 8);
+            + self.arc_trim as i32;
         let l = (l as i32 - u).clamp(0, 255) as u8;
         let r = (r as i32 + u).clamp(0, 255) as u8;
         (forward(l), forward(r))

@@ -223,8 +223,9 @@ pub struct Robot {
     arc_read: bool,
     /// The decision under way is an arc's follow-up (the turn cell's next motion).
     follow: bool,
-    /// The arc's outer and inner wheel duties.
+    /// The arc's outer and inner wheel duties, and its steering trim.
     arc_duty: (u8, u8),
+    arc_trim: i16,
     /// The position along the corridor was set since the last arc: by a wall edge, or by a
     /// start from rest on a centre. An arc needs it (one begun from odometry alone after
     /// another arc starts where the last one's error left it).
@@ -275,6 +276,7 @@ impl Robot {
             arc_read: false,
             follow: false,
             arc_duty: (0, 0),
+            arc_trim: 0,
             anchored: false,
         }
     }
