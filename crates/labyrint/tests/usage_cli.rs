@@ -477,6 +477,11 @@ fn acceleration_braking_and_turn_duty_are_checked_and_shown() {
         ("--brake", "5001", "5001 is out of range: 100 to 5000"),
         ("--turn-duty", "29", "--turn-duty 29: from 30"),
         ("--turn-duty", "256", "256 is out of range"),
+        (
+            "--turns",
+            "round",
+            "invalid value 'round' for '--turns <TURNS>'",
+        ),
     ] {
         for cmd in ["run", "contest", "faults"] {
             let out = labyrint(&[cmd, flag, bad]);
@@ -512,6 +517,19 @@ fn acceleration_braking_and_turn_duty_are_checked_and_shown() {
     // A faster profile is a faster mission than the defaults (the same maze and seed).
     let slow = labyrint(&["run", "--json"]);
     let slow: serde_json::Value = serde_json::from_slice(&slow.stdout).unwrap();
+    assert_eq!(slow["turns"], "spot");
+    // Arcs on the known routes: shown, and a shorter delivery on the same route.
+    let arc = labyrint(&["run", "--turns", "arc", "--json"]);
+    assert!(arc.status.success(), "{}", text(&arc.stderr));
+    let arc: serde_json::Value = serde_json::from_slice(&arc.stdout).unwrap();
+    assert_eq!(arc["turns"], "arc");
+    assert_eq!(arc["route_cells"], slow["route_cells"]);
+    assert!(
+        arc["phases"]["deliver"].as_f64() < slow["phases"]["deliver"].as_f64(),
+        "{} against {}",
+        arc["phases"],
+        slow["phases"]
+    );
     assert!(
         json["mission_time_s"].as_f64() < slow["mission_time_s"].as_f64(),
         "{} against {}",
