@@ -461,6 +461,10 @@ impl Robot {
     /// The state that carries out `motion` from rest on a centre.
     fn start_motion(&mut self, motion: Motion) -> State {
         self.eased = false;
+        if cfg!(feature = "arcs") {
+            // From rest: no arc is waiting (a mode change or a stall may have left one).
+            self.arc = None;
+        }
         match motion {
             Motion::Forward => {
                 // From rest on the centre of the decision's cell: its straight ends
