@@ -158,13 +158,29 @@ pub(crate) fn problems(d: &Description) -> Vec<(String, String)> {
             (c.speed_mm_s.into(), (m.top_speed_mm_s * 9 / 10).into()),
             " (from the exploring speed to 9/10 of the motors' top speed: the rest for the PD law)",
         ),
-        within("control.accel_mm_s2", c.accel_mm_s2, (100, 5000), ""),
-        within("control.brake_mm_s2", c.brake_mm_s2, (100, 5000), ""),
+        within(
+            "control.accel_mm_s2",
+            c.accel_mm_s2,
+            ends(Params::ACCEL_MM_S2),
+            "",
+        ),
+        within(
+            "control.brake_mm_s2",
+            c.brake_mm_s2,
+            ends(Params::ACCEL_MM_S2),
+            "",
+        ),
         within("control.junction_mm_s", c.junction_mm_s, (500, 20_000), ""),
         within(
             "control.turn_duty",
             c.turn_duty,
-            ((i64::from(m.dead_duty) + 10).min(255), 255),
+            ends(
+                Params {
+                    dead_duty: m.dead_duty.min(255) as u8,
+                    ..Params::default()
+                }
+                .turn_duty_range(),
+            ),
             " (above the motors' dead band)",
         ),
         within("control.heading_gain", c.heading_gain, (0, 5000), ""),

@@ -4,16 +4,22 @@
 //! the deliveries shorter, and the junction detector as good.
 
 use labyrint_core::control::robot::State;
-use labyrint_maze::Maze;
 use labyrint_sim::physics::{run, Config, PhysicsRun};
 
 mod common;
-use common::mazes;
+use common::{mazes, on_shortest};
 
-fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
-    r.route.first() == Some(&maze.start())
-        && r.route.last() == Some(&maze.goal())
-        && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
+/// `r` completed without a contact on a true shortest path, with no false proof and not by
+/// the time limit.
+fn assert_clean(maze: &labyrint_maze::Maze, r: &PhysicsRun, what: &str) {
+    assert!(
+        r.completed && r.collisions == 0 && on_shortest(maze, r),
+        "{what}: {} contacts, {:?}, route {} cells",
+        r.collisions,
+        r.failure,
+        r.route.len().saturating_sub(1)
+    );
+    assert!(!r.false_proof && !r.timed_out, "{what}");
 }
 
 /// The physics rows' mazes (`tsea56/`, `handmade/`), three seeds, +-10 % mismatch, the
@@ -37,14 +43,7 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
             arc.params.arc_turns = true;
             let (s, a) = (run(&maze, &spot), run(&maze, &arc));
             let what = format!("{name} seed {seed}");
-            assert!(
-                a.completed && a.collisions == 0 && on_shortest(&maze, &a),
-                "{what}: {} contacts, {:?}, route {} cells",
-                a.collisions,
-                a.failure,
-                a.route.len().saturating_sub(1)
-            );
-            assert!(!a.false_proof && !a.timed_out, "{what}");
+            assert_clean(&maze, &a, &what);
             assert_eq!(a.route, s.route, "{what}: another route than the spot's");
             spot_s += s.mission_s();
             arc_s += a.mission_s();
@@ -109,13 +108,7 @@ fn arcs_after_fast_straights_keep_the_junction_edges() {
             cfg.params.arc_turns = true;
             cfg.params.run_speed_mm_s = 540;
             let r = run(&maze, &cfg);
-            let what = format!("{name} seed {seed}");
-            assert!(
-                r.completed && r.collisions == 0 && on_shortest(&maze, &r),
-                "{what}: {} contacts, {:?}",
-                r.collisions,
-                r.failure
-            );
+            assert_clean(&maze, &r, &format!("{name} seed {seed}"));
             missed += r.junctions_missed;
             invented += r.junctions_false;
             total_s += r.mission_s();

@@ -2,18 +2,12 @@
 
 use labyrint_core::control::robot::State;
 use labyrint_core::{StopRule, Strategy, TimeModel};
-use labyrint_maze::{parse_file, Maze};
+use labyrint_maze::parse_file;
 use labyrint_sim::physics::ir::IrTiming;
-use labyrint_sim::physics::{run, Config, PhysicsRun};
+use labyrint_sim::physics::{run, Config};
 
 mod common;
-use common::{corpus, mazes};
-
-fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
-    r.route.first() == Some(&maze.start())
-        && r.route.last() == Some(&maze.goal())
-        && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
-}
+use common::{corpus, mazes, on_shortest};
 
 /// The physics table of docs/physics.md, one row: every `tsea56/` and `handmade/` maze,
 /// default noise and the default random placement in the start square, five seeds each, at

@@ -50,6 +50,20 @@ async fn js(c: &Client, script: &str) -> Value {
     c.execute(script, vec![]).await.expect(script)
 }
 
+/// Moves the page's sliders (id, value) as a user would: each set and its `input` event sent.
+async fn slide(c: &Client, sliders: &[(&str, u32)]) {
+    for (id, v) in sliders {
+        js(
+            c,
+            &format!(
+                "const s = document.getElementById('{id}'); s.value = {v}; \
+                 s.dispatchEvent(new Event('input')); return true;"
+            ),
+        )
+        .await;
+    }
+}
+
 /// Clicks the page's element with id `id`.
 async fn click(c: &Client, id: &str) {
     c.find(Locator::Id(id))
@@ -254,12 +268,7 @@ async fn station_in_headless_chromium() {
     .await;
 
     // 3. A gain slider changes the gain the robot reports.
-    js(
-        &c,
-        "const s = document.getElementById('kp'); s.value = 512; \
-         s.dispatchEvent(new Event('input')); return true;",
-    )
-    .await;
+    slide(&c, &[("kp", 512)]).await;
     wait_for(
         &c,
         "return window.labyrint.st.gains && window.labyrint.st.gains.k_p === 512 \
@@ -269,12 +278,7 @@ async fn station_in_headless_chromium() {
     )
     .await;
     // And the run speed slider the run speed (from the cruise speed to 540 mm/s).
-    js(
-        &c,
-        "const s = document.getElementById('run-speed'); s.value = 450; \
-         s.dispatchEvent(new Event('input')); return true;",
-    )
-    .await;
+    slide(&c, &[("run-speed", 450)]).await;
     wait_for(
         &c,
         "return window.labyrint.st.gains && window.labyrint.st.gains.run_speed_mm_s === 450 \
@@ -284,14 +288,12 @@ async fn station_in_headless_chromium() {
     )
     .await;
     // And the profile's sliders the acceleration, the braking and the turn duty.
-    js(
-        &c,
-        "for (const [id, v] of [['accel', 900], ['brake', 1200], ['turn-duty', 100]]) {          const s = document.getElementById(id); s.value = v;          s.dispatchEvent(new Event('input')); } return true;",
-    )
-    .await;
+    slide(&c, &[("accel", 900), ("brake", 1200), ("turn-duty", 100)]).await;
     wait_for(
         &c,
-        "const g = window.labyrint.st.gains; return !!g && g.accel_mm_s2 === 900          && g.brake_mm_s2 === 1200 && g.turn_duty === 100          && document.getElementById('turn-duty-reported').textContent === '100'",
+        "const g = window.labyrint.st.gains; return !!g && g.accel_mm_s2 === 900 \
+         && g.brake_mm_s2 === 1200 && g.turn_duty === 100 \
+         && document.getElementById('turn-duty-reported').textContent === '100'",
         10,
         "the robot reports the new profile",
     )

@@ -174,8 +174,8 @@ impl ProfileArgs {
         p.accel_mm_s2 = self.accel.unwrap_or(p.accel_mm_s2);
         p.brake_mm_s2 = self.brake.unwrap_or(p.brake_mm_s2);
         if let Some(d) = self.turn_duty {
-            let low = p.dead_duty.saturating_add(10);
-            if d < low {
+            let low = *p.turn_duty_range().start();
+            if !p.turn_duty_range().contains(&d) {
                 return Err(format!(
                     "--turn-duty {d}: from {low} (10 above robot {robot:?}'s dead band of {}) to 255",
                     p.dead_duty

@@ -76,8 +76,8 @@ pub fn speed(s: &str) -> Result<u32, String> {
 }
 
 /// The accelerations and brakings a robot may be set to, mm/s^2: a robot file's range
-/// (`labyrint robot check`).
-pub const ACCEL_MM_S2: RangeInclusive<u32> = 100..=5000;
+/// (`labyrint robot check`), the station's.
+pub const ACCEL_MM_S2: RangeInclusive<u32> = Params::ACCEL_MM_S2;
 
 /// `--accel`, `--brake` (mm/s^2), in [`ACCEL_MM_S2`].
 pub fn accel(s: &str) -> Result<u32, String> {

@@ -5,7 +5,16 @@ use labyrint_core::{Heading, Mission, Motion};
 use labyrint_maze::{parse_file, Maze};
 use labyrint_sim::cell::Run;
 use labyrint_sim::goal::Briefing;
+use labyrint_sim::physics::PhysicsRun;
 use std::path::{Path, PathBuf};
+
+/// Whether a physics run delivered from the start to the goal on a true shortest path.
+#[allow(dead_code)] // not every test crate that shares this module runs the physics
+pub fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
+    r.route.first() == Some(&maze.start())
+        && r.route.last() == Some(&maze.goal())
+        && (r.route.len() - 1) as u32 == maze.shortest_path().unwrap()
+}
 
 /// The corpus folder.
 pub fn corpus() -> PathBuf {
