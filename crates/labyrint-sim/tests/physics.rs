@@ -399,3 +399,21 @@ fn fast_known_routes_keep_the_loop_as_tuned() {
         assert!(on_shortest(&maze, &r), "{name}");
     }
 }
+
+/// The detector runs while the robot brakes to a centre, so an edge a side sensor passes
+/// just before the brake is found in it, a sample or more later. At 400 mm/s the brake
+/// begins some 120 mm before the centre, where the rear sensors pass the cell's entry: the
+/// scoring once dropped those detections with the brake and counted 17 edges missed over
+/// the physics rows' 195 runs, one of them this run's.
+#[test]
+fn edges_found_while_braking_are_scored() {
+    let maze = parse_file(&corpus().join("tsea56/tsea56-006.maze")).unwrap();
+    let mut cfg = Config {
+        mismatch: 0.10,
+        ..Config::default()
+    };
+    cfg.params.speed_mm_s = 400;
+    let r = run(&maze, &cfg);
+    assert!(r.completed, "{:?}", r.failure);
+    assert_eq!(r.junctions_missed, 0, "of {}", r.junctions_true);
+}

@@ -31,6 +31,13 @@ fn driving(s: State) -> bool {
     )
 }
 
+/// Rolling straight along a corridor, braking to a centre included: the junction detector
+/// runs in all of these, so the wall edges its side sensors pass are scored in all of them
+/// (an edge passed just before the brake is detected in it, a sample or more later).
+fn rolling(s: State) -> bool {
+    driving(s) || s == State::Stop
+}
+
 impl Scoring {
     /// A run starting with the body here, its IR units timed and shaped by `timing`: the
     /// truth follows their beam, and a detection may come up to [`IrTiming::lag_samples`]
@@ -60,11 +67,14 @@ impl Scoring {
         if !driving(state) || state != last_state && !driving(last_state) {
             self.straight_since = (body.x, body.y);
         }
-        if !driving(state) {
+        if rolling(state) {
+            self.edges.sample(maze, body, sample, junction);
+        } else {
             self.edges.pause();
+        }
+        if !driving(state) {
             return;
         }
-        self.edges.sample(maze, body, sample, junction);
         let axis = (body.a / std::f64::consts::FRAC_PI_2).round() * std::f64::consts::FRAC_PI_2;
         let (row, col) = cell_at(body.x, body.y);
         let (cx, cy) = (col as f64 * CELL_M + 0.2, -(row as f64 * CELL_M + 0.2));
