@@ -84,6 +84,7 @@ impl JunctionDetector {
 
     /// Takes one sample `[x_v1, x_v2, x_h1, x_h2]`; returns the edges passed on each side
     /// (left, right) when `Dx_v` or `Dx_h` exceeds `threshold_mm_s`.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub fn update(
         &mut self,
         side_mm: [u16; 4],
