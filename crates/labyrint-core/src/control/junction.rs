@@ -90,6 +90,8 @@ impl JunctionDetector {
         side_mm: [u16; 4],
         threshold_mm_s: u32,
     ) -> (Option<Edge>, Option<Edge>) {
+        // Held within 16 m (no sensor reads farther), the pairs' differences fit in an i16.
+        let side_mm = side_mm.map(|x| x.min(READING_MAX_MM));
         let Some(prev) = self.prev.replace(side_mm) else {
             return (None, None);
         };
@@ -104,45 +106,11 @@ impl JunctionDetector {
                 self.off_level[i] += 1;
             }
         }
-        let s = side_mm.map(|x| x as i32);
-        // Of the last sample and the last two, the one that moved the pair's difference more.
-        let pair = |a: usize, b: usize| {
-            let dx = s[a] - s[b];
-            let one = prev.map(|x| x as i32);
-            let two = before.map(|x| x as i32);
-            let (d1, d2) = (
-                (dx - (one[a] - one[b])).abs(),
-                (dx - (two[a] - two[b])).abs(),
-            );
-            if d2 > d1 {
-                (d2, two)
-            } else {
-                (d1, one)
-            }
-        };
-        // mm per sample to mm/s: a multiplication (`T_S_MS` divides 1000).
-        let rate = |d: i32| d.unsigned_abs() * (1000 / T_S_MS);
-        let (left_d, left_p) = pair(0, 1);
-        let (right_d, right_p) = pair(2, 3);
-        self.rates = (rate(left_d), rate(right_d));
-        // Which sensor of the pair moved more, and which way.
         let ramps = self.off_level;
-        let edge = |p: [i32; 4], left: bool, a: usize, b: usize, front_index: usize| {
-            let (da, db) = (s[a] - p[a], s[b] - p[b]);
-            let (jump, idx) = if da.abs() >= db.abs() {
-                (da, a)
-            } else {
-                (db, b)
-            };
-            Edge {
-                left,
-                front: idx == front_index,
-                wall_begins: jump < 0,
-                ramp: ramps[idx].saturating_sub(1),
-            }
-        };
-        let fire = |rate: u32, hold: &mut u8| {
-            if *hold > 0 {
+        let side = |left: bool, a: usize, b: usize, front_index: usize, hold: &mut u8| {
+            let (d, p) = pair_jump(&side_mm, &prev, &before, a, b);
+            let rate = d as u32 * (1000 / T_S_MS);
+            let fired = if *hold > 0 {
                 *hold -= 1;
                 false
             } else if rate > threshold_mm_s {
@@ -150,18 +118,84 @@ impl JunctionDetector {
                 true
             } else {
                 false
-            }
+            };
+            (
+                rate,
+                fired.then(|| edge(&side_mm, p, &ramps, left, (a, b), front_index)),
+            )
         };
-        let left = fire(self.rates.0, &mut self.hold.0).then(|| edge(left_p, true, 0, 1, 0));
+        let (left_rate, left) = side(true, 0, 1, 0, &mut self.hold.0);
         // Right side: x_h1 is the rear sensor, x_h2 the front one (see `sensor`).
-        let right = fire(self.rates.1, &mut self.hold.1).then(|| edge(right_p, false, 2, 3, 3));
+        let (right_rate, right) = side(false, 2, 3, 3, &mut self.hold.1);
+        self.rates = (left_rate, right_rate);
         (left, right)
+    }
+}
+
+/// Readings are held to this, mm.
+const READING_MAX_MM: u16 = 16_000;
+
+/// Of the last sample and the last two, the one that moved pair `(a, b)`'s difference more:
+/// by how much (mm) and that sample's readings.
+fn pair_jump<'a>(
+    s: &[u16; 4],
+    one: &'a [u16; 4],
+    two: &'a [u16; 4],
+    a: usize,
+    b: usize,
+) -> (u16, &'a [u16; 4]) {
+    let diff = |x: &[u16; 4]| x[a] as i16 - x[b] as i16;
+    let dx = diff(s);
+    let (d1, d2) = (
+        (dx - diff(one)).unsigned_abs(),
+        (dx - diff(two)).unsigned_abs(),
+    );
+    if d2 > d1 {
+        (d2, two)
+    } else {
+        (d1, one)
+    }
+}
+
+/// The edge on pair `(a, b)` against the readings `p` it jumped from: which sensor of the
+/// pair moved more, and which way.
+fn edge(
+    s: &[u16; 4],
+    p: &[u16; 4],
+    ramps: &[u8; 4],
+    left: bool,
+    (a, b): (usize, usize),
+    front: usize,
+) -> Edge {
+    let (da, db) = (s[a] as i16 - p[a] as i16, s[b] as i16 - p[b] as i16);
+    let (jump, idx) = if da.unsigned_abs() >= db.unsigned_abs() {
+        (da, a)
+    } else {
+        (db, b)
+    };
+    Edge {
+        left,
+        front: idx == front,
+        wall_begins: jump < 0,
+        ramp: ramps[idx].saturating_sub(1),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Readings of any value (a corrupted frame) do not overflow the i16 differences: they
+    /// are held within 16 m, where a jump is still an edge.
+    #[test]
+    fn readings_out_of_any_range_do_not_overflow() {
+        let mut j = JunctionDetector::default();
+        let t = DEFAULT_THRESHOLD_MM_S;
+        j.update([0, u16::MAX, 0, u16::MAX], t);
+        let (l, r) = j.update([u16::MAX, 0, u16::MAX, 0], t);
+        assert!(l.is_some() && r.is_some());
+        assert_eq!(j.rates.0, 2 * READING_MAX_MM as u32 * 50);
+    }
 
     #[test]
     fn a_jump_split_over_two_samples_is_one_edge() {

@@ -29,7 +29,7 @@
 //! firmware's loop they made its code 6 KB larger (100.8 KB, over the 96 KB flash budget);
 //! out of line, 94.8 KB, and the step's worst case 19,430 cycles of its 20,000 (97.8 KB and
 //! 19,621 with the wall ahead's correction and the unsure sides). The junction detector's
-//! update is out of line too: inlined, it took 2.5 KB of flash and 560 cycles of the step
+//! update is out of line too: inlined, it took 2.9 KB of flash and 560 cycles of the step
 //! (98,192 B and 19,890 cycles; out of line, 95,236 B and 19,332).
 
 mod anchor;
