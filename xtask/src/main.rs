@@ -11,10 +11,11 @@
 //! - `firmware [--json] [--robot FILE]`: builds the firmware ELF for the robot description
 //!   `FILE` (the built-in `robots/default.toml` if left out: its settings and geometry
 //!   compiled in as constants, see `labyrint-core`'s `build.rs`) (and the benchmark ELF, and the firmware with
-//!   the test-only feature `inject-overrun` as profile `inject`), prints `avr-size` and checks
-//!   the budgets: flash <= 96 KB, `.data + .bss` <= 6 KB; fails when `avr-size` fails or prints
-//!   what it cannot read (`AVR_SIZE` names another program). `--json` prints `flash_bytes`
-//!   and `data_bss_bytes`.
+//!   the test-only feature `inject-overrun` as profile `inject`, and the same robot turning in
+//!   arcs with feature `arcs` as profile `arcs`), prints `avr-size` and checks the budgets:
+//!   flash <= 96 KB (the arcs' firmware too), `.data + .bss` <= 6 KB; fails when `avr-size`
+//!   fails or prints what it cannot read (`AVR_SIZE` names another program). `--json` prints
+//!   `flash_bytes`, `data_bss_bytes` and `flash_with_arcs_bytes`.
 //! - `avr-bench [--json] [--decisions] [--budget KEY=CYCLES]`: runs the cycle benchmarks on the
 //!   simulated chip (simavr, 20 MHz) and the firmware's whole tick over a mission; fails when a
 //!   budget is broken or a measurement is missing; `--decisions` lists the cycles of every
@@ -309,7 +310,7 @@ fn avr_check() -> Result<(), String> {
     let fw = root().join("firmware");
     eprintln!("+ /usr/bin/cargo build --release -p core-check (avr-none, atmega1284p)");
     // The built-in robot compiled in, as for the firmware (the core is then built once).
-    let robot_rs = robot_rs(None)?;
+    let (robot_rs, _) = robot_rs(None, false)?;
     let status = debian_cargo(&fw)
         .env("LABYRINT_ROBOT_RS", &robot_rs)
         .args(["build", "--release", "-p", "core-check"])
@@ -405,9 +406,13 @@ fn firmware_cmd(args: &[String]) -> Result<(), String> {
 }
 
 /// The robot the firmware is built for, as the Rust constants `labyrint-core`'s build script
-/// compiles in (`LABYRINT_ROBOT_RS`): written to `firmware/target/robot.rs`.
-fn robot_rs(robot: Option<&Path>) -> Result<PathBuf, String> {
-    let (d, source) = match robot {
+/// compiles in (`LABYRINT_ROBOT_RS`): written to `firmware/target/robot.rs`, or with
+/// `with_arcs` the same robot turning in arcs to `robot-arcs.rs`. Also whether the robot
+/// turns in arcs (`control.arc_turns`): the firmware is then built with its `arcs` feature,
+/// which the built-in robot goes without (3.9 KB of flash left for what comes next rather
+/// than 48 B).
+fn robot_rs(robot: Option<&Path>, with_arcs: bool) -> Result<(PathBuf, bool), String> {
+    let (mut d, source) = match robot {
         Some(p) => (
             labyrint_robot::Description::load(p).map_err(|e| e.to_string())?,
             p.display().to_string(),
@@ -417,28 +422,29 @@ fn robot_rs(robot: Option<&Path>) -> Result<PathBuf, String> {
             "robots/default.toml (built in)".to_string(),
         ),
     };
-    if d.params().arc_turns {
-        // The firmware builds the core without its `arcs` feature (flash): a robot that asks
-        // for arcs would silently turn on the spot.
-        return Err(format!(
-            "{source}: control.arc_turns = true, but the firmware has no arcs (their code does \
-             not fit the flash budget: docs/firmware.md); set it false or leave it out"
-        ));
+    if with_arcs {
+        d.control.arc_turns = Some(true);
     }
+    let arcs = d.params().arc_turns;
     let dir = firmware_dir().join("target");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let path = dir.join("robot.rs");
+    let path = dir.join(if with_arcs {
+        "robot-arcs.rs"
+    } else {
+        "robot.rs"
+    });
     let text = d.firmware_rs(&source);
     // Written only when it changes: the core is rebuilt only for another robot.
     if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     eprintln!(
-        "+ robot {:?} from {source} compiled in ({})",
+        "+ robot {:?} from {source} compiled in ({}){}",
         d.name,
-        path.display()
+        path.display(),
+        if arcs { ", with its arcs" } else { "" }
     );
-    Ok(path)
+    Ok((path, arcs))
 }
 
 /// Builds the firmware for the built-in robot and checks its sizes.
@@ -450,21 +456,32 @@ fn firmware(report: Report) -> Result<(u64, u64), String> {
 /// Returns (flash, data + bss).
 fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), String> {
     require_packages()?;
-    let robot_rs = robot_rs(robot)?;
-    let robot_rs = robot_rs.display().to_string();
-    eprintln!("+ /usr/bin/cargo build --release -p labyrint-firmware (avr-none, atmega1284p)");
+    let (robot_path, arcs) = robot_rs(robot, false)?;
+    let robot_path = robot_path.display().to_string();
+    // A robot that turns in arcs gets the core's arcs (without them it would silently turn
+    // on the spot); the others go without their code.
+    let (features, inject) = if arcs {
+        ("arcs", "inject-overrun,inject-corrupt-save,arcs")
+    } else {
+        ("", "inject-overrun,inject-corrupt-save")
+    };
+    eprintln!(
+        "+ /usr/bin/cargo build --release -p labyrint-firmware{}{features} (avr-none, atmega1284p)",
+        if arcs { " --features " } else { "" }
+    );
     let status = debian_cargo(&firmware_dir())
-        .env("LABYRINT_ROBOT_RS", &robot_rs)
+        .env("LABYRINT_ROBOT_RS", &robot_path)
         .args(["build", "--release", "-p", "labyrint-firmware"])
+        .args(["--features", features])
         .status()
         .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
     if !status.success() {
         return Err("the firmware does not build".into());
     }
     // The same firmware with a test-only overrun, for the tests that must see it fail.
-    eprintln!("+ /usr/bin/cargo build --profile inject -p labyrint-firmware --features inject-overrun (avr-none, atmega1284p)");
+    eprintln!("+ /usr/bin/cargo build --profile inject -p labyrint-firmware --features {inject} (avr-none, atmega1284p)");
     let status = debian_cargo(&firmware_dir())
-        .env("LABYRINT_ROBOT_RS", &robot_rs)
+        .env("LABYRINT_ROBOT_RS", &robot_path)
         .args([
             "build",
             "--profile",
@@ -474,14 +491,56 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
             "--bin",
             "labyrint-firmware",
             "--features",
-            "inject-overrun,inject-corrupt-save",
+            inject,
         ])
         .status()
         .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
     if !status.success() {
         return Err("the firmware with feature inject-overrun does not build".into());
     }
+    // The same robot turning in arcs, for the tests of the arcs on the chip (profile `arcs`,
+    // its own build of the core): it must fit the budget too.
+    let (arcs_rs, _) = robot_rs(robot, true)?;
+    eprintln!("+ /usr/bin/cargo build --profile arcs -p labyrint-firmware --features arcs (avr-none, atmega1284p)");
+    let status = debian_cargo(&firmware_dir())
+        .env("LABYRINT_ROBOT_RS", &arcs_rs)
+        .args(["build", "--profile", "arcs", "-p", "labyrint-firmware"])
+        .args(["--bin", "labyrint-firmware", "--features", "arcs"])
+        .status()
+        .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
+    if !status.success() {
+        return Err("the firmware with feature arcs does not build".into());
+    }
+    let arcs_elf = firmware_dir().join("target/avr-none/arcs/labyrint-firmware.elf");
+    let (arcs_flash, _) = elf_sizes(&arcs_elf)?;
     let elf = firmware_elf("labyrint-firmware");
+    let (flash, data_bss) = elf_sizes(&elf)?;
+    if report == Report::Json {
+        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss},\"flash_with_arcs_bytes\":{arcs_flash}}}");
+    } else if report == Report::Text {
+        run(
+            &firmware_dir(),
+            &avr_size(),
+            &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
+            &[],
+        )?;
+        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET}); with the arcs {arcs_flash} B");
+    }
+    if flash > FLASH_BUDGET || data_bss > DATA_BSS_BUDGET {
+        return Err(format!(
+            "firmware over budget: flash {flash} B, .data + .bss {data_bss} B"
+        ));
+    }
+    if arcs_flash > FLASH_BUDGET {
+        return Err(format!(
+            "firmware with the arcs over budget: flash {arcs_flash} B of {FLASH_BUDGET}"
+        ));
+    }
+    Ok((flash, data_bss))
+}
+
+/// (flash, `.data + .bss`) of an ELF, as `avr-size -A` gives them.
+fn elf_sizes(elf: &Path) -> Result<(u64, u64), String> {
     let size = avr_size();
     let out = Command::new(&size)
         .args(["-A", &elf.display().to_string()])
@@ -496,25 +555,7 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
         ));
     }
     let (text, data, bss) = parse_avr_size(&String::from_utf8_lossy(&out.stdout))?;
-    let flash = text + data;
-    let data_bss = data + bss;
-    if report == Report::Json {
-        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss}}}");
-    } else if report == Report::Text {
-        run(
-            &firmware_dir(),
-            &size,
-            &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
-            &[],
-        )?;
-        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET})");
-    }
-    if flash > FLASH_BUDGET || data_bss > DATA_BSS_BUDGET {
-        return Err(format!(
-            "firmware over budget: flash {flash} B, .data + .bss {data_bss} B"
-        ));
-    }
-    Ok((flash, data_bss))
+    Ok((text + data, data + bss))
 }
 
 /// The chip benchmarks in simavr, and the firmware's whole tick over a mission on the

@@ -187,6 +187,42 @@ fn tsea56_022() {
     mission("tsea56/tsea56-022.maze");
 }
 
+/// The arcs on the chip: the firmware built for the built-in robot turning in arcs (profile
+/// `arcs`, feature `arcs`: `cargo xtask firmware` builds it beside the release one) delivers
+/// on `tsea56-006` along the PC's route with arcs, a true shortest path, with no contact and
+/// within every budget; its delivery is the PC's with arcs (measured 17.3 s against 17.6)
+/// and a fifth shorter than with turns on the spot (22.4 s). Seen failing with the release
+/// ELF (no arcs): its delivery took the spot's time.
+#[test]
+fn arcs_on_the_chip() {
+    let maze = load("tsea56/tsea56-006.maze");
+    let spot = physics::run(&maze, &config());
+    let mut cfg = config();
+    cfg.params.arc_turns = true;
+    let elf = firmware("arcs");
+    let hil = labyrint_hil::run(&maze, &cfg, &elf).unwrap();
+    let pc = physics::run(&maze, &cfg);
+    let r = &hil.physics;
+    assert!(r.completed, "{:?}", r.failure);
+    assert_eq!(r.collisions, 0);
+    assert_eq!(r.route, pc.route, "the PC's route with arcs");
+    assert_eq!(r.route, spot.route, "the spot turns' route");
+    let (chip, arcs, spot) = (r.phase_s[3], pc.phase_s[3], spot.phase_s[3]);
+    eprintln!(
+        "delivery: chip with arcs {chip:.2} s, PC with arcs {arcs:.2} s, PC spot {spot:.2} s"
+    );
+    assert!(
+        (chip - arcs).abs() <= 0.03 * arcs,
+        "delivery on the chip {chip:.2} s, on the PC {arcs:.2} s"
+    );
+    assert!(
+        chip <= 0.85 * spot,
+        "delivery on the chip {chip:.2} s, with turns on the spot {spot:.2} s"
+    );
+    let broken = budgets(&hil, static_ram(&elf));
+    assert!(broken.is_empty(), "{broken:?}");
+}
+
 /// The firmware with one tick 500,000 cycles longer (feature `inject-overrun`, tick 300):
 /// the whole-tick checks catch it, as an overrun and a tick far over budget.
 #[test]

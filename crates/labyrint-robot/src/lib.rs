@@ -18,7 +18,7 @@
 //! | `control.kp`, `control.kd` | Q8 | the PD gains |
 //! | `control.speed_mm_s`, `control.accel_mm_s2`, `control.brake_mm_s2` | | cruise speed exploring, acceleration, braking |
 //! | `control.run_speed_mm_s` | mm/s | optional: cruise speed on known routes, from `speed_mm_s` (the default) to 9/10 of the motors' top speed |
-//! | `control.arc_turns` | bool | optional (`false`): quarter turns on known routes driven as arcs in motion (not in the firmware, which builds without them); `false`, stops and turns on the spot |
+//! | `control.arc_turns` | bool | optional (`false`): quarter turns on known routes driven as arcs in motion (the firmware is then built with its `arcs` feature); `false`, stops and turns on the spot |
 //! | `control.junction_mm_s` | mm/s | the junction detector's threshold on `Dx` |
 //! | `control.turn_duty`, `control.heading_gain` | | turns on the spot, the gyro's heading hold |
 //! | `link.pc_baud`, `link.sensor_baud` | baud | the PC link (USART0) and the sensor module (USART1) |
