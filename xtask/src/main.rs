@@ -410,7 +410,7 @@ fn firmware_cmd(args: &[String]) -> Result<(), String> {
 /// `with_arcs` the same robot turning in arcs to `robot-arcs.rs`. Also whether the robot
 /// turns in arcs (`control.arc_turns`): the firmware is then built with its `arcs` feature,
 /// which the built-in robot goes without (3.9 KB of flash left for what comes next rather
-/// than 48 B).
+/// than 64 B).
 fn robot_rs(robot: Option<&Path>, with_arcs: bool) -> Result<(PathBuf, bool), String> {
     let (mut d, source) = match robot {
         Some(p) => (

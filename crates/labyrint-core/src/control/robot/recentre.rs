@@ -31,15 +31,20 @@ pub const SIDE_OFF_MAX_MM: i32 = 75;
 /// Rolled in on a centre (a turn decided on the move), the offset one wall alone must give,
 /// mm: a panel that reads 35 % far (`ir-wrong` at `severe`) puts a centred robot 35 mm off.
 pub const ONE_WALL_ROLLED_MM: i32 = 40;
-/// The angles of the sideways move, largest first: mrad, and their sin and cos per mille
-/// (25, 20, 15 and 10 degrees). The largest whose swept corner fits beside the robot is
-/// taken ([`side_angle`]).
-const SIDE_ANGLES: [(i32, i32, i32); 4] = [
-    (436, 423, 906),
-    (349, 342, 940),
-    (262, 259, 966),
-    (175, 174, 985),
+/// The angles of the sideways move, largest first: mrad, their sin and cos per mille (25,
+/// 20, 15 and 10 degrees), and how far ahead of the centre the body's front corner on the
+/// far side then reaches, `125 cos + 100 sin` mm. The largest whose swept corner fits beside
+/// the robot is taken ([`side_angle`]). (In `i16`: the table is copied to RAM and counts in
+/// the flash twice over.)
+const SIDE_ANGLES: [(i16, i16, i16, i16); 4] = [
+    (436, 423, 906, nose(906, 423)),
+    (349, 342, 940, nose(940, 342)),
+    (262, 259, 966, nose(966, 259)),
+    (175, 174, 985, nose(985, 174)),
 ];
+const fn nose(cos_pm: i16, sin_pm: i16) -> i16 {
+    ((HALF_LENGTH_MM * cos_pm as i32 + HALF_WIDTH_MM * sin_pm as i32) / 1000) as i16
+}
 /// Half the body's length and width, mm (250 x 200), and half a cell.
 const HALF_LENGTH_MM: i32 = 125;
 const HALF_WIDTH_MM: i32 = 100;
@@ -51,12 +56,15 @@ const CORNER_MARGIN_MM: i32 = 5;
 /// spot, its rear corner on the near side reaches `125 sin phi + 100 cos phi` toward that
 /// wall, which must stay within the `200 - off` beside it (less a margin). 25 degrees fits
 /// up to 51 mm off, 10 degrees up to 74 (and beyond, the least there is).
-fn side_angle(off_mm: i32) -> (i32, i32, i32) {
+fn side_angle(off_mm: i32) -> (i32, i32, i32, i32) {
     let room = (HALF_CELL_MM - off_mm.abs() - CORNER_MARGIN_MM) * 1000;
-    SIDE_ANGLES
+    let (angle, sin, cos, nose) = SIDE_ANGLES
         .into_iter()
-        .find(|&(_, sin, cos)| HALF_LENGTH_MM * sin + HALF_WIDTH_MM * cos <= room)
-        .unwrap_or(SIDE_ANGLES[3])
+        .find(|&(_, sin, cos, _)| {
+            HALF_LENGTH_MM * sin as i32 + HALF_WIDTH_MM * cos as i32 <= room
+        })
+        .unwrap_or(SIDE_ANGLES[3]);
+    (angle as i32, sin as i32, cos as i32, nose as i32)
 }
 /// The farthest a move to the wall ahead goes, um (the wall was within 400 mm).
 const TO_WALL_MAX_UM: i32 = 220_000;
@@ -197,9 +205,13 @@ impl Robot {
         let mut driven_um = 0;
         if side.abs() > OFF_CENTRE_MM {
             // Moving right (side > 0) forward needs the nose turned right.
-            let (side_angle_mrad, sin_pm, cos_pm) = side_angle(side);
+            let (side_angle_mrad, sin_pm, cos_pm, nose_mm) = side_angle(side);
             let len_um = side.abs() * 1_000_000 / sin_pm;
-            let fwd_room = front - 125 - len_um * cos_pm / 1000 / 1000 > 40;
+            // Turned by the angle, the body's front corner on the far side reaches
+            // `125 cos + 100 sin` ahead of its centre (155 mm at 25 degrees), not 125: with
+            // 125, a robot 22 mm off in a dead end drove its corner into the wall ahead (the
+            // 180 mm spacing robot on `tsea56-056`).
+            let fwd_room = front - nose_mm - len_um * cos_pm / 1000 / 1000 > 40;
             let behind_open = {
                 // The mission's pose already faces where the turn will: the heading now is
                 // that turned back.
@@ -438,6 +450,24 @@ impl Robot {
 mod tests {
     use super::*;
 
+    /// The room ahead a sideways move needs: the farthest forward of the body's four corners
+    /// turned by the move's angle, within a millimetre (125 mm for the body square on the
+    /// corridor; the table once took 125 at every angle).
+    #[test]
+    fn the_nose_is_the_turned_body_s_farthest_corner() {
+        for (mrad, _, _, nose_mm) in SIDE_ANGLES {
+            let phi = mrad as f64 / 1000.0;
+            let reach = [(125.0, 100.0), (125.0, -100.0), (-125.0, 100.0), (-125.0, -100.0)]
+                .iter()
+                .map(|&(x, y): &(f64, f64)| x * phi.cos() + y * phi.sin())
+                .fold(f64::MIN, f64::max);
+            assert!(
+                (nose_mm as f64 - reach).abs() <= 1.0,
+                "{mrad} mrad: {nose_mm} mm, the corner at {reach:.1}"
+            );
+        }
+    }
+
     #[test]
     fn the_sideways_angle_keeps_the_swept_corner_off_the_wall() {
         // 25 degrees up to 51 mm off the centre, then 20, 15, 10.
@@ -447,7 +477,7 @@ mod tests {
         assert_eq!(side_angle(62).0, 262);
         assert_eq!(side_angle(70).0, 175);
         for off in 0..=74 {
-            let (_, sin, cos) = side_angle(off);
+            let (_, sin, cos, _) = side_angle(off);
             let reach = HALF_LENGTH_MM * sin + HALF_WIDTH_MM * cos;
             assert!(
                 reach <= (HALF_CELL_MM - off - CORNER_MARGIN_MM) * 1000,
