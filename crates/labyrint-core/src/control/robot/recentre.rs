@@ -60,9 +60,7 @@ fn side_angle(off_mm: i32) -> (i32, i32, i32, i32) {
     let room = (HALF_CELL_MM - off_mm.abs() - CORNER_MARGIN_MM) * 1000;
     let (angle, sin, cos, nose) = SIDE_ANGLES
         .into_iter()
-        .find(|&(_, sin, cos, _)| {
-            HALF_LENGTH_MM * sin as i32 + HALF_WIDTH_MM * cos as i32 <= room
-        })
+        .find(|&(_, sin, cos, _)| HALF_LENGTH_MM * sin as i32 + HALF_WIDTH_MM * cos as i32 <= room)
         .unwrap_or(SIDE_ANGLES[3]);
     (angle as i32, sin as i32, cos as i32, nose as i32)
 }
@@ -457,10 +455,15 @@ mod tests {
     fn the_nose_is_the_turned_body_s_farthest_corner() {
         for (mrad, _, _, nose_mm) in SIDE_ANGLES {
             let phi = mrad as f64 / 1000.0;
-            let reach = [(125.0, 100.0), (125.0, -100.0), (-125.0, 100.0), (-125.0, -100.0)]
-                .iter()
-                .map(|&(x, y): &(f64, f64)| x * phi.cos() + y * phi.sin())
-                .fold(f64::MIN, f64::max);
+            let reach = [
+                (125.0, 100.0),
+                (125.0, -100.0),
+                (-125.0, 100.0),
+                (-125.0, -100.0),
+            ]
+            .iter()
+            .map(|&(x, y): &(f64, f64)| x * phi.cos() + y * phi.sin())
+            .fold(f64::MIN, f64::max);
             assert!(
                 (nose_mm as f64 - reach).abs() <= 1.0,
                 "{mrad} mrad: {nose_mm} mm, the corner at {reach:.1}"
