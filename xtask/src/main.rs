@@ -11,11 +11,12 @@
 //! - `firmware [--json] [--robot FILE]`: builds the firmware ELF for the robot description
 //!   `FILE` (the built-in `robots/default.toml` if left out: its settings and geometry
 //!   compiled in as constants, see `labyrint-core`'s `build.rs`) (and the benchmark ELF, and the firmware with
-//!   the test-only feature `inject-overrun` as profile `inject`, and the same robot turning in
-//!   arcs with feature `arcs` as profile `arcs`), prints `avr-size` and checks the budgets:
+//!   the test-only feature `inject-overrun` as profile `inject`, and for the built-in robot
+//!   the same robot turning in arcs with feature `arcs` as profile `arcs`), prints `avr-size`
+//!   and checks the budgets:
 //!   flash <= 96 KB (the arcs' firmware too), `.data + .bss` <= 6 KB; fails when `avr-size`
 //!   fails or prints what it cannot read (`AVR_SIZE` names another program). `--json` prints
-//!   `flash_bytes`, `data_bss_bytes` and `flash_with_arcs_bytes`.
+//!   `flash_bytes`, `data_bss_bytes` and `flash_with_arcs_bytes` (`null` with `--robot`).
 //! - `avr-bench [--json] [--decisions] [--budget KEY=CYCLES]`: runs the cycle benchmarks on the
 //!   simulated chip (simavr, 20 MHz) and the firmware's whole tick over a mission; fails when a
 //!   budget is broken or a measurement is missing; `--decisions` lists the cycles of every
@@ -498,25 +499,31 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
     if !status.success() {
         return Err("the firmware with feature inject-overrun does not build".into());
     }
-    // The same robot turning in arcs, for the tests of the arcs on the chip (profile `arcs`,
-    // its own build of the core): it must fit the budget too.
-    let (arcs_rs, _) = robot_rs(robot, true)?;
-    eprintln!("+ /usr/bin/cargo build --profile arcs -p labyrint-firmware --features arcs (avr-none, atmega1284p)");
-    let status = debian_cargo(&firmware_dir())
-        .env("LABYRINT_ROBOT_RS", &arcs_rs)
-        .args(["build", "--profile", "arcs", "-p", "labyrint-firmware"])
-        .args(["--bin", "labyrint-firmware", "--features", "arcs"])
-        .status()
-        .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
-    if !status.success() {
-        return Err("the firmware with feature arcs does not build".into());
-    }
-    let arcs_elf = firmware_dir().join("target/avr-none/arcs/labyrint-firmware.elf");
-    let (arcs_flash, _) = elf_sizes(&arcs_elf)?;
+    // For the built-in robot, the same robot turning in arcs, for the tests of the arcs on the
+    // chip (profile `arcs`, its own build of the core): it must fit the budget too. (Another
+    // robot's firmware is built as it asks, arcs or not.)
+    let arcs_flash = if robot.is_none() {
+        let (arcs_rs, _) = robot_rs(robot, true)?;
+        eprintln!("+ /usr/bin/cargo build --profile arcs -p labyrint-firmware --features arcs (avr-none, atmega1284p)");
+        let status = debian_cargo(&firmware_dir())
+            .env("LABYRINT_ROBOT_RS", &arcs_rs)
+            .args(["build", "--profile", "arcs", "-p", "labyrint-firmware"])
+            .args(["--bin", "labyrint-firmware", "--features", "arcs"])
+            .status()
+            .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
+        if !status.success() {
+            return Err("the firmware with feature arcs does not build".into());
+        }
+        let arcs_elf = firmware_dir().join("target/avr-none/arcs/labyrint-firmware.elf");
+        Some(elf_sizes(&arcs_elf)?.0)
+    } else {
+        None
+    };
+    let arcs_text = arcs_flash.map_or("null".to_string(), |f| f.to_string());
     let elf = firmware_elf("labyrint-firmware");
     let (flash, data_bss) = elf_sizes(&elf)?;
     if report == Report::Json {
-        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss},\"flash_with_arcs_bytes\":{arcs_flash}}}");
+        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss},\"flash_with_arcs_bytes\":{arcs_text}}}");
     } else if report == Report::Text {
         run(
             &firmware_dir(),
@@ -524,14 +531,15 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
             &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
             &[],
         )?;
-        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET}); with the arcs {arcs_flash} B");
+        let with_arcs = arcs_flash.map_or(String::new(), |f| format!("; with the arcs {f} B"));
+        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET}){with_arcs}");
     }
     if flash > FLASH_BUDGET || data_bss > DATA_BSS_BUDGET {
         return Err(format!(
             "firmware over budget: flash {flash} B, .data + .bss {data_bss} B"
         ));
     }
-    if arcs_flash > FLASH_BUDGET {
+    if let Some(arcs_flash) = arcs_flash.filter(|&f| f > FLASH_BUDGET) {
         return Err(format!(
             "firmware with the arcs over budget: flash {arcs_flash} B of {FLASH_BUDGET}"
         ));
