@@ -34,8 +34,8 @@ pub const ONE_WALL_ROLLED_MM: i32 = 40;
 /// The angles of the sideways move, largest first: mrad, their sin and cos per mille (25,
 /// 20, 15 and 10 degrees), and how far ahead of the centre the body's front corner on the
 /// far side then reaches, `125 cos + 100 sin` mm. The largest whose swept corner fits beside
-/// the robot is taken ([`side_angle`]). (In `i16`: the table is copied to RAM and counts in
-/// the flash twice over.)
+/// the robot is taken ([`side_angle`]). (In `i16`: the table lives in RAM too, copied there
+/// from flash at the start.)
 const SIDE_ANGLES: [(i16, i16, i16, i16); 4] = [
     (436, 423, 906, nose(906, 423)),
     (349, 342, 940, nose(940, 342)),
@@ -208,7 +208,8 @@ impl Robot {
             // Turned by the angle, the body's front corner on the far side reaches
             // `125 cos + 100 sin` ahead of its centre (155 mm at 25 degrees), not 125: with
             // 125, a robot 22 mm off in a dead end drove its corner into the wall ahead (the
-            // 180 mm spacing robot on `tsea56-056`).
+            // 180 mm spacing robot on `tsea56-056`, with a junction-detector change that was
+            // not kept).
             let fwd_room = front - nose_mm - len_um * cos_pm / 1000 / 1000 > 40;
             let behind_open = {
                 // The mission's pose already faces where the turn will: the heading now is
