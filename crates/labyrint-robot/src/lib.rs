@@ -283,6 +283,7 @@ impl Description {
             side_offset_mm: s.offset_mm.min(u16::MAX as u32) as u16,
             um_per_tick: self.encoders.um_per_tick.min(u16::MAX as u32) as u16,
             track_mm: self.body.track_mm.min(u16::MAX as u32) as u16,
+            motor_tau_ms: self.motors.time_constant_ms.min(u16::MAX as u32) as u16,
         }
     }
 
@@ -320,7 +321,7 @@ impl Description {
              speed_mm_s: {},\n    run_speed_mm_s: {},\n    accel_mm_s2: {},\n    brake_mm_s2: {},\n    \
              junction_mm_s: {},\n    turn_duty: {},\n    heading_gain: {},\n    \
              dead_duty: {},\n    full_speed_mm_s: {},\n    \
-             geometry: Geometry {{ d_mm: {}, side_offset_mm: {}, um_per_tick: {}, track_mm: {} }},\n    \
+             geometry: Geometry {{ d_mm: {}, side_offset_mm: {}, um_per_tick: {}, track_mm: {}, motor_tau_ms: {} }},\n    \
              arc_turns: {},\n}});\n\
              /// The baud-rate registers (20 MHz, U2X) of the PC link and the sensor link.\n\
              pub const BUILT_UBRR: Option<(u16, u16)> = Some(({}, {}));\n",
@@ -339,6 +340,7 @@ impl Description {
             g.side_offset_mm,
             g.um_per_tick,
             g.track_mm,
+            g.motor_tau_ms,
             p.arc_turns,
             pc_ubrr,
             sensor_ubrr

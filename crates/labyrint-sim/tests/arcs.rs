@@ -23,9 +23,10 @@ fn assert_clean(maze: &labyrint_maze::Maze, r: &PhysicsRun, what: &str) {
 }
 
 /// The physics rows' mazes (`tsea56/`, `handmade/`), three seeds, +-10 % mismatch, the
-/// default placement and data-sheet IR model: 195 runs each way. Measured 2026-12-21:
+/// default placement and data-sheet IR model: 195 runs each way. Measured 2026-12-22:
 /// missions 177.5 s against 199.2 s on average (0.891), deliveries 0.77 of the spot's,
-/// junction edges 4 missed and 5 invented (the spot's: 0 and 5).
+/// junction edges 3 missed and 4 invented (the spot's: 0 and 5; 4 and 5 before the arc's
+/// duties ended the motors' time constant early).
 #[test]
 fn arcs_on_known_routes_are_clean_and_save_time() {
     let (mut spot_s, mut arc_s) = (0.0, 0.0);
@@ -68,10 +69,10 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
         deliver <= 0.80,
         "deliveries {deliver:.3} of the spot turns'"
     );
-    assert!(missed <= 4, "{missed} junction edges missed, documented 4");
+    assert!(missed <= 3, "{missed} junction edges missed, documented 3");
     assert!(
-        invented <= 5,
-        "{invented} junction edges invented, documented 5"
+        invented <= 4,
+        "{invented} junction edges invented, documented 4"
     );
     use State::*;
     for t in [
@@ -91,10 +92,11 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
 }
 
 /// The same mazes and seeds with the known routes run at 540 mm/s (9/10 of the motors' top
-/// speed) into the arcs: every run clean on a true shortest path, missions 157.8 s on average
-/// (measured 2026-12-21), junction edges 15 missed and 8 invented. The steering trim the
+/// speed) into the arcs: every run clean on a true shortest path, missions 157.7 s on average
+/// (measured 2026-12-22), junction edges 3 missed and 2 invented. The steering trim the
 /// straights learnt at their duty goes into the arcs scaled to theirs; unscaled, the left
-/// arcs ran wide and 246 edges were missed.
+/// arcs ran wide and 246 edges were missed. With the arc's duties held to the end of its
+/// quarter (the motors' lag not led), 14 were missed and 8 invented.
 #[test]
 fn arcs_after_fast_straights_keep_the_junction_edges() {
     let (mut missed, mut invented, mut total_s, mut n) = (0, 0, 0.0, 0.0);
@@ -119,13 +121,52 @@ fn arcs_after_fast_straights_keep_the_junction_edges() {
     eprintln!(
         "arcs at run speed 540: mean {mean:.1} s, edges {missed} missed, {invented} invented"
     );
-    assert!(mean <= 160.0, "mean mission {mean:.1} s, documented 157.8");
+    assert!(mean <= 160.0, "mean mission {mean:.1} s, documented 157.7");
+    assert!(missed <= 3, "{missed} junction edges missed, documented 3");
     assert!(
-        missed <= 15,
-        "{missed} junction edges missed, documented 15"
+        invented <= 2,
+        "{invented} junction edges invented, documented 2"
+    );
+}
+
+/// Exploring at 400 mm/s, the known routes at 540 into the arcs (each at 378 mm/s, where the
+/// outer wheel runs at 9/10 of the motors' top speed), the same mazes and seeds: every run
+/// clean on a true shortest path, missions 138.8 s on average (measured 2026-12-22; the
+/// judged bench asks for 127), junction edges 20 missed and 3 invented. The arc's duties end
+/// the motors' time constant before its quarter is driven; held to its end, the turn ran on
+/// some 110 mrad, the arc to its overrun, and 314 edges were missed just after the arcs.
+#[test]
+fn arcs_at_a_faster_search_end_on_their_boundary() {
+    let (mut missed, mut invented, mut total_s, mut n) = (0, 0, 0.0, 0.0);
+    for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
+        for seed in 1..=3 {
+            let mut cfg = Config {
+                seed,
+                mismatch: 0.10,
+                ..Config::default()
+            };
+            cfg.params.arc_turns = true;
+            cfg.params.speed_mm_s = 400;
+            cfg.params.run_speed_mm_s = 540;
+            let r = run(&maze, &cfg);
+            assert_clean(&maze, &r, &format!("{name} seed {seed}"));
+            missed += r.junctions_missed;
+            invented += r.junctions_false;
+            total_s += r.mission_s();
+            n += 1.0;
+        }
+    }
+    let mean = total_s / n;
+    eprintln!(
+        "arcs, search 400, run 540: mean {mean:.1} s, edges {missed} missed, {invented} invented"
+    );
+    assert!(mean <= 140.0, "mean mission {mean:.1} s, documented 138.8");
+    assert!(
+        missed <= 20,
+        "{missed} junction edges missed, documented 20"
     );
     assert!(
-        invented <= 8,
-        "{invented} junction edges invented, documented 8"
+        invented <= 3,
+        "{invented} junction edges invented, documented 3"
     );
 }

@@ -33,6 +33,9 @@ pub const FRONT_MAX_MM: u16 = 800;
 pub const UM_PER_TICK: u32 = 524;
 /// Wheel track: the distance between the wheels, mm (what an arc's wheel speeds need).
 pub const TRACK_MM: u32 = 170;
+/// The motors' first-order time constant, ms: a wheel reaches 63 % of a new duty's speed
+/// in this time (what an arc's wheel speeds lag their command by).
+pub const MOTOR_TAU_MS: u32 = 60;
 
 /// The robot's own geometry, as its description gives it (`robots/*.toml`): what the control
 /// module needs to know of the body it drives. The constants above are the default robot's.
@@ -46,6 +49,9 @@ pub struct Geometry {
     pub um_per_tick: u16,
     /// Wheel track: the distance between the wheels, mm.
     pub track_mm: u16,
+    /// The motors' time constant, ms (`motors.time_constant_ms`): an arc ends its wheels'
+    /// speed difference this long before its quarter is driven.
+    pub motor_tau_ms: u16,
 }
 
 impl Geometry {
@@ -55,6 +61,7 @@ impl Geometry {
         side_offset_mm: SIDE_OFFSET_MM as u16,
         um_per_tick: UM_PER_TICK as u16,
         track_mm: TRACK_MM as u16,
+        motor_tau_ms: MOTOR_TAU_MS as u16,
     };
     /// The side sensor spacings the control law is made for, mm: at least 40 mm (below it the
     /// pair's difference is lost in the readings' noise), at most 240 mm (the pair must see

@@ -227,7 +227,12 @@ impl Tally {
     /// ([`TimeModel::with_arcs`]).
     pub fn turn(&mut self, model: &TimeModel, quarter_turns: u8) {
         let quarter = quarter_turns & 1 == 1;
-        if quarter && self.on_route && self.run > 0 && model.arc_mm_s > 0 {
+        // Out of an arc, the next turn cell's centre is `400 run - 200` mm on: one cell on
+        // (an S-bend), the arc's exit is 200 mm from it, past where the robot decides for an
+        // arc (`control::robot::arc::ARC_READ_MM`, 240 mm before the centre), and the robot
+        // stops and turns on the spot (seen on `tsea56-034`, twice a route).
+        let room = !self.from_arc || self.run >= 2;
+        if quarter && self.on_route && self.run > 0 && room && model.arc_mm_s > 0 {
             let v_arc = model.arc_mm_s.min(model.run_mm_s.max(1));
             let half = CELL_MM / 2;
             let (d, v0) = self.run_start(model);
@@ -351,6 +356,43 @@ mod tests {
         let mut t = Tally::default();
         t.turn(&arc, 1);
         assert_eq!(t.ms, 900);
+    }
+
+    #[test]
+    fn an_s_bend_after_an_arc_is_a_stop_and_a_turn_on_the_spot() {
+        // Two cells, an arc, one cell, a quarter turn, two cells: the arc's exit is 200 mm
+        // from the next turn cell's centre, too late to decide for an arc there (240 mm).
+        let arc = TimeModel::DEFAULT.with_arcs(300);
+        let bend = |second_run: u32| {
+            let mut t = Tally::default();
+            t.forward_on_route();
+            t.forward_on_route();
+            t.turn(&arc, 1);
+            for _ in 0..second_run {
+                t.forward_on_route();
+            }
+            t.turn(&arc, 1);
+            t.forward_on_route();
+            t.forward_on_route();
+            t.stop(&arc);
+            t
+        };
+        let s = bend(1);
+        assert_eq!(
+            (s.turns90, s.stops),
+            (2, 2),
+            "one arc, then a stop and a spot turn"
+        );
+        // 600 mm to the arc's speed, the quarter circle, 200 mm from its exit at 300 mm/s to
+        // rest on the centre, the stop, a turn on the spot, then two cells from rest.
+        let brake = segment_ms(200, 300, 0, 300, arc.accel_mm_s2, arc.brake_mm_s2) as u64;
+        assert_eq!(
+            s.ms,
+            2250 + 1047 + brake + 150 + 900 + (arc.route_run_ms(2) + arc.stop_ms) as u64
+        );
+        // Two cells on: the exit is 600 mm from the centre, and the second turn is an arc.
+        let t = bend(2);
+        assert_eq!((t.turns90, t.stops), (2, 1));
     }
 
     #[test]

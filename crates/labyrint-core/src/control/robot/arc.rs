@@ -175,9 +175,16 @@ impl Robot {
             return self.end_arc(travel);
         }
         // Outer and inner wheels (the duties [`Robot::begin_arc`] set) while the quarter
-        // lasts, then straight (their mean: the feed-forward is linear in the speed).
+        // lasts, then straight (their mean: the feed-forward is linear in the speed). The
+        // wheels lag their duties by the motors' time constant, and so does the turn rate:
+        // the quarter's duties end that much travel early (mm/s times ms is um), and the rate
+        // dying away turns the rest. Held to the end, the turn went on for some 110 mrad past
+        // the quarter at 380 mm/s, the arc ran on to its overrun, and the rear sensors passed
+        // the next boundary's wall edges while the detector was still held: 431 edges missed
+        // over 195 runs exploring at 400 mm/s (docs/physics.md).
+        let lead = self.v_ref_mm_s * self.params.geometry().motor_tau_ms as i32;
         let (outer, inner) = self.arc_duty;
-        let (outer, inner) = if travel < ARC_QUARTER_UM {
+        let (outer, inner) = if travel < ARC_QUARTER_UM - lead {
             (outer, inner)
         } else {
             let mean = ((outer as u16 + inner as u16) / 2) as u8;
