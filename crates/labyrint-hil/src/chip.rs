@@ -9,6 +9,12 @@
 //! - **The PWM pins are watched, not polled**: simavr notifies each change of PB3 and PB4
 //!   with the cycle it happened at, so the time a pin was high over a window is exact however
 //!   long the chip slept in it ([`Chip::high_cycles_until`]).
+//! - **A compare register at MAX**: in fast PWM, non-inverting, `OCR0x = 255` keeps the
+//!   pin high all the period (ATmega1284P data sheet, 8-bit Timer/Counter0, Fast PWM Mode:
+//!   "Setting the OCR0A equal to MAX will result in a constantly high or low output");
+//!   simavr fires that compare at the overflow and clears the pin, so it stays low. The
+//!   harness reads the registers ([`Chip::data`]) to take the data sheet's word there (see
+//!   the crate's `measure_pwm`).
 //! - **USARTs**: bytes in are handed to simavr's receive FIFO while it accepts them (its
 //!   XON/XOFF), bytes out collected as the USART sends them.
 //!
@@ -394,6 +400,20 @@ impl Chip {
             )
         };
         r == 0 && state.port() & (1 << bit) != 0
+    }
+
+    /// The byte at `addr` of the chip's data space (registers, I/O, SRAM), or 0 past
+    /// `RAMEND`.
+    pub fn data(&self, addr: u16) -> u8 {
+        // SAFETY: `data` is the live chip's data space, `ramend + 1` bytes long.
+        unsafe {
+            let avr = &*self.avr.as_ptr();
+            if addr > avr.ramend {
+                0
+            } else {
+                *avr.data.add(addr as usize)
+            }
+        }
     }
 
     /// Drives pin `bit` of `port` from outside (a button, a wire).

@@ -35,6 +35,10 @@ use std::path::Path;
 pub const SRAM_BYTES: u32 = 16 * 1024;
 /// Cycles of one PWM period (Timer0 fast PWM, prescaler 8).
 const PWM_PERIOD_CYCLES: u64 = 256 * 8;
+/// Timer0's control register A and compare registers, data-space addresses (ATmega1284P).
+const TCCR0A: u16 = 0x44;
+const OCR0A: u16 = 0x47;
+const OCR0B: u16 = 0x48;
 /// Cycles of one sample `T_s` (20 ms).
 const SAMPLE_CYCLES: u64 = Chip::HZ as u64 / 50;
 /// Cycles the chip runs before the world's first sample (10 ms of start-up).
@@ -113,6 +117,8 @@ pub struct Session<'a> {
     /// Bytes for USART0 before the first sample's: the briefing's frame, if it tells the
     /// robot anything (as a ground station would send it before the start).
     brief: Vec<u8>,
+    /// The duties and directions measured at the end of the last sample.
+    cmds: (MotorCommand, MotorCommand),
 }
 
 impl<'a> Session<'a> {
@@ -153,6 +159,7 @@ impl<'a> Session<'a> {
             bytes_corrupted: 0,
             samples: 0,
             brief,
+            cmds: Default::default(),
         })
     }
 
@@ -194,6 +201,7 @@ impl<'a> Session<'a> {
         let end = START_CYCLES + self.samples * SAMPLE_CYCLES;
         avr.run_until(end - PWM_PERIOD_CYCLES);
         let cmds = measure_pwm(avr);
+        self.cmds = cmds;
         let out = avr.uart_read(0);
         for &b in &out {
             if let Some(p) = self.decoder.push(b) {
@@ -255,6 +263,12 @@ impl<'a> Session<'a> {
         over
     }
 
+    /// The motor commands measured on the pins at the end of the last sample (left,
+    /// right).
+    pub fn commands(&self) -> (MotorCommand, MotorCommand) {
+        self.cmds
+    }
+
     /// The run so far, as a whole mission's result.
     pub fn finish(self) -> HilRun {
         HilRun {
@@ -308,14 +322,24 @@ fn measure_pwm(avr: &mut Chip) -> (MotorCommand, MotorCommand) {
     let [high_l, high_r] = avr.high_cycles_until(start + PWM_PERIOD_CYCLES);
     let duty =
         |high: u64| ((high * 256 + PWM_PERIOD_CYCLES / 2) / PWM_PERIOD_CYCLES).min(255) as u8;
+    // A compare register at MAX in fast PWM, non-inverting (COM0x = 10, WGM0 = 11): the data
+    // sheet keeps the pin high all the period, where simavr clears it at the overflow (see
+    // `chip`). Without this a full duty read as 0: at a run speed of 540 mm/s the PD law's
+    // correction took a wheel to 255 and the chip's robot spun into the wall.
+    let tccr0a = avr.data(TCCR0A);
+    let fast_pwm = tccr0a & 0b11 == 0b11;
+    let at_max = |ocr: u16, com_shift: u8| {
+        fast_pwm && (tccr0a >> com_shift) & 0b11 == 0b10 && avr.data(ocr) == 255
+    };
+    let (max_l, max_r) = (at_max(OCR0A, 6), at_max(OCR0B, 4));
     let (dl, dr) = (avr.pin('B', 0), avr.pin('B', 1));
     (
         MotorCommand {
-            duty: duty(high_l),
+            duty: if max_l { 255 } else { duty(high_l) },
             forward: dl,
         },
         MotorCommand {
-            duty: duty(high_r),
+            duty: if max_r { 255 } else { duty(high_r) },
             forward: dr,
         },
     )

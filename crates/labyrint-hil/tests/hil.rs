@@ -360,3 +360,39 @@ fn a_told_goal_over_the_link() {
     let broken = budgets(&hil, static_ram(&elf()));
     assert!(broken.is_empty(), "{broken:?}");
 }
+
+/// A full duty is full: driven by hand at 255 (the compare registers at MAX) the pins are
+/// read as 255, as the data sheet has the output high all the period. Below MAX the output
+/// is high for `OCR + 1` of the 256 counts (fast PWM): 254 reads as 255, 127 as 128.
+/// simavr clears the pin at MAX; before the harness took the data sheet's word there, 255
+/// read as 0, and a firmware with a run speed of 540 mm/s, whose PD law takes a wheel to
+/// full duty, spun into the wall on `tsea56-017` (22 contacts; the PC's run was clean).
+#[test]
+fn a_full_duty_is_read_as_full() {
+    use labyrint_proto::{encode, Drive, ToRobot, MAX_FRAME};
+    let maze = load("handmade/tiny.maze");
+    for (speed, read) in [(255u8, 255u8), (254, 255), (127, 128)] {
+        let mut s = Session::new(&maze, &config(), &elf()).unwrap();
+        let mut sink = Vec::new();
+        let frame = |msg: ToRobot, seq: u8| {
+            let mut buf = [0u8; MAX_FRAME];
+            let n = encode(&msg, seq, &mut buf);
+            buf[..n].to_vec()
+        };
+        s.step(
+            &frame(ToRobot::SetMode { manual: true }, 0),
+            false,
+            &mut sink,
+        );
+        for k in 0..20u8 {
+            let drive = ToRobot::Drive {
+                motion: Drive::Forward,
+                speed,
+            };
+            s.step(&frame(drive, k.wrapping_add(1)), false, &mut sink);
+        }
+        let (l, r) = s.commands();
+        assert_eq!((l.duty, r.duty), (read, read), "driven at {speed}");
+        assert!(l.forward && r.forward, "driven forward at {speed}");
+    }
+}
