@@ -132,7 +132,8 @@ fn arcs_after_fast_straights_keep_the_junction_edges() {
 /// Exploring at 400 mm/s, the known routes at 540 into the arcs (each at 378 mm/s, where the
 /// outer wheel runs at 9/10 of the motors' top speed), the same mazes and seeds: every run
 /// clean on a true shortest path, missions 138.8 s on average (measured 2026-12-22; the
-/// judged bench asks for 127), junction edges 20 missed and 3 invented. The arc's duties end
+/// judged bench asks for 127), junction edges 19 missed and 3 invented (20 before the run
+/// speed was held to what the trimmed motors can give). The arc's duties end
 /// the motors' time constant before its quarter is driven; held to its end, the turn ran on
 /// some 110 mrad, the arc to its overrun, and 314 edges were missed just after the arcs.
 #[test]
@@ -162,11 +163,33 @@ fn arcs_at_a_faster_search_end_on_their_boundary() {
     );
     assert!(mean <= 140.0, "mean mission {mean:.1} s, documented 138.8");
     assert!(
-        missed <= 20,
-        "{missed} junction edges missed, documented 20"
+        missed <= 19,
+        "{missed} junction edges missed, documented 19"
     );
     assert!(
         invented <= 3,
         "{invented} junction edges invented, documented 3"
     );
+}
+
+/// A motor that loses a quarter of its torque over the run (`motor-weak` at `severe`) under
+/// arcs and a run speed of 540: the run speed is held to what the trimmed motors can give
+/// (`Robot::run_speed_held`), and the long missions where the weak side ran out of duty stay
+/// clean. Without the hold, on these two, 1,254 and 22 contacts and both stalled.
+#[test]
+fn a_weak_motor_holds_the_run_speed_down() {
+    use labyrint_sim::physics::faults::{FaultKind, Faults, Level};
+    for name in ["tsea56-029.maze", "tsea56-003.maze"] {
+        let maze = labyrint_maze::parse_file(&common::corpus().join("tsea56").join(name)).unwrap();
+        let mut cfg = Config {
+            seed: 1,
+            mismatch: 0.10,
+            faults: Faults::DEFAULT.with(FaultKind::MotorWeak, Level::Severe),
+            ..Config::default()
+        };
+        cfg.params.arc_turns = true;
+        cfg.params.run_speed_mm_s = 540;
+        let r = run(&maze, &cfg);
+        assert_clean(&maze, &r, name);
+    }
 }

@@ -270,7 +270,7 @@ impl Robot {
                 (cell - self.track.s_mm() + self.run_end as i32 * cell, 0)
             };
             run_limit(
-                p.run_speed_mm_s as i32,
+                self.run_speed_held(),
                 p.brake_mm_s2 as i32,
                 to_end,
                 v_end,
@@ -382,6 +382,29 @@ impl Robot {
             v / 2
         };
         (u + (self.trim_acc >> 8)).clamp(-lim, lim)
+    }
+
+    /// The run speed the motors can give with the steering trim learnt, mm/s: its duty and
+    /// the trim's size within 255 (beyond it the weaker motor is at full duty and the trim
+    /// cannot hold the robot straight), never below the exploring speed. A motor that lost a
+    /// quarter of its torque (`motor-weak` at `severe`) needs a trim the duty at 540 mm/s has
+    /// no room for: the robot steered into the walls on the long straights and stalled there
+    /// (11 of 180 runs with arcs and a run speed of 540; docs/reliability.md). Where the
+    /// motors can follow it changes nothing (a margin of 8 or 24 steps for the PD law, tried
+    /// too, slowed the clean runs and missed more junction edges).
+    #[inline(never)] // out of line on the chip: see `control::robot`
+    fn run_speed_held(&self) -> i32 {
+        let p = &self.params;
+        let run = p.run_speed_mm_s as i32;
+        let room = 255 - (self.trim_acc >> 8).abs();
+        if duty_for(p, run) as i32 <= room {
+            return run;
+        }
+        // The speed whose duty is `room` (the feed-forward's line, inverted).
+        let span = (255 - p.dead_duty as i32).max(1);
+        let v = (room - p.dead_duty as i32).max(0) * p.full_speed_mm_s as i32 / span;
+        // (Not `clamp`: a link may set the exploring speed above the run speed.)
+        v.max(p.speed_mm_s as i32).min(run)
     }
 
     /// Near a wall (placed against the start square's edge, or knocked there), a turn of the
@@ -683,6 +706,34 @@ mod tests {
         assert_eq!(r.clearance_guard(against, -30, 120), -30);
         r.track.yaw_mrad = -60;
         assert_eq!(r.clearance_guard([100; 4], -30, 120), -30);
+    }
+
+    #[test]
+    fn the_run_speed_is_held_to_what_the_trimmed_motors_can_give() {
+        use crate::control::robot::Params;
+        use crate::{Mission, StopRule, Strategy};
+        let p = Params {
+            run_speed_mm_s: 540,
+            ..Params::default()
+        };
+        let mut r = Robot::new(Mission::new(Strategy::Best, StopRule::Proven), p);
+        // 540 mm/s is duty 231: with a trim of up to 24 steps either way the weaker motor
+        // still has room, and the run speed stands.
+        assert_eq!(duty_for(&p, 540), 231);
+        for trim in [0, 24, -24] {
+            r.trim_acc = trim << 8;
+            assert_eq!(r.run_speed_held(), 540, "trim {trim}");
+        }
+        // A trim of 40 leaves 215 (less the dead band, 195 of its 235 steps): 497 mm/s.
+        r.trim_acc = -40 << 8;
+        let v = r.run_speed_held();
+        assert_eq!(v, 497);
+        assert!(duty_for(&p, v) as i32 + 40 <= 255, "{v}");
+        // Never below the exploring speed, and never above the run speed.
+        r.params.speed_mm_s = 520;
+        assert_eq!(r.run_speed_held(), 520);
+        r.params.speed_mm_s = 600;
+        assert_eq!(r.run_speed_held(), 540);
     }
 
     #[test]
