@@ -99,25 +99,7 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
 /// quarter (the motors' lag not led), 14 were missed and 8 invented.
 #[test]
 fn arcs_after_fast_straights_keep_the_junction_edges() {
-    let (mut missed, mut invented, mut total_s, mut n) = (0, 0, 0.0, 0.0);
-    for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
-        for seed in 1..=3 {
-            let mut cfg = Config {
-                seed,
-                mismatch: 0.10,
-                ..Config::default()
-            };
-            cfg.params.arc_turns = true;
-            cfg.params.run_speed_mm_s = 540;
-            let r = run(&maze, &cfg);
-            assert_clean(&maze, &r, &format!("{name} seed {seed}"));
-            missed += r.junctions_missed;
-            invented += r.junctions_false;
-            total_s += r.mission_s();
-            n += 1.0;
-        }
-    }
-    let mean = total_s / n;
+    let (mean, missed, invented) = arcs_row(300, 540);
     eprintln!(
         "arcs at run speed 540: mean {mean:.1} s, edges {missed} missed, {invented} invented"
     );
@@ -129,15 +111,10 @@ fn arcs_after_fast_straights_keep_the_junction_edges() {
     );
 }
 
-/// Exploring at 400 mm/s, the known routes at 540 into the arcs (each at 378 mm/s, where the
-/// outer wheel runs at 9/10 of the motors' top speed), the same mazes and seeds: every run
-/// clean on a true shortest path, missions 138.8 s on average (measured 2026-12-22; the
-/// judged bench asks for 127), junction edges 19 missed and 3 invented (20 before the run
-/// speed was held to what the trimmed motors can give). The arc's duties end
-/// the motors' time constant before its quarter is driven; held to its end, the turn ran on
-/// some 110 mrad, the arc to its overrun, and 314 edges were missed just after the arcs.
-#[test]
-fn arcs_at_a_faster_search_end_on_their_boundary() {
+/// The physics rows' mazes and seeds with arcs, exploring at `speed` and running the known
+/// routes at `run` (mm/s): every run clean on a true shortest path; the mean mission, s, and
+/// the junction edges missed and invented.
+fn arcs_row(speed: u32, run_speed: u32) -> (f64, u32, u32) {
     let (mut missed, mut invented, mut total_s, mut n) = (0, 0, 0.0, 0.0);
     for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
         for seed in 1..=3 {
@@ -147,8 +124,8 @@ fn arcs_at_a_faster_search_end_on_their_boundary() {
                 ..Config::default()
             };
             cfg.params.arc_turns = true;
-            cfg.params.speed_mm_s = 400;
-            cfg.params.run_speed_mm_s = 540;
+            cfg.params.speed_mm_s = speed;
+            cfg.params.run_speed_mm_s = run_speed;
             let r = run(&maze, &cfg);
             assert_clean(&maze, &r, &format!("{name} seed {seed}"));
             missed += r.junctions_missed;
@@ -157,7 +134,19 @@ fn arcs_at_a_faster_search_end_on_their_boundary() {
             n += 1.0;
         }
     }
-    let mean = total_s / n;
+    (total_s / n, missed, invented)
+}
+
+/// Exploring at 400 mm/s, the known routes at 540 into the arcs (each at 378 mm/s, where the
+/// outer wheel runs at 9/10 of the motors' top speed), the same mazes and seeds: every run
+/// clean on a true shortest path, missions 138.8 s on average (measured 2026-12-22; the
+/// judged bench asks for 127), junction edges 19 missed and 3 invented (20 before the run
+/// speed was held to what the trimmed motors can give). The arc's duties end
+/// the motors' time constant before its quarter is driven; held to its end, the turn ran on
+/// some 110 mrad, the arc to its overrun, and 314 edges were missed just after the arcs.
+#[test]
+fn arcs_at_a_faster_search_end_on_their_boundary() {
+    let (mean, missed, invented) = arcs_row(400, 540);
     eprintln!(
         "arcs, search 400, run 540: mean {mean:.1} s, edges {missed} missed, {invented} invented"
     );
