@@ -395,16 +395,15 @@ impl Robot {
     #[inline(never)] // out of line on the chip: see `control::robot`
     fn run_speed_held(&self) -> i32 {
         let p = &self.params;
-        let run = p.run_speed_mm_s as i32;
-        let room = 255 - (self.trim_acc >> 8).abs();
-        if duty_for(p, run) as i32 <= room {
-            return run;
-        }
-        // The speed whose duty is `room` (the feed-forward's line, inverted).
-        let span = (255 - p.dead_duty as i32).max(1);
-        let v = (room - p.dead_duty as i32).max(0) * p.full_speed_mm_s as i32 / span;
+        // The duty steps above the dead band the weaker motor has left, and the speed they
+        // give (the feed-forward's line, inverted: one division; a first form that tested
+        // the run speed's own duty first took 412 B of the chip's flash, 262 now, and put
+        // the firmware with the arcs 6 B over its budget).
+        let span = 255 - p.dead_duty as i32;
+        let room = span - (self.trim_acc >> 8).abs();
+        let v = room.max(0) * p.full_speed_mm_s as i32 / span.max(1);
         // (Not `clamp`: a link may set the exploring speed above the run speed.)
-        v.max(p.speed_mm_s as i32).min(run)
+        (p.run_speed_mm_s as i32).min(v.max(p.speed_mm_s as i32))
     }
 
     /// Near a wall (placed against the start square's edge, or knocked there), a turn of the
@@ -717,10 +716,12 @@ mod tests {
             ..Params::default()
         };
         let mut r = Robot::new(Mission::new(Strategy::Best, StopRule::Proven), p);
-        // 540 mm/s is duty 231: with a trim of up to 24 steps either way the weaker motor
-        // still has room, and the run speed stands.
+        // 540 mm/s is duty 231.5: with a trim of up to 23 steps either way the weaker motor
+        // still has room, and the run speed stands; at 24, 538 mm/s.
         assert_eq!(duty_for(&p, 540), 231);
-        for trim in [0, 24, -24] {
+        r.trim_acc = 24 << 8;
+        assert_eq!(r.run_speed_held(), 538);
+        for trim in [0, 23, -23] {
             r.trim_acc = trim << 8;
             assert_eq!(r.run_speed_held(), 540, "trim {trim}");
         }
