@@ -9,7 +9,7 @@
 //! and back on the far side.
 
 use super::arc::{ARC_LATE_MM, ARC_READ_MM, ARC_R_MM};
-use super::io::{duty_for, forward, stopped};
+use super::io::{duty_for, forward, speed_for, stopped};
 use super::recentre::OFF_CENTRE_MM;
 use super::tracking::Tracking;
 use super::{MotorCommand, Robot, State, Telemetry, DECIDE_BEFORE_MM};
@@ -395,13 +395,11 @@ impl Robot {
     #[inline(never)] // out of line on the chip: see `control::robot`
     fn run_speed_held(&self) -> i32 {
         let p = &self.params;
-        // The duty steps above the dead band the weaker motor has left, and the speed they
-        // give (the feed-forward's line, inverted: one division; a first form that tested
-        // the run speed's own duty first took 412 B of the chip's flash, 262 now, and put
-        // the firmware with the arcs 6 B over its budget).
-        let span = 255 - p.dead_duty as i32;
-        let room = span - (self.trim_acc >> 8).abs();
-        let v = room.max(0) * p.full_speed_mm_s as i32 / span.max(1);
+        // The duty the weaker motor has left, and the speed it gives (the feed-forward's
+        // line, inverted; a first form that tested the run speed's own duty first took 412 B
+        // of the chip's flash and put the firmware with the arcs 6 B over its budget).
+        let room = (255 - (self.trim_acc >> 8).abs()).clamp(0, 255) as u8;
+        let v = speed_for(p, room);
         // (Not `clamp`: a link may set the exploring speed above the run speed.)
         (p.run_speed_mm_s as i32).min(v.max(p.speed_mm_s as i32))
     }

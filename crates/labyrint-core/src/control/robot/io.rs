@@ -218,6 +218,14 @@ pub(super) fn duty_for(p: &Params, v_mm_s: i32) -> u8 {
     (p.dead_duty as i32 + v_mm_s * span / p.full_speed_mm_s.max(1) as i32).clamp(0, 255) as u8
 }
 
+/// The wheel speed the feed-forward model gives for a duty, mm/s ([`duty_for`] inverted: 0
+/// in the dead band).
+pub(super) fn speed_for(p: &Params, duty: u8) -> i32 {
+    let over = duty.saturating_sub(p.dead_duty) as i32;
+    let span = (255 - p.dead_duty as i32).max(1);
+    over * p.full_speed_mm_s as i32 / span
+}
+
 /// Both motors off.
 pub(super) const fn stopped() -> MotorCommand {
     MotorCommand {

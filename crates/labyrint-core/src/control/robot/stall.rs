@@ -88,10 +88,7 @@ impl Robot {
 
     /// A wheel's travel in one tick at `duty`, um, by the feed-forward's model.
     fn duty_travel_um(&self, duty: u8) -> i32 {
-        let p = &self.params;
-        let over = duty.saturating_sub(p.dead_duty) as i32;
-        let span = (255 - p.dead_duty as i32).max(1);
-        over * p.full_speed_mm_s as i32 / span * crate::control::sensor::T_S_MS as i32
+        super::io::speed_for(&self.params, duty) * crate::control::sensor::T_S_MS as i32
     }
 
     /// A new cell is reached: the stalls before it are forgiven.
