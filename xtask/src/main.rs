@@ -11,12 +11,12 @@
 //! - `firmware [--json] [--robot FILE]`: builds the firmware ELF for the robot description
 //!   `FILE` (the built-in `robots/default.toml` if left out: its settings and geometry
 //!   compiled in as constants, see `labyrint-core`'s `build.rs`) (and the benchmark ELF, and the firmware with
-//!   the test-only feature `inject-overrun` as profile `inject`, and for the built-in robot
-//!   the same robot turning in arcs with feature `arcs` as profile `arcs`), prints `avr-size`
-//!   and checks the budgets:
-//!   flash <= 96 KB (the arcs' firmware too), `.data + .bss` <= 6 KB; fails when `avr-size`
+//!   the test-only feature `inject-overrun` as profile `inject`, and for the built-in robot,
+//!   which turns in arcs, the same robot turning on the spot, without the `arcs` feature, as
+//!   profile `spot`), prints `avr-size` and checks the budgets:
+//!   flash <= 96 KB (the spot firmware too), `.data + .bss` <= 6 KB; fails when `avr-size`
 //!   fails or prints what it cannot read (`AVR_SIZE` names another program). `--json` prints
-//!   `flash_bytes`, `data_bss_bytes` and `flash_with_arcs_bytes` (`null` with `--robot`).
+//!   `flash_bytes`, `data_bss_bytes` and `flash_spot_bytes` (`null` with `--robot`).
 //! - `avr-bench [--json] [--decisions] [--budget KEY=CYCLES]`: runs the cycle benchmarks on the
 //!   simulated chip (simavr, 20 MHz) and the firmware's whole tick over a mission; fails when a
 //!   budget is broken or a measurement is missing; `--decisions` lists the cycles of every
@@ -407,12 +407,11 @@ fn firmware_cmd(args: &[String]) -> Result<(), String> {
 }
 
 /// The robot the firmware is built for, as the Rust constants `labyrint-core`'s build script
-/// compiles in (`LABYRINT_ROBOT_RS`): written to `firmware/target/robot.rs`, or with
-/// `with_arcs` the same robot turning in arcs to `robot-arcs.rs`. Also whether the robot
-/// turns in arcs (`control.arc_turns`): the firmware is then built with its `arcs` feature,
-/// which the built-in robot goes without (3.9 KB of flash left for what comes next rather
-/// than 64 B).
-fn robot_rs(robot: Option<&Path>, with_arcs: bool) -> Result<(PathBuf, bool), String> {
+/// compiles in (`LABYRINT_ROBOT_RS`): written to `firmware/target/robot.rs`, or with `spot`
+/// the same robot turning on the spot to `robot-spot.rs`. Also whether the robot turns in
+/// arcs (`control.arc_turns`): the firmware is then built with its `arcs` feature (3.9 KB of
+/// flash more than without).
+fn robot_rs(robot: Option<&Path>, spot: bool) -> Result<(PathBuf, bool), String> {
     let (mut d, source) = match robot {
         Some(p) => (
             labyrint_robot::Description::load(p).map_err(|e| e.to_string())?,
@@ -423,17 +422,13 @@ fn robot_rs(robot: Option<&Path>, with_arcs: bool) -> Result<(PathBuf, bool), St
             "robots/default.toml (built in)".to_string(),
         ),
     };
-    if with_arcs {
-        d.control.arc_turns = Some(true);
+    if spot {
+        d.control.arc_turns = Some(false);
     }
     let arcs = d.params().arc_turns;
     let dir = firmware_dir().join("target");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let path = dir.join(if with_arcs {
-        "robot-arcs.rs"
-    } else {
-        "robot.rs"
-    });
+    let path = dir.join(if spot { "robot-spot.rs" } else { "robot.rs" });
     let text = d.firmware_rs(&source);
     // Written only when it changes: the core is rebuilt only for another robot.
     if std::fs::read_to_string(&path).ok().as_deref() != Some(text.as_str()) {
@@ -499,31 +494,34 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
     if !status.success() {
         return Err("the firmware with feature inject-overrun does not build".into());
     }
-    // For the built-in robot, the same robot turning in arcs, for the tests of the arcs on the
-    // chip (profile `arcs`, its own build of the core): it must fit the budget too. (Another
-    // robot's firmware is built as it asks, arcs or not.)
-    let arcs_flash = if robot.is_none() {
-        let (arcs_rs, _) = robot_rs(robot, true)?;
-        eprintln!("+ /usr/bin/cargo build --profile arcs -p labyrint-firmware --features arcs (avr-none, atmega1284p)");
+    // For the built-in robot (which turns in arcs), the same robot turning on the spot, for
+    // the test of the turns on the spot on the chip (profile `spot`, its own build of the
+    // core without the arcs' code): it must fit the budget too. (Another robot's firmware is
+    // built as it asks, arcs or not.)
+    let spot_flash = if robot.is_none() {
+        let (spot_rs, _) = robot_rs(robot, true)?;
+        eprintln!(
+            "+ /usr/bin/cargo build --profile spot -p labyrint-firmware (avr-none, atmega1284p)"
+        );
         let status = debian_cargo(&firmware_dir())
-            .env("LABYRINT_ROBOT_RS", &arcs_rs)
-            .args(["build", "--profile", "arcs", "-p", "labyrint-firmware"])
-            .args(["--bin", "labyrint-firmware", "--features", "arcs"])
+            .env("LABYRINT_ROBOT_RS", &spot_rs)
+            .args(["build", "--profile", "spot", "-p", "labyrint-firmware"])
+            .args(["--bin", "labyrint-firmware"])
             .status()
             .map_err(|e| format!("cannot start /usr/bin/cargo: {e}"))?;
         if !status.success() {
-            return Err("the firmware with feature arcs does not build".into());
+            return Err("the firmware turning on the spot does not build".into());
         }
-        let arcs_elf = firmware_dir().join("target/avr-none/arcs/labyrint-firmware.elf");
-        Some(elf_sizes(&arcs_elf)?.0)
+        let spot_elf = firmware_dir().join("target/avr-none/spot/labyrint-firmware.elf");
+        Some(elf_sizes(&spot_elf)?.0)
     } else {
         None
     };
-    let arcs_text = arcs_flash.map_or("null".to_string(), |f| f.to_string());
+    let spot_text = spot_flash.map_or("null".to_string(), |f| f.to_string());
     let elf = firmware_elf("labyrint-firmware");
     let (flash, data_bss) = elf_sizes(&elf)?;
     if report == Report::Json {
-        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss},\"flash_with_arcs_bytes\":{arcs_text}}}");
+        println!("{{\"flash_bytes\":{flash},\"data_bss_bytes\":{data_bss},\"flash_spot_bytes\":{spot_text}}}");
     } else if report == Report::Text {
         run(
             &firmware_dir(),
@@ -531,17 +529,17 @@ fn firmware_for(report: Report, robot: Option<&Path>) -> Result<(u64, u64), Stri
             &["-C", "--mcu=atmega1284p", &elf.display().to_string()],
             &[],
         )?;
-        let with_arcs = arcs_flash.map_or(String::new(), |f| format!("; with the arcs {f} B"));
-        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET}){with_arcs}");
+        let spot = spot_flash.map_or(String::new(), |f| format!("; turning on the spot {f} B"));
+        eprintln!("flash {flash} B (budget {FLASH_BUDGET}), .data + .bss {data_bss} B (budget {DATA_BSS_BUDGET}){spot}");
     }
     if flash > FLASH_BUDGET || data_bss > DATA_BSS_BUDGET {
         return Err(format!(
             "firmware over budget: flash {flash} B, .data + .bss {data_bss} B"
         ));
     }
-    if let Some(arcs_flash) = arcs_flash.filter(|&f| f > FLASH_BUDGET) {
+    if let Some(spot_flash) = spot_flash.filter(|&f| f > FLASH_BUDGET) {
         return Err(format!(
-            "firmware with the arcs over budget: flash {arcs_flash} B of {FLASH_BUDGET}"
+            "firmware turning on the spot over budget: flash {spot_flash} B of {FLASH_BUDGET}"
         ));
     }
     Ok((flash, data_bss))

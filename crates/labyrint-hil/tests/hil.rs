@@ -187,37 +187,37 @@ fn tsea56_022() {
     mission("tsea56/tsea56-022.maze");
 }
 
-/// The arcs on the chip: the firmware built for the built-in robot turning in arcs (profile
-/// `arcs`, feature `arcs`: `cargo xtask firmware` builds it beside the release one) delivers
-/// on `tsea56-006` along the PC's route with arcs, a true shortest path, with no contact and
-/// within every budget; its delivery is the PC's with arcs (measured 17.3 s against 17.6)
-/// and a fifth shorter than with turns on the spot (22.4 s). Seen failing with the release
-/// ELF (no arcs): its delivery took the spot's time.
+/// Turns on the spot on the chip: the firmware built for the built-in robot turning on the
+/// spot (profile `spot`, without feature `arcs`: `cargo xtask firmware` builds it beside the
+/// release one, which turns in arcs) delivers on `tsea56-006` along the PC's route, a true
+/// shortest path, with no contact and within every budget; its delivery is the PC's with
+/// turns on the spot (measured 16.2 s, the PC 16.4), and the arcs' (the release firmware's) a
+/// fifth shorter (12.8 s). Seen failing with the release ELF: 12.8 s on the chip.
 #[test]
-fn arcs_on_the_chip() {
+fn spot_turns_on_the_chip() {
     let maze = load("tsea56/tsea56-006.maze");
-    let spot = physics::run(&maze, &config());
+    let arcs = physics::run(&maze, &config());
     let mut cfg = config();
-    cfg.params.arc_turns = true;
-    let elf = firmware("arcs");
+    cfg.params.arc_turns = false;
+    let elf = firmware("spot");
     let hil = labyrint_hil::run(&maze, &cfg, &elf).unwrap();
     let pc = physics::run(&maze, &cfg);
     let r = &hil.physics;
     assert!(r.completed, "{:?}", r.failure);
     assert_eq!(r.collisions, 0);
-    assert_eq!(r.route, pc.route, "the PC's route with arcs");
-    assert_eq!(r.route, spot.route, "the spot turns' route");
-    let (chip, arcs, spot) = (r.phase_s[3], pc.phase_s[3], spot.phase_s[3]);
+    assert_eq!(r.route, pc.route, "the PC's route with turns on the spot");
+    assert_eq!(r.route, arcs.route, "the arcs' route");
+    let (chip, spot, arcs) = (r.phase_s[3], pc.phase_s[3], arcs.phase_s[3]);
     eprintln!(
-        "delivery: chip with arcs {chip:.2} s, PC with arcs {arcs:.2} s, PC spot {spot:.2} s"
+        "delivery: chip turning on the spot {chip:.2} s, PC on the spot {spot:.2} s, PC with arcs {arcs:.2} s"
     );
     assert!(
-        (chip - arcs).abs() <= 0.03 * arcs,
-        "delivery on the chip {chip:.2} s, on the PC {arcs:.2} s"
+        (chip - spot).abs() <= 0.03 * spot,
+        "delivery on the chip {chip:.2} s, on the PC {spot:.2} s"
     );
     assert!(
-        chip <= 0.85 * spot,
-        "delivery on the chip {chip:.2} s, with turns on the spot {spot:.2} s"
+        arcs <= 0.85 * chip,
+        "delivery with arcs {arcs:.2} s, on the chip turning on the spot {chip:.2} s"
     );
     let broken = budgets(&hil, static_ram(&elf));
     assert!(broken.is_empty(), "{broken:?}");

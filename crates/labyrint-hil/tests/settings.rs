@@ -120,7 +120,7 @@ fn a_blank_eeprom_gives_the_defaults_and_a_save_survives_a_reset() {
     let s = st.run(None, 30);
     assert_eq!(s.source, Some(0), "{s:?}");
     assert_eq!((s.k_p, s.k_d), (Some(320), Some(600)), "{s:?}");
-    assert_eq!(s.run_speed, Some(300), "{s:?}");
+    assert_eq!(s.run_speed, Some(540), "{s:?}");
     // Tuned, then saved.
     st.run(Some(ToRobot::SetGains { k_p: 480, k_d: 900 }), 5);
     let s = st.run(Some(ToRobot::SetRunSpeed { mm_s: 500 }), 5);

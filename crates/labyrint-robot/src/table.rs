@@ -138,12 +138,14 @@ pub fn pretty(d: &Description) -> String {
     ir(&mut out, &d.sensors.front.curve, &d.sensors.front.table);
     let c = &d.control;
     out.push_str(&format!(
-        "[control]\nkp = {}\nkd = {}\nspeed_mm_s = {}\n{}accel_mm_s2 = {}\nbrake_mm_s2 = {}\njunction_mm_s = {}\nturn_duty = {}\nheading_gain = {}\n\n",
+        "[control]\nkp = {}\nkd = {}\nspeed_mm_s = {}\n{}{}accel_mm_s2 = {}\nbrake_mm_s2 = {}\njunction_mm_s = {}\nturn_duty = {}\nheading_gain = {}\n\n",
         c.kp,
         c.kd,
         c.speed_mm_s,
         c.run_speed_mm_s
             .map_or(String::new(), |v| format!("run_speed_mm_s = {v}\n")),
+        c.arc_turns
+            .map_or(String::new(), |v| format!("arc_turns = {v}\n")),
         c.accel_mm_s2,
         c.brake_mm_s2,
         c.junction_mm_s,

@@ -263,7 +263,8 @@ fn a_binary_file_is_not_a_description() {
 #[test]
 fn the_grip_and_the_run_speed_are_held_to_their_ranges() {
     // Left out: the defaults (700, the exploring speed).
-    let d = Description::parse(&default_with("grip_permille = 700\n", ""), "r.toml").unwrap();
+    let text = default_with("grip_permille = 700\n", "").replacen("run_speed_mm_s = 540\n", "", 1);
+    let d = Description::parse(&text, "r.toml").unwrap();
     assert_eq!(d.body.grip_permille, DEFAULT_GRIP_PERMILLE);
     assert_eq!(d.run_speed_mm_s(), d.control.speed_mm_s);
     let e = refused(&default_with("grip_permille = 700", "grip_permille = 50"));
@@ -272,12 +273,8 @@ fn the_grip_and_the_run_speed_are_held_to_their_ranges() {
             .contains("body.grip_permille: 50 is out of range 100..=2000"),
         "{e}"
     );
-    let with_run = |v: u32| {
-        default_with(
-            "speed_mm_s = 300\n",
-            &format!("speed_mm_s = 300\nrun_speed_mm_s = {v}\n"),
-        )
-    };
+    let with_run =
+        |v: u32| default_with("run_speed_mm_s = 540\n", &format!("run_speed_mm_s = {v}\n"));
     let d = Description::parse(&with_run(540), "r.toml").unwrap();
     assert_eq!(d.params().run_speed_mm_s, 540);
     for bad in [541, 299] {

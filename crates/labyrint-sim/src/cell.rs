@@ -210,11 +210,12 @@ pub fn mission_after(maze: &Maze, strategy: Strategy, stop: StopRule, steps: u32
 }
 
 /// The time of the mission's lower bound: four legs of the true shortest distance, each a
-/// straight run from rest to rest (no turns), plus loading the package. No mission can be
-/// faster.
+/// straight run from rest to rest (no turns), the first at the exploring speed (the way to
+/// the goal is not known yet) and the three others on known routes at the run speed, plus
+/// loading the package. No mission can be faster.
 pub fn lower_bound_ms(maze: &Maze, time: &TimeModel) -> u64 {
     let d = maze.shortest_path().unwrap_or(0);
-    4 * time.run_ms(d) as u64 + time.load_ms as u64
+    time.run_ms(d) as u64 + 3 * time.route_run_ms(d) as u64 + time.load_ms as u64
 }
 
 /// The robot's fastest profile: the default robot's speeds and accelerations with its known
@@ -288,6 +289,21 @@ mod tests {
             assert!(r.mission_ms() >= lower_bound_ms(&m, &TimeModel::DEFAULT));
             assert!(r.mission_ms() >= route_bound_ms(&m, &fastest_profile()));
         }
+    }
+
+    /// `TimeModel::DEFAULT` is the built-in robot's (robots/default.toml): its speeds,
+    /// accelerations and arcs.
+    #[test]
+    fn the_default_time_model_is_the_built_in_robots() {
+        let p = labyrint_core::Params::default();
+        let robot =
+            TimeModel::for_robot(p.speed_mm_s, p.run_speed_mm_s, p.accel_mm_s2, p.brake_mm_s2)
+                .with_arcs(if p.arc_turns {
+                    p.arc_speed_mm_s() as u32
+                } else {
+                    0
+                });
+        assert_eq!(TimeModel::DEFAULT, robot);
     }
 
     #[test]

@@ -35,11 +35,15 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
     let mut seen = Vec::new();
     for (name, maze) in mazes("tsea56").into_iter().chain(mazes("handmade")) {
         for seed in 1..=3 {
-            let spot = Config {
+            let mut spot = Config {
                 seed,
                 mismatch: 0.10,
                 ..Config::default()
             };
+            // The built-in robot turns in arcs and runs its known routes at 540 mm/s: here
+            // both go back to what it did before, and the arcs alone come back on.
+            spot.params.arc_turns = false;
+            spot.params.run_speed_mm_s = spot.params.speed_mm_s;
             let mut arc = spot;
             arc.params.arc_turns = true;
             let (s, a) = (run(&maze, &spot), run(&maze, &arc));

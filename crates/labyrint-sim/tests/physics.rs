@@ -92,47 +92,50 @@ fn physics_row(row: Row) {
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 0.56 mm,
-/// max 4.42 mm, 1 edge missed and 6 invented of 55,264.
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 1.07 mm,
+/// max 7.83 mm, 10 edges missed and 2 invented of 44,540 (the built-in robot's known routes
+/// at 540 mm/s with arcs; 0.56 mm, 4.42 mm, 1 and 6 of 55,264 at 300 mm/s with turns on the
+/// spot). Most of the missed edges are the turn cell's entry seen by the front sensor 60 mm
+/// before an arc's start, a robot braking from 540 mm/s: the detector finds it some four
+/// samples later, and by then the arc has begun.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.10,
         clean_min: 325,
-        rms_doc_mm: 0.6,
-        max_doc_mm: 4.45,
-        missed_max: 1,
-        invented_max: 6,
+        rms_doc_mm: 1.1,
+        max_doc_mm: 7.9,
+        missed_max: 10,
+        invented_max: 2,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.50 mm, max 3.95 mm,
-/// 1 missed, 10 invented (7 before the gyro's 2 s calibration at the start: every mission
-/// sets off 1.8 s later, against IR units free-running from power-on).
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.76 mm, max 6.82 mm,
+/// 6 missed, 4 invented (0.50 mm, 3.95 mm, 1 and 10 at 300 mm/s with turns on the spot).
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::DataSheet,
         mismatch: 0.05,
         clean_min: 325,
-        rms_doc_mm: 0.5,
-        max_doc_mm: 4.0,
-        missed_max: 1,
-        invented_max: 10,
+        rms_doc_mm: 0.8,
+        max_doc_mm: 6.9,
+        missed_max: 6,
+        invented_max: 4,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.42 mm, max 3.29
-/// mm, 1 edge missed, 1 invented.
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.93 mm, max 5.06
+/// mm, 1 edge missed, 1 invented (0.42 mm, 3.29 mm, 1 and 1 at 300 mm/s on the spot).
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
         timing: IrTiming::Ideal,
         mismatch: 0.10,
         clean_min: 325,
-        rms_doc_mm: 0.5,
-        max_doc_mm: 3.3,
+        rms_doc_mm: 0.95,
+        max_doc_mm: 5.1,
         missed_max: 1,
         invented_max: 1,
     });
@@ -183,42 +186,50 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 174.46, "mission time");
+    assert_eq!(total, 123.42, "mission time");
     assert_eq!(r.route.len(), 21);
-    assert_eq!(r.junctions_true, 142);
+    assert_eq!(r.junctions_true, 109);
 }
 
 /// The cell-level time model predicts the physics mission time within 5 % on every
-/// `tsea56/` maze (the calibration of `TimeModel::DEFAULT`; measured 0.988 to 1.024), and so
-/// it does with the robot's known routes run at 450 mm/s (`TimeModel::for_robot`, the run
-/// speed and the braking of the known routes). Seen failing with the model's known-route
-/// runs timed at the exploring speed.
+/// `tsea56/` maze: the built-in robot's (`TimeModel::DEFAULT`: known routes at 540 mm/s with
+/// arcs), the same robot with its known routes at the exploring speed and every turn on the
+/// spot (`TimeModel::CAREFUL`, the defaults before; measured 0.988 to 1.024), and with arcs
+/// at that speed (`TimeModel::for_robot`, `with_arcs`). Seen failing with the model's
+/// known-route runs timed at the exploring speed, and with an S-bend after an arc timed as a
+/// second arc.
 #[test]
 fn cell_level_time_model_is_calibrated_against_physics() {
-    let fast = labyrint_core::Params {
-        run_speed_mm_s: 450,
+    let careful = labyrint_core::Params {
+        arc_turns: false,
+        run_speed_mm_s: 300,
         ..labyrint_core::Params::default()
     };
-    let p = fast;
     let arcs = labyrint_core::Params {
         arc_turns: true,
-        ..labyrint_core::Params::default()
+        ..careful
     };
     let models = [
+        (Config::default(), TimeModel::DEFAULT),
+        (
+            Config {
+                params: careful,
+                ..Config::default()
+            },
+            TimeModel::CAREFUL,
+        ),
         (
             Config {
                 params: arcs,
                 ..Config::default()
             },
-            TimeModel::DEFAULT.with_arcs(arcs.arc_speed_mm_s() as u32),
-        ),
-        (Config::default(), TimeModel::DEFAULT),
-        (
-            Config {
-                params: fast,
-                ..Config::default()
-            },
-            TimeModel::for_robot(p.speed_mm_s, p.run_speed_mm_s, p.accel_mm_s2, p.brake_mm_s2),
+            TimeModel::for_robot(
+                arcs.speed_mm_s,
+                arcs.run_speed_mm_s,
+                arcs.accel_mm_s2,
+                arcs.brake_mm_s2,
+            )
+            .with_arcs(arcs.arc_speed_mm_s() as u32),
         ),
     ];
     for (cfg, model) in models {
@@ -239,8 +250,8 @@ fn cell_level_time_model_is_calibrated_against_physics() {
             );
         }
         eprintln!(
-            "run speed {}: worst cell/physics {:.3} ({})",
-            model.run_mm_s, worst.0, worst.1
+            "run speed {}, arcs at {}: worst cell/physics {:.3} ({})",
+            model.run_mm_s, model.arc_mm_s, worst.0, worst.1
         );
     }
 }
@@ -361,8 +372,12 @@ fn the_proof_at_the_stop_of_physics_missions() {
 #[test]
 fn known_routes_are_run_at_the_run_speed() {
     let maze = parse_file(&corpus().join("tsea56/tsea56-006.maze")).unwrap();
-    let slow = run(&maze, &Config::default());
-    let mut cfg = Config::default();
+    // The built-in robot's known routes at the exploring speed, with turns on the spot.
+    let mut base = Config::default();
+    base.params.arc_turns = false;
+    base.params.run_speed_mm_s = base.params.speed_mm_s;
+    let slow = run(&maze, &base);
+    let mut cfg = base;
     cfg.params.run_speed_mm_s = 450;
     let fast = run(&maze, &cfg);
     assert!(slow.completed && fast.completed, "{:?}", fast.failure);
@@ -392,6 +407,7 @@ fn fast_known_routes_keep_the_loop_as_tuned() {
             mismatch: 0.10,
             ..Config::default()
         };
+        cfg.params.arc_turns = false;
         cfg.params.run_speed_mm_s = 450;
         let r = run(&maze, &cfg);
         assert!(r.completed, "{name}: {:?}", r.failure);

@@ -79,7 +79,8 @@ fn the_large_robot_runs_clean_on_tsea56() {
 /// One change to a description.
 type Change = fn(&mut Description);
 
-/// The default robot with one dimension changed, the control defaults left as they are.
+/// The default robot with one dimension changed, the control defaults left as they are (but
+/// the known routes' speed, within what slower motors allow).
 #[test]
 fn the_default_with_another_track_scale_speed_or_spacing_runs_clean() {
     let base = Description::builtin();
@@ -88,7 +89,11 @@ fn the_default_with_another_track_scale_speed_or_spacing_runs_clean() {
         ("track 195 mm", |d| d.body.track_mm = 195),
         ("320 um a tick", |d| d.encoders.um_per_tick = 320),
         ("900 um a tick", |d| d.encoders.um_per_tick = 900),
-        ("motors 450 mm/s", |d| d.motors.top_speed_mm_s = 450),
+        // Its known routes' speed (540) held to 9/10 of the slower motors'.
+        ("motors 450 mm/s", |d| {
+            d.motors.top_speed_mm_s = 450;
+            d.control.run_speed_mm_s = Some(405);
+        }),
         ("motors 900 mm/s", |d| d.motors.top_speed_mm_s = 900),
         ("d = 80 mm", |d| d.sensors.side.spacing_mm = 80),
         ("d = 180 mm", |d| d.sensors.side.spacing_mm = 180),

@@ -151,7 +151,7 @@ pub struct ProfileArgs {
     pub turn_duty: Option<u8>,
     /// Quarter turns on known routes (returning, delivering, going home): spot (a stop and a
     /// turn on the spot) or arc (in motion, along a quarter circle of half a cell) [default:
-    /// the robot's, spot for the built-in robot].
+    /// the robot's, arc for the built-in robot].
     #[arg(
         long,
         value_name = "TURNS",

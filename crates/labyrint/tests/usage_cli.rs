@@ -456,11 +456,16 @@ fn the_run_speed_is_checked_and_shown() {
             "{err}"
         );
     }
-    // The default is the exploring speed, at least --speed; both in the report.
+    // The default is the robot's (540 mm/s for the built-in one), at least --speed; both
+    // in the report.
     let out = labyrint(&["run", "--speed", "350", "--json"]);
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(json["speed_mm_s"], 350);
-    assert_eq!(json["run_speed_mm_s"], 350);
+    assert_eq!(json["run_speed_mm_s"], 540);
+    let out = labyrint(&["run", "--speed", "560", "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["speed_mm_s"], 560);
+    assert_eq!(json["run_speed_mm_s"], 560);
     let out = labyrint(&["run", "--run-speed", "450"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(
@@ -515,25 +520,26 @@ fn acceleration_braking_and_turn_duty_are_checked_and_shown() {
         )
     );
     // A faster profile is a faster mission than the defaults (the same maze and seed).
-    let slow = labyrint(&["run", "--json"]);
-    let slow: serde_json::Value = serde_json::from_slice(&slow.stdout).unwrap();
-    assert_eq!(slow["turns"], "spot");
-    // Arcs on the known routes: shown, and a shorter delivery on the same route.
-    let arc = labyrint(&["run", "--turns", "arc", "--json"]);
-    assert!(arc.status.success(), "{}", text(&arc.stderr));
-    let arc: serde_json::Value = serde_json::from_slice(&arc.stdout).unwrap();
-    assert_eq!(arc["turns"], "arc");
-    assert_eq!(arc["route_cells"], slow["route_cells"]);
+    let defaults = labyrint(&["run", "--json"]);
+    let defaults: serde_json::Value = serde_json::from_slice(&defaults.stdout).unwrap();
     assert!(
-        arc["phases"]["deliver"].as_f64() < slow["phases"]["deliver"].as_f64(),
-        "{} against {}",
-        arc["phases"],
-        slow["phases"]
-    );
-    assert!(
-        json["mission_time_s"].as_f64() < slow["mission_time_s"].as_f64(),
+        json["mission_time_s"].as_f64() < defaults["mission_time_s"].as_f64(),
         "{} against {}",
         json["mission_time_s"],
-        slow["mission_time_s"]
+        defaults["mission_time_s"]
+    );
+    // Arcs on the known routes (the built-in robot's): shown, and a shorter delivery than
+    // with turns on the spot, on the same route.
+    let spot = labyrint(&["run", "--turns", "spot", "--json"]);
+    assert!(spot.status.success(), "{}", text(&spot.stderr));
+    let spot: serde_json::Value = serde_json::from_slice(&spot.stdout).unwrap();
+    assert_eq!(defaults["turns"], "arc");
+    assert_eq!(spot["turns"], "spot");
+    assert_eq!(defaults["route_cells"], spot["route_cells"]);
+    assert!(
+        defaults["phases"]["deliver"].as_f64() < spot["phases"]["deliver"].as_f64(),
+        "{} against {}",
+        defaults["phases"],
+        spot["phases"]
     );
 }

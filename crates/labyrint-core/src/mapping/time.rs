@@ -11,10 +11,11 @@
 //! `v` takes `d / v + v / 2a + v / 2b`, else `v_p / a + v_p / b` at its peak `v_p =
 //! sqrt(2 d a b / (a + b))`.
 //!
-//! Defaults (see [`TimeModel::DEFAULT`]) are those of a 2015 course robot driven carefully:
-//! cruise 0.30 m/s, acceleration 0.60 m/s^2, a 90-degree turn 0.9 s, 180 degrees 1.6 s,
-//! 0.15 s to settle at each stop, 10 s to load the package. The physics simulator is
-//! calibrated against these; [`TimeModel::for_robot`] takes a robot's speeds and
+//! [`TimeModel::CAREFUL`] is a 2015 course robot driven carefully: cruise 0.30 m/s,
+//! acceleration 0.60 m/s^2, a 90-degree turn 0.9 s, 180 degrees 1.6 s, 0.15 s to settle at
+//! each stop, 10 s to load the package. The defaults ([`TimeModel::DEFAULT`]) are the
+//! built-in robot's: the same exploring, its known routes at 0.54 m/s with arcs at 0.30 m/s. The physics
+//! simulator is calibrated against both; [`TimeModel::for_robot`] takes a robot's speeds and
 //! accelerations instead.
 
 /// Cell side in millimetres (SPEC 2).
@@ -51,8 +52,21 @@ impl Default for TimeModel {
 }
 
 impl TimeModel {
-    /// The documented defaults.
+    /// The documented defaults: the built-in robot's (robots/default.toml), exploring at
+    /// 300 mm/s with the turns on the spot, its known routes run at 540 mm/s, braked at 900
+    /// mm/s^2 commanded (600 effective, see [`TimeModel::for_robot`]), and their quarter turns
+    /// driven as arcs at the exploring speed (`Params::arc_speed_mm_s`). [`TimeModel::CAREFUL`]
+    /// is the same robot with every turn on the spot and its known routes at the exploring
+    /// speed.
     pub const DEFAULT: TimeModel = TimeModel {
+        run_mm_s: 540,
+        arc_mm_s: 300,
+        ..TimeModel::CAREFUL
+    };
+
+    /// The seed's careful robot: cruise 300 mm/s everywhere, every turn a stop and a turn on
+    /// the spot (the built-in robot before its known routes were run fast and in arcs).
+    pub const CAREFUL: TimeModel = TimeModel {
         cruise_mm_s: 300,
         accel_mm_s2: 600,
         turn90_ms: 900,
@@ -77,7 +91,7 @@ impl TimeModel {
             accel_mm_s2: accel,
             run_mm_s: run_speed.max(speed),
             brake_mm_s2: (brake as u64 * 600 / 900).max(1) as u32,
-            ..TimeModel::DEFAULT
+            ..TimeModel::CAREFUL
         }
     }
 
@@ -329,7 +343,7 @@ mod tests {
     #[test]
     fn quarter_turns_on_a_route_are_arcs_where_the_model_has_them() {
         // Two cells, a quarter turn, two cells, a stop: on the spot ...
-        let spot = TimeModel::DEFAULT;
+        let spot = TimeModel::CAREFUL;
         let drive = |m: &TimeModel| {
             let mut t = Tally::default();
             t.forward_on_route();
@@ -362,7 +376,7 @@ mod tests {
     fn an_s_bend_after_an_arc_is_a_stop_and_a_turn_on_the_spot() {
         // Two cells, an arc, one cell, a quarter turn, two cells: the arc's exit is 200 mm
         // from the next turn cell's centre, too late to decide for an arc there (240 mm).
-        let arc = TimeModel::DEFAULT.with_arcs(300);
+        let arc = TimeModel::CAREFUL.with_arcs(300);
         let bend = |second_run: u32| {
             let mut t = Tally::default();
             t.forward_on_route();
@@ -424,7 +438,7 @@ mod tests {
 
     #[test]
     fn runs_follow_the_trapezoid() {
-        let m = TimeModel::DEFAULT;
+        let m = TimeModel::CAREFUL;
         // v^2/a = 150 mm: every run of a cell or more reaches cruise speed.
         assert_eq!(m.run_ms(1), 400 * 1000 / 300 + 300 * 1000 / 600);
         assert_eq!(m.run_ms(10), 13333 + 500);
@@ -439,7 +453,7 @@ mod tests {
 
     #[test]
     fn a_route_run_is_the_trapezoid_at_the_run_speed() {
-        let m = TimeModel::DEFAULT;
+        let m = TimeModel::CAREFUL;
         // At the exploring speed, and braking as it accelerates: the same as a run.
         for n in 1..20 {
             assert_eq!(m.route_run_ms(n), m.run_ms(n), "{n}");
@@ -463,7 +477,7 @@ mod tests {
 
     #[test]
     fn tally_merges_runs() {
-        let m = TimeModel::DEFAULT;
+        let m = TimeModel::CAREFUL;
         let mut t = Tally::default();
         for _ in 0..3 {
             t.forward();

@@ -612,7 +612,10 @@ impl Robot {
                 self.anchor.knocked = false;
                 self.start_motion(m)
             }
-            None => State::Decide,
+            None => {
+                self.rolled = true;
+                State::Decide
+            }
         };
         (stopped(), stopped())
     }

@@ -125,7 +125,7 @@ impl Default for Params {
         Params {
             gains: Gains::default(),
             speed_mm_s: 300,
-            run_speed_mm_s: 300,
+            run_speed_mm_s: 540,
             accel_mm_s2: 600,
             brake_mm_s2: 900,
             junction_mm_s: DEFAULT_THRESHOLD_MM_S,
@@ -134,7 +134,7 @@ impl Default for Params {
             dead_duty: 20,
             full_speed_mm_s: 600,
             geometry: Geometry::DEFAULT,
-            arc_turns: false,
+            arc_turns: true,
         }
     }
 }

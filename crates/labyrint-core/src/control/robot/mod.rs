@@ -206,6 +206,10 @@ pub struct Robot {
     look_wait: u8,
     /// This decision's observation was looked at again.
     looked_again: bool,
+    /// The robot rolled in on the centre it decides on (braked to it, no motion pending:
+    /// what it saw on the move contradicted the map), its PD law centring it on the walls
+    /// it passed; taken by the decision's re-centring check.
+    rolled: bool,
     /// The robot eased off a side wall since its last motion.
     eased: bool,
     /// Per side (left, right), the travel over which its lone sensor (the other faulty) has
@@ -268,6 +272,7 @@ impl Robot {
             driven: false,
             look_wait: 0,
             looked_again: false,
+            rolled: false,
             eased: false,
             lone_open_um: [0; 2],
             start_pressed: false,

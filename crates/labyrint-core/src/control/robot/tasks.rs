@@ -49,6 +49,7 @@ impl Robot {
                 if !self.eased {
                     if let Some(s) = self.ease_off(f) {
                         self.eased = true;
+                        self.rolled = false;
                         self.state = s;
                         return (stopped(), stopped());
                     }
@@ -86,7 +87,8 @@ impl Robot {
             match r {
                 Ok(motion) => {
                     tele.decision = Some((obs, motion));
-                    self.state = match self.recentre_before(f, motion, false) {
+                    let rolled = core::mem::take(&mut self.rolled);
+                    self.state = match self.recentre_before(f, motion, rolled) {
                         Some(s) => s,
                         None => self.start_motion(motion),
                     };
