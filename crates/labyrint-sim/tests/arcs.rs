@@ -144,8 +144,9 @@ fn arcs_row(speed: u32, run_speed: u32) -> (f64, u32, u32) {
 /// Exploring at 400 mm/s, the known routes at 540 into the arcs (each at 378 mm/s, where the
 /// outer wheel runs at 9/10 of the motors' top speed), the same mazes and seeds: every run
 /// clean on a true shortest path, missions 138.8 s on average (measured 2026-12-22; the
-/// judged bench asks for 127), junction edges 21 missed and 3 invented (20 before the run
-/// speed was held to what the trimmed motors can give). The arc's duties end
+/// judged bench asks for 127), junction edges 26 missed and 4 invented (20 and 3 before the
+/// run speed was held to what the trimmed motors can give, 21 and 3 before arcs needed a wall
+/// beside the straight before them). The arc's duties end
 /// the motors' time constant before its quarter is driven; held to its end, the turn ran on
 /// some 110 mrad, the arc to its overrun, and 314 edges were missed just after the arcs.
 #[test]
@@ -156,12 +157,12 @@ fn arcs_at_a_faster_search_end_on_their_boundary() {
     );
     assert!(mean <= 140.0, "mean mission {mean:.1} s, documented 138.8");
     assert!(
-        missed <= 21,
-        "{missed} junction edges missed, documented 21"
+        missed <= 26,
+        "{missed} junction edges missed, documented 26"
     );
     assert!(
-        invented <= 3,
-        "{invented} junction edges invented, documented 3"
+        invented <= 4,
+        "{invented} junction edges invented, documented 4"
     );
 }
 
@@ -185,4 +186,29 @@ fn a_weak_motor_holds_the_run_speed_down() {
         let r = run(&maze, &cfg);
         assert_clean(&maze, &r, name);
     }
+}
+
+/// Across open floor the robot holds its line by gyro and encoders, and an arc turns what it
+/// drifted sideways into an error along the next corridor: an arc needs a wall beside the
+/// robot since its last start or arc (`Robot::arc_may_follow`). On `generated/sparse-022`,
+/// seed 3, the built-in robot drove 111 mm off the line into an arc, ended the next 200 mm
+/// short, and stalled on a post; with the condition, clean (all 180 runs of `generated/`,
+/// three seeds, +-10 %, clean; 179 without it).
+#[test]
+fn an_arc_needs_a_wall_beside_the_straight_before_it() {
+    let maze =
+        labyrint_maze::parse_file(&common::corpus().join("generated/sparse-022.maze")).unwrap();
+    let cfg = Config {
+        seed: 3,
+        mismatch: 0.10,
+        ..Config::default()
+    };
+    assert!(cfg.params.arc_turns, "the built-in robot turns in arcs");
+    let r = run(&maze, &cfg);
+    assert_clean(&maze, &r, "sparse-022 seed 3");
+    let arcs = r
+        .transitions
+        .iter()
+        .any(|&(_, to)| matches!(to, State::ArcLeft | State::ArcRight));
+    assert!(arcs, "no arc at all: {:?}", r.transitions);
 }

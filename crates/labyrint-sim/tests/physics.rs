@@ -93,7 +93,7 @@ fn physics_row(row: Row) {
 }
 
 /// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 1.07 mm,
-/// max 7.83 mm, 10 edges missed and 2 invented of 44,540 (the built-in robot's known routes
+/// max 8.14 mm, 11 edges missed and 2 invented of 44,540 (the built-in robot's known routes
 /// at 540 mm/s with arcs; 0.56 mm, 4.42 mm, 1 and 6 of 55,264 at 300 mm/s with turns on the
 /// spot). Most of the missed edges are the turn cell's entry seen by the front sensor 60 mm
 /// before an arc's start, a robot braking from 540 mm/s: the detector finds it some four
@@ -105,14 +105,14 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 1.1,
-        max_doc_mm: 7.9,
-        missed_max: 10,
+        max_doc_mm: 8.2,
+        missed_max: 11,
         invented_max: 2,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.76 mm, max 6.82 mm,
-/// 6 missed, 4 invented (0.50 mm, 3.95 mm, 1 and 10 at 300 mm/s with turns on the spot).
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.77 mm, max 6.66 mm,
+/// 7 missed, 4 invented (0.50 mm, 3.95 mm, 1 and 10 at 300 mm/s with turns on the spot).
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -120,8 +120,8 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         mismatch: 0.05,
         clean_min: 325,
         rms_doc_mm: 0.8,
-        max_doc_mm: 6.9,
-        missed_max: 6,
+        max_doc_mm: 6.7,
+        missed_max: 7,
         invented_max: 4,
     });
 }

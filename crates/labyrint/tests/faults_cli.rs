@@ -128,7 +128,12 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("ir-off", 20),
             ("ir-stuck", 19),
             ("ir-wrong", 20),
-            ("gyro-drift", 20),
+            // `tsea56-005` with a drifting gyro: on the way home, arcs one after another
+            // with little wall between them, and no stand-still to measure the bias again,
+            // left the robot 7 degrees askew at the last turn on the spot; it stopped away
+            // from the start (since arcs need a wall beside the straight before them, which
+            // changed which turns are arcs; the whole matrix's row 97.2 % clean).
+            ("gyro-drift", 19),
             ("slip", 18),
             ("motor-weak", 20),
             ("floor-false", 20),

@@ -86,7 +86,8 @@ pub(super) const fn unseen() -> Observation {
 impl Robot {
     /// Whether the straight under way may end in an arc: arcs on, a known route, its last
     /// cell, not knocked since the last centre, the position along the corridor set since
-    /// the last arc (a wall edge, or a start from rest), and every side sensor working (with
+    /// the last arc (a wall edge, or a start from rest) and across it by a wall beside the
+    /// robot since its last start or arc (`anchored`), and every side sensor working (with
     /// one down the corridor's heading, the arc's base, is less sure: a stuck sensor left
     /// one 10 degrees off, and the arc ended in the wall).
     pub(super) fn arc_may_follow(&self) -> bool {
@@ -95,7 +96,7 @@ impl Robot {
             && self.mission.task() != Task::Explore
             && self.run_end == 0
             && !self.anchor.knocked
-            && self.anchored
+            && self.anchored == super::ALONG | super::ACROSS
             && self.faulty == [false; 4]
     }
 
@@ -206,7 +207,7 @@ impl Robot {
         self.yaw_goal_mrad = self.turn_target_mrad;
         self.track.s_um = ARC_R_MM * 1000 + (travel - ARC_QUARTER_UM).max(0);
         self.decided = false;
-        self.anchored = false;
+        self.anchored = 0;
         self.quiet = 0;
         self.lone_open_um = [0; 2];
         self.junction.reset_holding(ARC_HOLD_SAMPLES);

@@ -119,8 +119,8 @@ impl Robot {
         // A wall edge stands on the boundary halfway to the next centre.
         for e in [jl, jr].into_iter().flatten() {
             let taken = self.track.wall_edge(e, cell, self.params.geometry());
-            if cfg!(feature = "arcs") {
-                self.anchored |= taken;
+            if cfg!(feature = "arcs") && taken {
+                self.anchored |= super::ALONG;
             }
         }
         // The wall ahead puts the robot farther along, if the odometry lags; not past the
@@ -323,6 +323,9 @@ impl Robot {
         let walls_angle = angle_ok || (lw && whole(0, 1)) || (rw && whole(2, 3));
         tele.pd = terms;
         let wall_beside = terms.walls.0 || terms.walls.1;
+        if cfg!(feature = "arcs") && wall_beside {
+            self.anchored |= super::ACROSS;
+        }
         let u = if wall_beside && self.state != State::StepForward {
             // The walls give the corridor's direction: e_theta = -2 d theta, so the corridor
             // lies at yaw + e_theta / 2d. Follow it slowly: this is the heading the gyro holds

@@ -232,11 +232,21 @@ pub struct Robot {
     /// The arc's outer and inner wheel duties, and its steering trim.
     arc_duty: (u8, u8),
     arc_trim: i16,
-    /// The position along the corridor was set since the last arc: by a wall edge, or by a
-    /// start from rest on a centre. An arc needs it (one begun from odometry alone after
-    /// another arc starts where the last one's error left it).
-    anchored: bool,
+    /// What the robot knows of its place in the corridor since its last arc, bits: the
+    /// position along it ([`ALONG`]: set by a wall edge, or by a start from rest on a centre;
+    /// an arc begun from odometry alone after another arc starts where the last one's error
+    /// left it) and across it ([`ACROSS`]: a wall beside the robot centred it since its last
+    /// start or arc; across open floor the robot holds its line by gyro and encoders, and an
+    /// arc turns what it drifted sideways into an error along the next corridor:
+    /// `generated/sparse-022`, seed 3, drove 111 mm off the line into an arc, ended the next
+    /// 200 mm short, and stalled on a post). An arc needs both.
+    anchored: u8,
 }
+
+/// [`Robot`]'s `anchored`: the position along the corridor is known.
+const ALONG: u8 = 1;
+/// [`Robot`]'s `anchored`: the position across the corridor is known.
+const ACROSS: u8 = 2;
 
 impl Robot {
     /// A robot about to run `mission`, waiting for the start button.
@@ -284,7 +294,7 @@ impl Robot {
             follow: false,
             arc_duty: (0, 0),
             arc_trim: 0,
-            anchored: false,
+            anchored: 0,
         }
     }
 
@@ -478,7 +488,7 @@ impl Robot {
                 // `straight` cells on, one of them this segment's.
                 self.run_end = self.mission.straight().saturating_sub(1);
                 self.track.s_um = core::mem::take(&mut self.along_um);
-                self.anchored = cfg!(feature = "arcs");
+                self.anchored = ALONG;
                 self.lone_open_um = [0; 2];
                 self.decided = false;
                 self.junction.reset();
