@@ -122,7 +122,7 @@ impl Robot {
         // The travel since the arc's start.
         self.track.s_um = (ARC_R_MM - to_centre).max(0) * 1000;
         self.track.front_wall_forget();
-        self.junction.reset();
+        // (The junction detector is not fed in the arc; its end resets it.)
         let obs = unseen();
         self.planning = Some(obs);
         self.follow = true;
