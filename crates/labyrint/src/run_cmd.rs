@@ -42,8 +42,8 @@ pub struct RunArgs {
     #[arg(long, value_parser = options::speed)]
     speed: Option<u32>,
     /// Cruise speed on known routes (returning, delivering, going home), mm/s, from the
-    /// exploring speed to 9/10 of the motors' top speed [default: the robot's, the exploring
-    /// speed for the built-in robot, and at least --speed].
+    /// exploring speed to 9/10 of the motors' top speed [default: the robot's, 540 for the
+    /// built-in robot, and at least --speed].
     #[arg(long, value_parser = options::speed)]
     run_speed: Option<u32>,
     #[command(flatten)]

@@ -125,6 +125,7 @@ fn numeric_options_are_checked_against_their_ranges() {
     for says in [
         "50 to the robot's wheels' speed at full duty (600 for the",
         "300 for the built-in robot",
+        "540 for the built-in robot",
         "0 to 1200",
         "320 for the built-in robot",
         "0 to 0.3",

@@ -14,9 +14,9 @@
 //! [`TimeModel::CAREFUL`] is a 2015 course robot driven carefully: cruise 0.30 m/s,
 //! acceleration 0.60 m/s^2, a 90-degree turn 0.9 s, 180 degrees 1.6 s, 0.15 s to settle at
 //! each stop, 10 s to load the package. The defaults ([`TimeModel::DEFAULT`]) are the
-//! built-in robot's: the same exploring, its known routes at 0.54 m/s with arcs at 0.30 m/s. The physics
-//! simulator is calibrated against both; [`TimeModel::for_robot`] takes a robot's speeds and
-//! accelerations instead.
+//! built-in robot's: the same exploring, its known routes at 0.54 m/s with arcs at 0.30
+//! m/s. The physics simulator is calibrated against both; [`TimeModel::for_robot`] takes a
+//! robot's speeds and accelerations instead.
 
 /// Cell side in millimetres (SPEC 2).
 pub const CELL_MM: u32 = 400;

@@ -53,8 +53,8 @@ pub struct Params {
     /// The robot's sensor spacing, side offset, encoder scale and wheel track.
     pub geometry: Geometry,
     /// Quarter turns on known routes driven as arcs in motion (`control::robot::arc`; not in
-    /// a build without the `arcs` feature, the firmware's); off (the default), every turn is
-    /// a stop and a turn on the spot.
+    /// a build without the `arcs` feature); on for the built-in robot (the default); off,
+    /// every turn is a stop and a turn on the spot.
     pub arc_turns: bool,
 }
 
