@@ -428,14 +428,11 @@ impl Flood {
         mode: FillMode,
         mut visit: impl FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Fill, FloodError> {
-        // One fill loop per mode whatever the visitor (the firmware's flash).
+        // One fill loop whatever the visitor and the mode (the firmware's flash).
         let visit: &mut dyn FnMut(Cell, bool, u16) -> Visit = &mut visit;
         let marks = &mut MapMarks(map);
-        match mode {
-            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),
-            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::No),
-        }
-        .map(slice::whole)
+        self.run(marks, source, visit, Sliced::No, mode == FillMode::Known)
+            .map(slice::whole)
     }
 
     /// A breadth-first search like [`Flood::fill_with`] that leaves the map's numbers alone:
@@ -456,23 +453,22 @@ impl Flood {
     ) -> Result<Fill, FloodError> {
         let visit: &mut dyn FnMut(Cell, bool, u16) -> Visit = &mut visit;
         let marks = &mut SetMarks { map, reached };
-        match mode {
-            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::No),
-            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::No),
-        }
-        .map(slice::whole)
+        self.run(marks, source, visit, Sliced::No, mode == FillMode::Known)
+            .map(slice::whole)
     }
 
-    /// The fill; `KNOWN_ONLY` is [`FillMode::Known`] (a constant, so that each mode gets its
-    /// own tight loop). With `Sliced::Yes(tag)` it pops at most the slice's budget, then keeps
+    /// The fill; `known_only` is [`FillMode::Known`] (a run-time flag, one compare a
+    /// neighbour beside the visitor's indirect call: a loop per mode cost the firmware 1.8 KB
+    /// of flash a copy). With `Sliced::Yes(tag)` it pops at most the slice's budget, then keeps
     /// where it stands and returns `Pending`; the next call with the same tag and source goes
     /// on from there (see [`Flood::fill_sliced`]).
-    fn run<M: Marks, const KNOWN_ONLY: bool>(
+    fn run<M: Marks>(
         &mut self,
         marks: &mut M,
         source: Cell,
         mut visit: impl FnMut(Cell, bool, u16) -> Visit,
         sliced: Sliced,
+        known_only: bool,
     ) -> Result<Poll<Fill>, FloodError> {
         let slots = self.slots as usize;
         let resumed = match (sliced, self.paused.take()) {
@@ -544,7 +540,7 @@ impl Flood {
             macro_rules! neighbour {
                 ($fill:lifetime, $n:expr) => {{
                     let n: u16 = $n;
-                    match offer(marks, n, dist, next_mod, KNOWN_ONLY, &mut visit) {
+                    match offer(marks, n, dist, next_mod, known_only, &mut visit) {
                         Offer::Nothing => {}
                         Offer::Found => {
                             out.reached += ring_len(level_end, tail, slots) + 1;
@@ -578,7 +574,7 @@ impl Flood {
             next_mod,
             pushed: 0,
         };
-        overflow(marks, at, interrupted, state, out, KNOWN_ONLY, &mut visit).map(Poll::Ready)
+        overflow(marks, at, interrupted, state, out, known_only, &mut visit).map(Poll::Ready)
     }
 
     /// The length of the shortest path from `from` to `to` in `mode`, or `None` if there is

@@ -125,10 +125,13 @@ impl Flood {
         visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut MapMarks(map);
-        match mode {
-            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::Yes(tag)),
-            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::Yes(tag)),
-        }
+        self.run(
+            marks,
+            source,
+            visit,
+            Sliced::Yes(tag),
+            mode == FillMode::Known,
+        )
     }
 
     /// [`Flood::search`], sliced like [`Flood::fill_sliced`]; `reached` holds the marks so
@@ -147,9 +150,12 @@ impl Flood {
         visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut SetMarks { map, reached };
-        match mode {
-            FillMode::Known => self.run::<_, true>(marks, source, visit, Sliced::Yes(tag)),
-            FillMode::Optimistic => self.run::<_, false>(marks, source, visit, Sliced::Yes(tag)),
-        }
+        self.run(
+            marks,
+            source,
+            visit,
+            Sliced::Yes(tag),
+            mode == FillMode::Known,
+        )
     }
 }
