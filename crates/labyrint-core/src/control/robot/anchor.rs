@@ -7,6 +7,10 @@
 //! agreeing) or [`ONE_SIDE_MM`] (one side: longer than the 120 mm between a pair's sensors,
 //! so a dark panel under one of them has passed), the corridor's heading is taken from them.
 //! The centring then trusts the walls again and takes out the lateral offset the knock left.
+//! One side's word comes sooner where the robot rolls as its angle says ([`DRIFT_MM`]): at
+//! an angle to its wall the robot comes nearer it or goes away by the angle's sine, and the
+//! mean of the pair's readings shows that, where a dark panel under one sensor or an edge
+//! gives the angle without the roll.
 //!
 //! A knock is also seen directly: both sensors of a side moving the same way at once, by
 //! more than the heading explains ([`JUMP_MM`]). Then the walls are believed after
@@ -45,6 +49,13 @@ pub const KNOCKED_MM: i32 = 40;
 /// panel's boundary passes one sensor at a time (the other is 120 mm behind).
 pub const JUMP_MM: i32 = 15;
 
+/// A side whose pair has disagreed with the held heading over this, mm, and whose mean
+/// reading moved the way the pair's angle drives the robot toward or from its wall (within
+/// half of it, and at least [`DRIFT_MIN_MM`]), is believed: a knock the walls saw.
+pub const DRIFT_MM: i32 = 50;
+/// The least move of the mean reading that [`DRIFT_MM`]'s word needs, mm.
+pub const DRIFT_MIN_MM: i32 = 8;
+
 /// The way over which a lone sensor's reading gives the wall's direction, mm.
 pub const LONE_MM: i32 = 300;
 /// The direction a lone sensor gives, off the held heading by this, is taken, mrad (its
@@ -79,6 +90,9 @@ pub(super) struct Anchor {
     samples: u8,
     /// A knock was seen since the robot last stood on a centre.
     pub(super) knocked: bool,
+    /// Each side's pair (left, right): the travel with it disagreeing, eighths of a mm, and
+    /// the sum of its readings when that began, mm.
+    drift: [(u16, i16); 2],
     /// The lone sensors' ways (left, right).
     lone: [LoneWay; 2],
 }
@@ -129,19 +143,34 @@ impl Robot {
         } else {
             (BOTH_SIDES_MM, ONE_SIDE_MM)
         };
+        // A side's word sooner: the robot at an angle to its wall rolls toward it or away
+        // from it by that angle's sine, and the mean of the pair's readings shows it (a dark
+        // panel under one sensor, or an edge, gives the angle and not the roll). Multiplied
+        // out: `moved x spacing` against `travel x (x_1 - x_2)`, no division on the chip.
+        let (sl, sr, ol, or) = (steady(0, 1), steady(2, 3), off(dl), off(dr));
+        let spacing = self.params.geometry().two_d_mm() / 2;
+        let rolled = drift_word(&mut a.drift[0], v1, v2, sl && ol, v, spacing).or(drift_word(
+            &mut a.drift[1],
+            h2,
+            h1,
+            sr && or,
+            v,
+            spacing,
+        )
+        .map(|e| -e));
         // `e_theta = 2 d theta` from the walls, if they disagree with the held heading.
-        let e_theta = match (steady(0, 1), steady(2, 3)) {
+        let e_theta = match (sl, sr) {
             (true, true) if (dl - dr).abs() <= AGREE_MM && off((dl + dr) / 2) => {
                 a.both = a.both.saturating_add(v);
                 a.one = a.one.saturating_add(v);
                 (a.both >= both_mm * 1000 / T_S_MS as i32).then_some(dl + dr)
             }
-            (true, false) if off(dl) => {
+            (true, false) if ol => {
                 a.both = 0;
                 a.one = a.one.saturating_add(v);
                 (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dl)
             }
-            (false, true) if off(dr) => {
+            (false, true) if or => {
                 a.both = 0;
                 a.one = a.one.saturating_add(v);
                 (a.one >= one_mm * 1000 / T_S_MS as i32).then_some(2 * dr)
@@ -151,8 +180,9 @@ impl Robot {
                 None
             }
         };
-        if let Some(e) = e_theta {
+        if let Some(e) = e_theta.or(rolled) {
             (a.both, a.one) = (0, 0);
+            a.drift = [(0, 0); 2];
             // Up to some 30 degrees; more is no wall beside a straight corridor.
             if e.abs() <= 140 {
                 self.yaw_goal_mrad =
@@ -162,6 +192,41 @@ impl Robot {
             }
         }
     }
+}
+
+/// One side's word by its roll ([`DRIFT_MM`]): `front` and `rear` its readings (the rear
+/// one first on the right: the wall comes nearer there for `x_h1 > x_h2`), `on` whether the
+/// pair disagrees with the held heading, `v` the speed, mm/s. `e_theta` if believed.
+#[inline(never)] // out of line on the chip: see `control::robot`
+fn drift_word(
+    drift: &mut (u16, i16),
+    front: i32,
+    rear: i32,
+    on: bool,
+    v: i32,
+    spacing: i32,
+) -> Option<i32> {
+    let (way, sum0) = drift;
+    if !on {
+        *way = 0;
+        return None;
+    }
+    let (d, sum) = ((front - rear) as i16, (front + rear) as i16);
+    if *way == 0 {
+        *sum0 = sum;
+    }
+    // The travel in eighths of a mm: `v` mm/s for 20 ms is v / 50 mm, 41 / 256 of `v`
+    // eighths (within 0.1 %), in 16 bits; held at 125 mm (the rule has had its say by then).
+    *way = (*way + ((v.clamp(0, 1500) as u16 * 41) >> 8)).min(1000);
+    if *way < (DRIFT_MM * 8) as u16 {
+        return None;
+    }
+    // 16 times the mean's move the angle makes over the way, and the move seen (half the
+    // sum's), each times the spacing: no division.
+    let want = *way as i32 * d as i32 * 2;
+    let got = (sum - *sum0) as i32 * spacing * 8;
+    (want.abs() >= DRIFT_MIN_MM * spacing * 16 && 2 * (got - want).abs() <= want.abs())
+        .then_some(2 * d as i32)
 }
 
 impl Robot {
@@ -276,6 +341,46 @@ mod tests {
             r.anchor.knocked,
             "held off its line: re-centre before a turn"
         );
+    }
+
+    #[test]
+    fn one_wall_is_believed_sooner_where_the_robot_rolls_toward_it_at_its_angle() {
+        // The left pair reads x_v1 - x_v2 = -20 mm (the nose 167 mrad toward the wall), and
+        // its mean comes 1 mm nearer every 6 mm driven, as that angle makes it: a knock the
+        // gyro missed. Believed after 54 mm (9 samples), not 200.
+        let mut r = cruising();
+        let mut samples = 0;
+        while r.yaw_goal_mrad == 0 && samples < 40 {
+            let m = 100 - samples as u16;
+            r.reanchor([m - 10, m + 10, 300, 300]);
+            samples += 1;
+        }
+        assert_eq!(samples, 9);
+        assert_eq!(r.yaw_goal_mrad, -166);
+        assert!(r.anchor.knocked);
+        // The same on the right: x_h1 - x_h2 = 20 mm, the nose toward the right wall.
+        let mut r = cruising();
+        let mut samples = 0;
+        while r.yaw_goal_mrad == 0 && samples < 40 {
+            let m = 100 - samples as u16;
+            r.reanchor([300, 300, m + 10, m - 10]);
+            samples += 1;
+        }
+        assert_eq!((samples, r.yaw_goal_mrad), (9, 166));
+        // The same angle with the mean still (a dark panel under the front sensor): the
+        // 200 mm of one side's rule, not sooner.
+        let mut r = cruising();
+        for _ in 0..30 {
+            r.reanchor([90, 110, 300, 300]);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0, "a still wall re-anchored within 180 mm");
+        // Rolling the other way (away from the wall: the angle and the roll disagree): no.
+        let mut r = cruising();
+        for k in 0..30 {
+            let m = 100 + k as u16;
+            r.reanchor([m - 10, m + 10, 300, 300]);
+        }
+        assert_eq!(r.yaw_goal_mrad, 0);
     }
 
     #[test]
