@@ -107,7 +107,8 @@ fn course_level_faults_over_every_tsea56_maze() {
             ("motor-weak", 60),
             ("floor-false", 60),
             ("frames", 60),
-            ("bump", 59),
+            // 59 before a side's word by the roll (`anchor::DRIFT_MM`).
+            ("bump", 60),
         ],
         "course",
     );
@@ -124,7 +125,7 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
         &[
             ("none", 20),
             ("placement", 20),
-            ("ir-garbage", 19),
+            ("ir-garbage", 20),
             ("ir-off", 20),
             ("ir-stuck", 19),
             ("ir-wrong", 20),
@@ -134,11 +135,13 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             // from the start (since arcs need a wall beside the straight before them, which
             // changed which turns are arcs; the whole matrix's row 97.2 % clean).
             ("gyro-drift", 19),
-            ("slip", 18),
+            ("slip", 20),
             ("motor-weak", 20),
             ("floor-false", 20),
             ("frames", 20),
-            ("bump", 6),
+            // Three knocks of 6 cm and 20 degrees the gyro does not see (docs/reliability.md):
+            // 9 before a side's word by the roll.
+            ("bump", 10),
         ],
         "severe",
     );
