@@ -125,13 +125,8 @@ impl Flood {
         visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut MapMarks(map);
-        self.run(
-            marks,
-            source,
-            visit,
-            Sliced::Yes(tag),
-            mode == FillMode::Known,
-        )
+        let known = mode == FillMode::Known;
+        self.run(marks, source, visit, Sliced::Yes(tag), known)
     }
 
     /// [`Flood::search`], sliced like [`Flood::fill_sliced`]; `reached` holds the marks so
@@ -150,12 +145,7 @@ impl Flood {
         visit: &mut dyn FnMut(Cell, bool, u16) -> Visit,
     ) -> Result<Poll<Fill>, FloodError> {
         let marks = &mut SetMarks { map, reached };
-        self.run(
-            marks,
-            source,
-            visit,
-            Sliced::Yes(tag),
-            mode == FillMode::Known,
-        )
+        let known = mode == FillMode::Known;
+        self.run(marks, source, visit, Sliced::Yes(tag), known)
     }
 }
