@@ -149,15 +149,9 @@ impl Robot {
         // out: `moved x spacing` against `travel x (x_1 - x_2)`, no division on the chip.
         let (sl, sr, ol, or) = (steady(0, 1), steady(2, 3), off(dl), off(dr));
         let spacing = self.params.geometry().two_d_mm() / 2;
-        let rolled = drift_word(&mut a.drift[0], v1, v2, sl && ol, v, spacing).or(drift_word(
-            &mut a.drift[1],
-            h2,
-            h1,
-            sr && or,
-            v,
-            spacing,
-        )
-        .map(|e| -e));
+        let left = drift_word(&mut a.drift[0], v1, v2, sl && ol, v, spacing);
+        let right = drift_word(&mut a.drift[1], h2, h1, sr && or, v, spacing).map(|e| -e);
+        let rolled = left.or(right);
         // `e_theta = 2 d theta` from the walls, if they disagree with the held heading.
         let e_theta = match (sl, sr) {
             (true, true) if (dl - dr).abs() <= AGREE_MM && off((dl + dr) / 2) => {
@@ -193,6 +187,9 @@ impl Robot {
         }
     }
 }
+
+// `drift_word` counts the travel for a 20 ms sample.
+const _: () = assert!(T_S_MS == 20);
 
 /// One side's word by its roll ([`DRIFT_MM`]): `front` and `rear` its readings (the rear
 /// one first on the right: the wall comes nearer there for `x_h1 > x_h2`), `on` whether the
