@@ -218,18 +218,28 @@ pub fn lower_bound_ms(maze: &Maze, time: &TimeModel) -> u64 {
     time.run_ms(d) as u64 + 3 * time.route_run_ms(d) as u64 + time.load_ms as u64
 }
 
+/// The time model of a robot driven with `p`: its speeds and accelerations
+/// ([`TimeModel::for_robot`]), and its arcs' speed where it turns in arcs.
+pub fn model_of(p: &labyrint_core::Params) -> TimeModel {
+    let arcs = if p.arc_turns {
+        p.arc_speed_mm_s() as u32
+    } else {
+        0
+    };
+    TimeModel::for_robot(p.speed_mm_s, p.run_speed_mm_s, p.accel_mm_s2, p.brake_mm_s2)
+        .with_arcs(arcs)
+}
+
 /// The robot's fastest profile: the default robot's speeds and accelerations with its known
 /// routes run at the top of their range, 9/10 of its wheels' speed at full duty (540 mm/s),
 /// and their quarter turns driven as arcs (`--turns arc`, at the arcs' speed).
 pub fn fastest_profile() -> TimeModel {
     let p = labyrint_core::Params::default();
-    TimeModel::for_robot(
-        p.speed_mm_s,
-        p.full_speed_mm_s * 9 / 10,
-        p.accel_mm_s2,
-        p.brake_mm_s2,
-    )
-    .with_arcs(p.arc_speed_mm_s() as u32)
+    model_of(&labyrint_core::Params {
+        run_speed_mm_s: p.full_speed_mm_s * 9 / 10,
+        arc_turns: true,
+        ..p
+    })
 }
 
 /// The mission's second bound: one true shortest route (`Maze::shortest_route`, straight on
@@ -295,15 +305,10 @@ mod tests {
     /// accelerations and arcs.
     #[test]
     fn the_default_time_model_is_the_built_in_robots() {
-        let p = labyrint_core::Params::default();
-        let robot =
-            TimeModel::for_robot(p.speed_mm_s, p.run_speed_mm_s, p.accel_mm_s2, p.brake_mm_s2)
-                .with_arcs(if p.arc_turns {
-                    p.arc_speed_mm_s() as u32
-                } else {
-                    0
-                });
-        assert_eq!(TimeModel::DEFAULT, robot);
+        assert_eq!(
+            TimeModel::DEFAULT,
+            model_of(&labyrint_core::Params::default())
+        );
     }
 
     #[test]

@@ -42,8 +42,7 @@ fn arcs_on_known_routes_are_clean_and_save_time() {
             };
             // The built-in robot turns in arcs and runs its known routes at 540 mm/s: here
             // both go back to what it did before, and the arcs alone come back on.
-            spot.params.arc_turns = false;
-            spot.params.run_speed_mm_s = spot.params.speed_mm_s;
+            spot.params = common::careful(spot.params);
             let mut arc = spot;
             arc.params.arc_turns = true;
             let (s, a) = (run(&maze, &spot), run(&maze, &arc));

@@ -7,7 +7,7 @@ use labyrint_sim::physics::ir::IrTiming;
 use labyrint_sim::physics::{run, Config};
 
 mod common;
-use common::{corpus, mazes, on_shortest};
+use common::{careful, corpus, mazes, on_shortest};
 
 /// The physics table of docs/physics.md, one row: every `tsea56/` and `handmade/` maze,
 /// default noise and the default random placement in the start square, five seeds each, at
@@ -195,16 +195,12 @@ fn golden_run_of_tsea56_000() {
 /// `tsea56/` maze: the built-in robot's (`TimeModel::DEFAULT`: known routes at 540 mm/s with
 /// arcs), the same robot with its known routes at the exploring speed and every turn on the
 /// spot (`TimeModel::CAREFUL`, the defaults before; measured 0.988 to 1.024), and with arcs
-/// at that speed (`TimeModel::for_robot`, `with_arcs`). Seen failing with the model's
+/// at that speed (`cell::model_of`). Seen failing with the model's
 /// known-route runs timed at the exploring speed, and with an S-bend after an arc timed as a
 /// second arc.
 #[test]
 fn cell_level_time_model_is_calibrated_against_physics() {
-    let careful = labyrint_core::Params {
-        arc_turns: false,
-        run_speed_mm_s: 300,
-        ..labyrint_core::Params::default()
-    };
+    let careful = careful(labyrint_core::Params::default());
     let arcs = labyrint_core::Params {
         arc_turns: true,
         ..careful
@@ -223,13 +219,7 @@ fn cell_level_time_model_is_calibrated_against_physics() {
                 params: arcs,
                 ..Config::default()
             },
-            TimeModel::for_robot(
-                arcs.speed_mm_s,
-                arcs.run_speed_mm_s,
-                arcs.accel_mm_s2,
-                arcs.brake_mm_s2,
-            )
-            .with_arcs(arcs.arc_speed_mm_s() as u32),
+            labyrint_sim::cell::model_of(&arcs),
         ),
     ];
     for (cfg, model) in models {
@@ -374,8 +364,7 @@ fn known_routes_are_run_at_the_run_speed() {
     let maze = parse_file(&corpus().join("tsea56/tsea56-006.maze")).unwrap();
     // The built-in robot's known routes at the exploring speed, with turns on the spot.
     let mut base = Config::default();
-    base.params.arc_turns = false;
-    base.params.run_speed_mm_s = base.params.speed_mm_s;
+    base.params = careful(base.params);
     let slow = run(&maze, &base);
     let mut cfg = base;
     cfg.params.run_speed_mm_s = 450;

@@ -8,6 +8,17 @@ use labyrint_sim::goal::Briefing;
 use labyrint_sim::physics::PhysicsRun;
 use std::path::{Path, PathBuf};
 
+/// `p` driven as the built-in robot was before its known routes were run fast and in arcs:
+/// its known routes at the exploring speed, every turn on the spot.
+#[allow(dead_code)] // not every test crate that shares this module runs the physics
+pub fn careful(p: labyrint_core::Params) -> labyrint_core::Params {
+    labyrint_core::Params {
+        arc_turns: false,
+        run_speed_mm_s: p.speed_mm_s,
+        ..p
+    }
+}
+
 /// Whether a physics run delivered from the start to the goal on a true shortest path.
 #[allow(dead_code)] // not every test crate that shares this module runs the physics
 pub fn on_shortest(maze: &Maze, r: &PhysicsRun) -> bool {
