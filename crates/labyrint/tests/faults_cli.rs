@@ -139,9 +139,10 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("motor-weak", 20),
             ("floor-false", 20),
             ("frames", 20),
-            // Three knocks of 6 cm and 20 degrees the gyro does not see (docs/reliability.md):
-            // 9 before a side's word by the roll.
-            ("bump", 10),
+            // Three knocks of 6 cm and 20 degrees, of which the gyro reads 10 (its full scale,
+            // docs/reliability.md): 10 before the gyro read the body, 9 before a side's word
+            // by the roll.
+            ("bump", 16),
         ],
         "severe",
     );

@@ -45,6 +45,12 @@ pub(crate) struct Body {
     pub(crate) travel_l: f64,
     pub(crate) travel_r: f64,
     pub(crate) in_contact: bool,
+    /// The body's yaw rate in the last millisecond, rad/s: what the ground under the wheels
+    /// turned it by (slip and skids included; 0 where a wall stopped it). The gyro reads it.
+    pub(crate) w: f64,
+    /// The turn of knocks (`bump`) the gyro has not read yet, rad: a knock turns the body
+    /// between two samples, and the next sample's gyro sees it as a rate over that sample.
+    pub(crate) knock_rad: f64,
 }
 
 impl Body {
@@ -93,6 +99,7 @@ pub(crate) fn physics_step(
     b.x += v * b.a.cos() * DT;
     b.y += v * b.a.sin() * DT;
     b.a += w * DT;
+    b.w = w;
     if body_hits(maze, b) {
         if !b.in_contact {
             *contacts += 1;
@@ -103,6 +110,7 @@ pub(crate) fn physics_step(
         b.vr = 0.0;
         b.gl = 0.0;
         b.gr = 0.0;
+        b.w = 0.0;
     } else {
         b.in_contact = false;
     }
@@ -176,6 +184,8 @@ mod tests {
             travel_l: 0.0,
             travel_r: 0.0,
             in_contact: false,
+            w: 0.0,
+            knock_rad: 0.0,
         }
     }
 

@@ -549,6 +549,7 @@ impl FaultState {
                 };
                 if !body_hits(maze, &trial) {
                     (body.x, body.y, body.a) = (x, y, ang);
+                    body.knock_rad += turn;
                     break;
                 }
             }

@@ -6,7 +6,7 @@
 //! | [`body`] | the robot's outline, motors (dead band, saturation, time constant, mismatch), kinematics, slip, contacts |
 //! | [`ir`] | the Sharp IR units' data-sheet timing (free-running, 38.3 +- 9.6 ms, held outputs) and beam width |
 //! | [`model`] | the robot's build from its description: outline, track, motors, encoders, sensor positions, IR curves and tables |
-//! | `sensors` | the side and front IR sensors (ray, Sharp-like curve, noise, 10-bit ADC, the core's table), gyro, encoders, floor sensor |
+//! | `sensors` | the side and front IR sensors (ray, Sharp-like curve, noise, 10-bit ADC, the core's table), gyro (the body's own turn, full scale 500 degrees/s), encoders, floor sensor |
 //! | [`faults`] | fault models at two levels: placement, IR garbage / off / stuck / wrong panels, gyro drift, slip, a weak motor, false floor marks, lost and corrupted frames, knocks |
 //! | `scoring` | ground truth: lateral offset and heading error in straight corridors, true junction edges against detected ones |
 //!
@@ -217,6 +217,8 @@ impl<'a> World<'a> {
             travel_l: 0.0,
             travel_r: 0.0,
             in_contact: false,
+            w: 0.0,
+            knock_rad: 0.0,
         };
         let bias = cfg.noise * 0.02 * rng.gauss();
         let mut faults = FaultState::new(cfg.faults, cfg.seed, maze);
@@ -275,6 +277,7 @@ impl<'a> World<'a> {
             self.t,
             (&mut self.ir, &mut self.faults),
         );
+        self.body.knock_rad = 0.0;
         Inputs {
             frame: f,
             start: self.t >= START_AT_S,

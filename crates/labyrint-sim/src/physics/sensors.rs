@@ -1,7 +1,9 @@
 //! The sensors, sampled every `T_s = 20 ms`: the four side IR units and the forward one, each
 //! holding its last measurement (see [`super::ir`]: data-sheet timing, a beam with a width),
 //! through a Sharp-like distance-to-voltage curve (within the GP2D120's band: 0.36 V at 30 cm,
-//! 2.5 V at 4 cm), Gaussian noise, a 10-bit ADC and the core's linearisation table; a gyro with bias and noise; wheel encoders; the floor
+//! 2.5 V at 4 cm), Gaussian noise, a 10-bit ADC and the core's linearisation table; a gyro
+//! reading the body's own yaw rate (slips, skids and knocks included, clipped at its full
+//! scale, [`GYRO_FULL_SCALE_RAD_S`]) with bias and noise; wheel encoders; the floor
 //! sensor over the goal's black square. The run's faults (`faults`) act on the ray (panels
 //! that read far, a sensor that is off), on the ADC value (garbage, a frozen sensor), on the
 //! gyro's bias and on the floor (dark marks).
@@ -11,6 +13,7 @@ use super::faults::FaultState;
 use super::ir::{measure, IrUnits};
 use super::model::IrModel;
 use super::world::cell_at;
+use labyrint_core::control::sensor::T_S_MS;
 use labyrint_core::SensorFrame;
 use labyrint_maze::{Maze, Rng};
 
@@ -91,6 +94,14 @@ fn ir(
     unit.mm(faults.adc(i, t, v))
 }
 
+/// The gyro's full scale, rad/s: +-500 degrees/s, the range a MEMS yaw gyro of the
+/// course's time is set to for this robot (ST L3GD20: +-250, 500 or 2000 dps; InvenSense
+/// MPU-6050: +-250 to 2000): the next above its own fastest turn (both wheels at the
+/// motors' top speed, opposite: 2 x 0.6 / 0.17 = 7.1 rad/s, 404 dps). A reading beyond it
+/// is clipped: a knock that turns the body by 20 degrees between two samples (0.35 rad in
+/// 20 ms, 17 rad/s) reads as 10.
+pub(crate) const GYRO_FULL_SCALE_RAD_S: f64 = 500.0 * core::f64::consts::PI / 180.0;
+
 /// This sample's frame at time `t`: what the IR units hold (see [`super::ir`]), the gyro,
 /// encoders and floor sensor of the body's pose, with the run's faults.
 pub(crate) fn sense(
@@ -107,7 +118,10 @@ pub(crate) fn sense(
     }
     let front = ir(maze, body, 4, t, (rng, noise), units, faults);
     let bias = bias + faults.gyro_drift(t);
-    let rate = (body.vr - body.vl) / body.model.track_m + bias + noise * 0.005 * rng.gauss();
+    let turn = body.w + body.knock_rad / (T_S_MS as f64 / 1000.0);
+    let rate = turn.clamp(-GYRO_FULL_SCALE_RAD_S, GYRO_FULL_SCALE_RAD_S)
+        + bias
+        + noise * 0.005 * rng.gauss();
     let tick = body.model.tick_m;
     let goal = maze.goal();
     let (r, c) = cell_at(body.x, body.y);
@@ -119,5 +133,103 @@ pub(crate) fn sense(
         enc_right: ((body.travel_r / tick).floor() as i64).rem_euclid(65536) as u16,
         on_goal: (r, c) == (goal.row as isize, goal.col as isize)
             || faults.dark_mark(body.x, body.y),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::faults::{FaultKind, Faults, Level};
+    use super::super::{Config, World};
+    use super::GYRO_FULL_SCALE_RAD_S;
+    use labyrint_core::MotorCommand;
+
+    fn room() -> labyrint_maze::Maze {
+        let mut text = String::from("#######\n#>....#\n");
+        for _ in 0..4 {
+            text += "#.....#\n";
+        }
+        text += "#....G#\n#######\n";
+        labyrint_maze::parse("room", &text).unwrap()
+    }
+
+    fn quiet(faults: Faults) -> Config {
+        Config {
+            noise: 0.0,
+            mismatch: 0.0,
+            faults,
+            ..Config::default()
+        }
+    }
+
+    /// A spin on slipping wheels: the gyro reads what the body turns, not what the wheels
+    /// say (the wheels' difference over the track, which an encoder odometry would give).
+    #[test]
+    fn the_gyro_reads_the_body_turning_not_the_wheels() {
+        let maze = room();
+        let cfg = Config {
+            slip: 0.5,
+            ..quiet(Faults::NONE)
+        };
+        let mut w = World::new(&maze, &cfg);
+        let (fwd, back) = (
+            MotorCommand {
+                duty: 120,
+                forward: true,
+            },
+            MotorCommand {
+                duty: 120,
+                forward: false,
+            },
+        );
+        for _ in 0..25 {
+            w.inputs();
+            w.advance((back, fwd));
+        }
+        let a0 = w.body.a;
+        let gyro = w.inputs().frame.gyro_mrad_s as f64 / 1000.0;
+        w.advance((back, fwd));
+        let turned = (w.body.a - a0) / 0.020;
+        let wheels = (w.body.vr - w.body.vl) / w.body.model.track_m;
+        assert!(wheels > 1.0, "a spin: {wheels} rad/s by the wheels");
+        assert!(
+            (gyro - turned).abs() < 0.02 * turned,
+            "the gyro {gyro} rad/s, the body {turned}"
+        );
+        assert!(
+            gyro < 0.6 * wheels,
+            "the gyro reads the wheels: {gyro} of {wheels}"
+        );
+    }
+
+    /// A knock turns the body between two samples; the next frame's gyro reads it as a rate
+    /// over the sample, clipped at the gyro's full scale (20 degrees in 20 ms would be 17
+    /// rad/s: it reads 8.7, 10 degrees' worth), and the frame after reads rest again.
+    #[test]
+    fn a_knock_shows_on_the_gyro_clipped_at_its_full_scale() {
+        let maze = room();
+        let cfg = quiet(Faults::NONE.with(FaultKind::Bump, Level::Severe));
+        let mut w = World::new(&maze, &cfg);
+        let stop = MotorCommand {
+            duty: 0,
+            forward: true,
+        };
+        let mut knocks = 0;
+        while w.t < 210.0 {
+            let a0 = w.body.a;
+            w.inputs();
+            w.advance((stop, stop));
+            if (w.body.a - a0).abs() > 0.3 {
+                let gyro = w.inputs().frame.gyro_mrad_s as f64 / 1000.0;
+                assert_eq!(
+                    gyro.abs(),
+                    (GYRO_FULL_SCALE_RAD_S * 1000.0).round() / 1000.0
+                );
+                assert_eq!(gyro.signum(), (w.body.a - a0).signum());
+                w.advance((stop, stop));
+                assert_eq!(w.inputs().frame.gyro_mrad_s, 0, "the knock read twice");
+                knocks += 1;
+            }
+        }
+        assert_eq!(knocks, 3, "three knocks at severe level");
     }
 }

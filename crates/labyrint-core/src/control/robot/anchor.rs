@@ -1,6 +1,7 @@
-//! Re-anchoring the heading on the walls after a knock: the gyro does not see the body
-//! pushed round, so after a knock the heading the gyro holds (`yaw_goal`) is no longer the
-//! corridor's, and the walls' angle disagrees with it by the knock's angle. Every sample the
+//! Re-anchoring the heading on the walls after a knock: the gyro sees the body pushed round
+//! only up to its full scale (500 degrees/s: a knock of 20 degrees between two samples reads
+//! as 10), so after a hard knock the heading the gyro holds (`yaw_goal`) is no longer the
+//! corridor's, and the walls' angle disagrees with it by what the gyro missed. Every sample the
 //! PD law leaves such a pair out (`PAIR_TOLERANCE_MM`: a wall edge half in one beam gives
 //! that too, for the few samples it passes). A disagreement that stays is no edge: when the
 //! walls read steady and keep telling one angle for [`BOTH_SIDES_MM`] of travel (both sides
@@ -12,8 +13,10 @@
 //! mean of the pair's readings shows that, where a dark panel under one sensor or an edge
 //! gives the angle without the roll.
 //!
-//! A knock is also seen directly: both sensors of a side moving the same way at once, by
-//! more than the heading explains ([`JUMP_MM`]). Then the walls are believed after
+//! A knock is also seen directly: the gyro's rate jumping by more than the motors can make
+//! it ([`KNOCK_RATE_STEP_MRAD_S`]; in a turn on the spot the turn then starts over from a
+//! re-centring, `turn`), or both sensors of a side moving the same way at once, by more
+//! than the heading explains ([`JUMP_MM`]). Then the walls are believed after
 //! [`KNOCKED_MM`], the robot re-centres before a turn decided on the move, and the map
 //! learns nothing until the robot stands on a centre again (its pose is in doubt). A
 //! re-anchoring marks the robot knocked too: held off the corridor's heading, it has
@@ -48,6 +51,15 @@ pub const KNOCKED_MM: i32 = 40;
 /// while both see the wall, tell a knock (the body pushed sideways): a wall edge or a
 /// panel's boundary passes one sensor at a time (the other is 120 mm behind).
 pub const JUMP_MM: i32 = 15;
+
+/// A change of the gyro's rate from one frame to the next beyond this, mrad/s, is a knock:
+/// the motors (60 ms time constant) move a wheel's speed by at most 28 % of the way to its
+/// target in a 20 ms frame, so even full ahead to full astern on both sides (1.2 m/s a
+/// wheel) changes the rate by at most `2 x 0.28 x 1.2 / 0.17` = 4.0 rad/s, and driving does
+/// not come near (a spot turn's start: under 1 rad/s a frame; a spin stopped dead by a
+/// wall: 2.7). A knock of 10 degrees or more between two frames reads 8.7 (the gyro's full
+/// scale, 500 degrees/s).
+pub const KNOCK_RATE_STEP_MRAD_S: i32 = 5_000;
 
 /// A side whose pair has disagreed with the held heading over this, mm, and whose mean
 /// reading moved the way the pair's angle drives the robot toward or from its wall (within

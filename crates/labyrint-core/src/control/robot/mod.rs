@@ -387,6 +387,13 @@ impl Robot {
 
     /// One control step: a frame in, two motor commands and telemetry out.
     pub fn step(&mut self, inputs: &Inputs) -> Output {
+        // A knock the gyro saw: its rate changed in one frame by more than the motors can
+        // change it (`anchor::KNOCK_RATE_STEP_MRAD_S`).
+        let knock = self
+            .track
+            .rate_step(&inputs.frame)
+            .is_some_and(|d| d.abs() > anchor::KNOCK_RATE_STEP_MRAD_S);
+        self.anchor.knocked |= knock;
         let (rate, ds_um) = self.track.update(&inputs.frame, self.params.geometry());
         // Standing still on the way (after a stop, a turn's settling, a decision, the
         // pick-up): the gyro reads its bias; after a few ticks, once the wheels have run down.
@@ -431,7 +438,7 @@ impl Robot {
             State::DriveAndMap | State::DriveForward | State::StepForward | State::Stop => {
                 self.drive(f, &mut tele)
             }
-            State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate),
+            State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate, knock),
             State::Recover => self.recover(f),
             State::Recentre => self.recentre(f, rate),
             State::ArcLeft | State::ArcRight if cfg!(feature = "arcs") => self.arc(),

@@ -8,8 +8,9 @@
 //! the map it builds from there on wrong. So before the step a frame is checked against
 //! what can be: every distance within its sensor's range, each wheel's travel since the last
 //! frame within [`MAX_WHEEL_MM_S`] (or three times the robot's full speed, if that is
-//! more), and the gyro's rate within [`MAX_RATE_STEP_MRAD_S`] of the last frame's (the
-//! motors' 60 ms time constant and the wall stop a spin at most that quickly). A frame that
+//! more), and the gyro's rate within its full scale ([`MAX_RATE_MRAD_S`]; not against the
+//! last frame's: a knock takes the rate anywhere in the gyro's range within a frame, and a
+//! knock against a spin from one end of it toward the other). A frame that
 //! fails is dropped as if lost ([`Robot::frame_missed`]): the next frame's encoders count
 //! from the last good one, its gyro rate stands for the ticks in between. Three in a row
 //! that fail are taken all the same, the encoders counted afresh from the third (a robot
@@ -22,9 +23,9 @@ use crate::control::sensor::{SensorFrame, FRONT_MAX_MM, SIDE_MAX_MM, T_S_MS};
 /// full speed.
 pub const MAX_WHEEL_MM_S: u32 = 3_000;
 
-/// The most the gyro's rate can change from one frame to the next, mrad/s: a spin at full
-/// speed (7 rad/s for the simulated robot) stopped dead by a wall, with margin.
-pub const MAX_RATE_STEP_MRAD_S: i32 = 8_000;
+/// The most the gyro can read, mrad/s: its full scale, +-500 degrees/s (8,727 mrad/s; the
+/// simulated robot's spin at full speed is 7,060), with margin.
+pub const MAX_RATE_MRAD_S: u16 = 9_000;
 
 /// Implausible frames in a row after which the next one is taken anyway.
 const REJECT_AT_MOST: u8 = 3;
@@ -41,10 +42,7 @@ impl Robot {
         let um = self.params.geometry().um_per_tick as i32;
         let ok = in_range
             && self.track.encoders_plausible(f, per_tick_um, um)
-            && self
-                .track
-                .rate_step(f)
-                .is_none_or(|d| d.abs() <= MAX_RATE_STEP_MRAD_S);
+            && f.gyro_mrad_s.unsigned_abs() <= MAX_RATE_MRAD_S;
         if ok {
             self.implausible_run = 0;
             return true;
@@ -104,8 +102,11 @@ mod tests {
         assert!(!r.plausible(&frame(3020, 0)), "an encoder jump let through");
         assert!(
             !r.plausible(&frame(1020, 20_000)),
-            "a gyro jump let through"
+            "a gyro beyond its full scale let through"
         );
+        // A knock reads up to the full scale either way, from any rate.
+        assert!(r.plausible(&frame(1020, 8_727)), "a knock dropped");
+        assert!(r.plausible(&frame(1020, -8_727)), "a knock dropped");
         // A good frame ends the run of bad ones.
         assert!(r.plausible(&frame(1020, 0)));
         let mut far = frame(1020, 0);

@@ -286,6 +286,7 @@ impl Robot {
     /// or knocked while it turned): spin back to the heading the turn began from, take the
     /// corridor's heading from the walls there, re-centre if the walls say so, and turn
     /// again.
+    #[inline(never)] // out of line on the chip: see `control::robot`
     pub(super) fn retry_turn(&mut self, t: Turn) -> State {
         let base = self.turn_target_mrad - super::turn::quarters(t) * super::turn::QUARTER_MRAD;
         self.yaw_goal_mrad = base;

@@ -40,7 +40,20 @@ impl Robot {
     }
 
     /// The turns: spin until the gyro says the target heading is reached, then settle.
-    pub(super) fn turn(&mut self, rate: i32) -> (MotorCommand, MotorCommand) {
+    pub(super) fn turn(&mut self, rate: i32, knock: bool) -> (MotorCommand, MotorCommand) {
+        if knock && self.settle == 0 {
+            // Knocked while it turns (`anchor::KNOCK_RATE_STEP_MRAD_S`): pushed off the centre
+            // the turning body may sweep into a wall, and the gyro may have clipped the knock.
+            // Back to the heading the turn began from, the walls' word on it, re-centred, and
+            // the turn again, as after a turn that stalled.
+            let t = match self.state {
+                State::TurnLeft => Turn::Left,
+                State::TurnRight => Turn::Right,
+                _ => Turn::Around,
+            };
+            self.state = self.retry_turn(t);
+            return (stopped(), stopped());
+        }
         let to_go = self.turn_target_mrad - self.track.yaw_mrad;
         // Stop early by what the spin-down will still turn (about 60 ms at this rate).
         let lead = rate * 60 / 1000;
@@ -59,5 +72,58 @@ impl Robot {
             return (stopped(), stopped());
         }
         spin(to_go > 0, self.params.turn_duty)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::control::robot::State;
+    use crate::control::sensor::SensorFrame;
+    use crate::mapping::cell::Turn;
+    use crate::{Inputs, Mission, Params, Robot, StopRule, Strategy};
+
+    fn spinning(gyro: i16, enc: u16) -> Inputs {
+        Inputs {
+            frame: SensorFrame {
+                side_mm: [100, 100, 100, 100],
+                front_mm: 800,
+                gyro_mrad_s: gyro,
+                enc_left: 1000 - enc,
+                enc_right: 1000 + enc,
+                on_goal: false,
+            },
+            start: false,
+            loaded: false,
+        }
+    }
+
+    /// A turn on the spot goes on while the gyro's rate changes as the motors can change it;
+    /// a rate that jumps by more (a knock: the gyro clipped it) takes the robot back to the
+    /// heading the turn began from, to re-centre and turn again.
+    #[test]
+    fn a_knock_in_a_turn_starts_it_over_from_a_re_centring() {
+        let mut r = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        r.state = r.begin_turn(Turn::Left);
+        // Spinning up (the rate a frame at most what the motors give, 60 ms time constant),
+        // and stopped dead by a wall: not knocks.
+        for (i, gyro) in [0, 800, 1500, 2000, 2500, 2700, 0, 800]
+            .into_iter()
+            .enumerate()
+        {
+            r.step(&spinning(gyro, 5 * i as u16));
+            assert_eq!(
+                r.state,
+                State::TurnLeft,
+                "a turn broken off at {gyro} mrad/s"
+            );
+        }
+        assert!(!r.anchor.knocked);
+        // Knocked the other way: -8.7 rad/s, the gyro's full scale.
+        r.step(&spinning(-8727, 40));
+        assert_eq!(r.state, State::Recentre);
+        assert!(r.anchor.knocked);
     }
 }
