@@ -92,12 +92,13 @@ fn physics_row(row: Row) {
     );
 }
 
-/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 1.07 mm,
-/// max 8.14 mm, 11 edges missed and 2 invented of 44,540 (the built-in robot's known routes
+/// docs/physics.md, data-sheet IR model (the default), +-10 %: 325 / 325 clean, RMS 1.06 mm,
+/// max 8.91 mm, 1 edge missed and none invented of 44,535 (the built-in robot's known routes
 /// at 540 mm/s with arcs; 0.56 mm, 4.42 mm, 1 and 6 of 55,264 at 300 mm/s with turns on the
-/// spot). Most of the missed edges are the turn cell's entry seen by the front sensor 60 mm
-/// before an arc's start, a robot braking from 540 mm/s: the detector finds it some four
-/// samples later, and by then the arc has begun.
+/// spot). Before the detector reported over an arc's first 40 mm (the turn cell's entry seen
+/// by the front sensor as the arc begins, found some samples later) and took an edge of the
+/// way its sensor's last went within 300 ms for that edge's later stage: 11 missed and 2
+/// invented, max 8.14 mm.
 #[test]
 fn physics_row_datasheet_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -105,14 +106,15 @@ fn physics_row_datasheet_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 1.1,
-        max_doc_mm: 8.2,
-        missed_max: 11,
-        invented_max: 2,
+        max_doc_mm: 8.95,
+        missed_max: 1,
+        invented_max: 0,
     });
 }
 
-/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.77 mm, max 6.66 mm,
-/// 7 missed, 4 invented (0.50 mm, 3.95 mm, 1 and 10 at 300 mm/s with turns on the spot).
+/// docs/physics.md, data-sheet IR model, +-5 %: 325 / 325 clean, RMS 0.78 mm, max 7.72 mm,
+/// none missed, 1 invented (0.50 mm, 3.95 mm, 1 and 10 at 300 mm/s with turns on the spot;
+/// 0.77, 6.66, 7 and 4 before the detector's two changes above).
 #[test]
 fn physics_row_datasheet_sensors_five_percent_mismatch() {
     physics_row(Row {
@@ -120,14 +122,15 @@ fn physics_row_datasheet_sensors_five_percent_mismatch() {
         mismatch: 0.05,
         clean_min: 325,
         rms_doc_mm: 0.8,
-        max_doc_mm: 6.7,
-        missed_max: 7,
-        invented_max: 4,
+        max_doc_mm: 7.75,
+        missed_max: 0,
+        invented_max: 1,
     });
 }
 
-/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.93 mm, max 5.06
-/// mm, 1 edge missed, 1 invented (0.42 mm, 3.29 mm, 1 and 1 at 300 mm/s on the spot).
+/// docs/physics.md, idealised IR readings, +-10 %: 325 / 325 clean, RMS 0.93 mm, max 4.75
+/// mm, 1 edge missed, 1 invented (0.42 mm, 3.29 mm, 1 and 1 at 300 mm/s on the spot; max
+/// 5.06 before the detector's two changes above).
 #[test]
 fn physics_row_ideal_sensors_ten_percent_mismatch() {
     physics_row(Row {
@@ -135,7 +138,7 @@ fn physics_row_ideal_sensors_ten_percent_mismatch() {
         mismatch: 0.10,
         clean_min: 325,
         rms_doc_mm: 0.95,
-        max_doc_mm: 5.1,
+        max_doc_mm: 4.8,
         missed_max: 1,
         invented_max: 1,
     });
@@ -186,7 +189,7 @@ fn golden_run_of_tsea56_000() {
     let r = run(&maze, &Config::default());
     assert!(r.completed);
     let total = (r.mission_s() * 100.0).round() / 100.0;
-    assert_eq!(total, 123.42, "mission time");
+    assert_eq!(total, 123.12, "mission time");
     assert_eq!(r.route.len(), 21);
     assert_eq!(r.junctions_true, 109);
 }

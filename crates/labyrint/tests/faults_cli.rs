@@ -101,7 +101,8 @@ fn course_level_faults_over_every_tsea56_maze() {
             ("ir-garbage", 60),
             ("ir-off", 60),
             ("ir-stuck", 60),
-            ("ir-wrong", 59),
+            // 59 before a sensor's edge in stages was one edge (`junction::SAME_EDGE_SAMPLES`).
+            ("ir-wrong", 60),
             ("gyro-drift", 60),
             ("slip", 60),
             ("motor-weak", 60),
@@ -127,7 +128,8 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("placement", 20),
             ("ir-garbage", 20),
             ("ir-off", 20),
-            ("ir-stuck", 19),
+            // 19 before a sensor's edge in stages was one edge.
+            ("ir-stuck", 20),
             ("ir-wrong", 20),
             // `tsea56-005` with a drifting gyro: on the way home, arcs one after another
             // with little wall between them, and no stand-still to measure the bias again,
@@ -141,8 +143,8 @@ fn severe_level_faults_over_twenty_tsea56_mazes() {
             ("frames", 20),
             // Three knocks of 6 cm and 20 degrees, of which the gyro reads 10 (its full scale,
             // docs/reliability.md): 10 before the gyro read the body, 9 before a side's word
-            // by the roll.
-            ("bump", 16),
+            // by the roll; 16 before a sensor's edge in stages was one edge.
+            ("bump", 17),
         ],
         "severe",
     );
@@ -176,7 +178,7 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
         &[
             ("none", 60),
             ("placement", 58),
-            ("ir-off", 59),
+            ("ir-off", 60),
             ("ir-stuck", 58),
             ("frames", 60),
         ],

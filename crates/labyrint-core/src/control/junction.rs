@@ -21,6 +21,10 @@ pub const DEFAULT_THRESHOLD_MM_S: u32 = 2500;
 /// A reading this far from a sensor's steady level has left it, mm (the noise at a wall is
 /// some 2 mm).
 pub const LEVEL_BAND_MM: u16 = 8;
+/// A sensor's edge the way its last one went, within this many samples of it, is that edge
+/// again ([`JunctionDetector::update`]).
+pub const SAME_EDGE_SAMPLES: u8 = 15;
+
 /// A reading away from its level this many samples is the new level (a ramp is shorter).
 const RAMP_MAX: u8 = 8;
 
@@ -53,6 +57,10 @@ pub struct JunctionDetector {
     prev2: Option<[u16; 4]>,
     /// Samples each side (left, right) is still held off after an edge.
     hold: (u8, u8),
+    /// Each sensor's last edge: samples left of its window (0: none), and whether a wall
+    /// began.
+    recent: [u8; 4],
+    began: [bool; 4],
     /// Each sensor's steady level, mm (0: none yet), and the samples since its reading left
     /// it by more than [`LEVEL_BAND_MM`].
     level: [u16; 4],
@@ -84,6 +92,15 @@ impl JunctionDetector {
 
     /// Takes one sample `[x_v1, x_v2, x_h1, x_h2]`; returns the edges passed on each side
     /// (left, right) when `Dx_v` or `Dx_h` exceeds `threshold_mm_s`.
+    ///
+    /// One sensor passes a wall edge, then the other way (a wall begins, ends, begins): its
+    /// edges alternate, and two of one way come two whole cells (800 mm) or more apart. An
+    /// edge of the way its sensor's last one went within [`SAME_EDGE_SAMPLES`] (300 ms: 180
+    /// mm at the motors' top speed) is that edge's jump coming in stages, and is not
+    /// reported: a beam with a width over a wall's end face, read by a unit that measures
+    /// every 38 to 48 ms, through the checks' median, jumped 111, 256, 247, 297 mm on
+    /// `tsea56-023`, and 115, 213, 251, 254, 249, 297 in `generated/lattice-001`; each later
+    /// stage was a second, false edge.
     #[inline(never)] // out of line on the chip: see `control::robot`
     pub fn update(
         &mut self,
@@ -106,15 +123,16 @@ impl JunctionDetector {
                 self.off_level[i] += 1;
             }
         }
+        self.recent = self.recent.map(|n| n.saturating_sub(1));
         let ramps = self.off_level;
-        let side = |left: bool, a: usize, b: usize, front_index: usize, hold: &mut u8| {
+        let side = |left: bool, a: usize, b: usize, front_index: usize, held: &mut u8| {
             let (d, p) = pair_jump(&side_mm, &prev, &before, a, b);
             let rate = d as u32 * (1000 / T_S_MS);
-            let fired = if *hold > 0 {
-                *hold -= 1;
+            let fired = if *held > 0 {
+                *held -= 1;
                 false
             } else if rate > threshold_mm_s {
-                *hold = 1;
+                *held = 1;
                 true
             } else {
                 false
@@ -128,7 +146,17 @@ impl JunctionDetector {
         // Right side: x_h1 is the rear sensor, x_h2 the front one (see `sensor`).
         let (right_rate, right) = side(false, 2, 3, 3, &mut self.hold.1);
         self.rates = (left_rate, right_rate);
-        (left, right)
+        (self.fresh(left, (0, 1)), self.fresh(right, (3, 2)))
+    }
+
+    /// `e`, an edge of the pair `(front, rear)`, unless it is its sensor's last edge again
+    /// (see [`JunctionDetector::update`]); noted as that sensor's last.
+    fn fresh(&mut self, e: Option<Edge>, (front, rear): (usize, usize)) -> Option<Edge> {
+        let e = e?;
+        let i = if e.front { front } else { rear };
+        let again = self.recent[i] > 0 && self.began[i] == e.wall_begins;
+        (self.recent[i], self.began[i]) = (SAME_EDGE_SAMPLES, e.wall_begins);
+        (!again).then_some(e)
     }
 }
 
@@ -255,5 +283,37 @@ mod tests {
                 ramp: 0
             })
         );
+    }
+
+    /// An edge whose jump comes in stages (the front-left reading 100, 250, 250, 310 mm) is
+    /// one edge; the pair's rear sensor passing it 11 samples later (120 mm at 540 mm/s) is
+    /// another, and so is the front sensor's next edge the other way.
+    #[test]
+    fn an_edge_in_stages_is_one_edge_and_the_rear_sensor_s_is_another() {
+        let mut j = JunctionDetector::default();
+        let t = DEFAULT_THRESHOLD_MM_S;
+        for _ in 0..3 {
+            assert_eq!(j.update([100; 4], t), (None, None));
+        }
+        let (l, _) = j.update([250, 100, 100, 100], t);
+        let e = l.expect("the wall's end");
+        assert!(e.front && !e.wall_begins);
+        for _ in 0..2 {
+            assert_eq!(j.update([250, 100, 100, 100], t), (None, None));
+        }
+        assert_eq!(
+            j.update([310, 100, 100, 100], t),
+            (None, None),
+            "the jump's second stage taken for an edge"
+        );
+        for _ in 0..7 {
+            assert_eq!(j.update([310, 100, 100, 100], t), (None, None));
+        }
+        let (l, _) = j.update([310, 300, 100, 100], t);
+        assert!(l.is_some_and(|e| !e.front && !e.wall_begins), "{l:?}");
+        j.update([310, 300, 100, 100], t);
+        j.update([310, 300, 100, 100], t);
+        let (l, _) = j.update([100, 300, 100, 100], t);
+        assert!(l.is_some_and(|e| e.front && e.wall_begins), "{l:?}");
     }
 }

@@ -20,6 +20,8 @@ pub(crate) struct Scoring {
     max_lateral_m: f64,
     /// Where the current straight run began.
     straight_since: (f64, f64),
+    /// The sample the current arc began at.
+    arc_since: u64,
     edges: Edges,
 }
 
@@ -36,6 +38,11 @@ fn driving(s: State) -> bool {
 /// (an edge passed just before the brake is detected in it, a sample or more later).
 fn rolling(s: State) -> bool {
     driving(s) || s == State::Stop
+}
+
+/// In a turn in motion.
+fn arcing(s: State) -> bool {
+    matches!(s, State::ArcLeft | State::ArcRight)
 }
 
 impl Scoring {
@@ -67,8 +74,18 @@ impl Scoring {
         if !driving(state) || state != last_state && !driving(last_state) {
             self.straight_since = (body.x, body.y);
         }
+        if arcing(state) && !arcing(last_state) {
+            self.arc_since = sample;
+        }
         if rolling(state) {
-            self.edges.sample(maze, body, sample, junction);
+            self.edges.sample(maze, body, sample, junction, true);
+        } else if arcing(state) && sample - self.arc_since < 3 + self.edges.timing.lag_samples() {
+            // An arc begins as its inner front sensor passes the opening's edge, and the
+            // detector (reporting over the arc's first 40 mm) shows that edge up to a period
+            // later: its detections in the arc's first samples are scored, and the edges its
+            // sensors pass there may bear them out, but none of those is asked of it (the
+            // detector is not for arcs).
+            self.edges.sample(maze, body, sample, junction, false);
         } else {
             self.edges.pause();
         }
@@ -121,6 +138,9 @@ struct Edges {
     last: Option<[bool; 4]>,
     /// Samples at which a true edge was passed, per side (left, right).
     truth: [Vec<u64>; 2],
+    /// The same in an arc's first samples: a detection near one is no false edge, and none
+    /// is missed if no detection comes.
+    unasked: [Vec<u64>; 2],
     /// Samples at which the detector fired, per side.
     detected: [Vec<u64>; 2],
     /// The IR model, whose beam the truth follows.
@@ -133,7 +153,8 @@ impl Edges {
         self.last = None;
     }
 
-    fn sample(&mut self, maze: &Maze, body: &Body, sample: u64, det: (bool, bool)) {
+    /// One sample's truth and detections; `asked`: the truth's edges must be detected.
+    fn sample(&mut self, maze: &Maze, body: &Body, sample: u64, det: (bool, bool), asked: bool) {
         // Ground truth: does each sensor's beam, as it is now, read a wall within the robot's
         // wall threshold (200 mm)? Along the sensor's own beam, so that a robot at an angle
         // (placed askew, or knocked) passes an edge where its sensor does, not where a point
@@ -149,7 +170,11 @@ impl Edges {
         if let Some(last) = self.last {
             for (i, side) in [(0usize, 0usize), (1, 0), (2, 1), (3, 1)] {
                 if walls[i] != last[i] {
-                    self.truth[side].push(sample);
+                    if asked {
+                        self.truth[side].push(sample);
+                    } else {
+                        self.unasked[side].push(sample);
+                    }
                 }
             }
         }
@@ -177,7 +202,12 @@ impl Edges {
         for side in 0..2 {
             fa += self.detected[side]
                 .iter()
-                .filter(|&&d| !self.truth[side].iter().any(|&t| near(d, t)))
+                .filter(|&&d| {
+                    !self.truth[side]
+                        .iter()
+                        .chain(&self.unasked[side])
+                        .any(|&t| near(d, t))
+                })
                 .count();
             mi += self.truth[side]
                 .iter()
@@ -187,5 +217,34 @@ impl Edges {
         let tr = self.truth[0].len() + self.truth[1].len();
         let det = self.detected[0].len() + self.detected[1].len();
         (tr as u32, det as u32, fa as u32, mi as u32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A detection in an arc's first samples matches the edge passed just before the arc,
+    /// or one passed in them; an edge passed in them and never detected is not missed; a
+    /// detection there near no edge at all is invented.
+    #[test]
+    fn an_arc_s_first_samples_score_detections_and_ask_for_no_edge() {
+        let mut e = Edges {
+            timing: IrTiming::DataSheet,
+            ..Edges::default()
+        };
+        // Before the arc (asked): an edge at 100 on the left; the arc begins at 102.
+        e.truth[0].push(100);
+        // In the arc's first samples (not asked): one on the right at 103, never detected,
+        // and one on the left at 120.
+        e.unasked[1].push(103);
+        e.unasked[0].push(120);
+        // Detected: the edge of 100 at 105 (in the arc, within the IR units' lag), that of
+        // 120 at 122, and one near no edge at 140.
+        e.detected[0].extend([105, 122, 140]);
+        assert_eq!(e.score(), (1, 3, 1, 0));
+        // Without the detection in the arc, the edge before it is missed.
+        e.detected[0] = vec![122, 140];
+        assert_eq!(e.score(), (1, 2, 1, 1));
     }
 }

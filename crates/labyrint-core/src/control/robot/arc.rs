@@ -11,7 +11,11 @@
 //! load, done) and a robot knocked since its last centre or beside a wall keep the stop and
 //! the turn on the spot.
 //!
-//! In the arc the centring and the junction detector are off; the outer wheel runs at
+//! In the arc the centring is off, and the junction detector only reports, for its first
+//! [`ARC_REPORT_MM`]: the arc begins as the inner front sensor passes the edge of the
+//! opening it turns into, and a free-running IR unit shows that edge up to a period later
+//! (as an edge before a stop shows while the robot brakes); nothing is done with it, the
+//! detector is reset at the arc's end. The outer wheel runs at
 //! `v (1 + b / 2R)`, the inner at `v (1 - b / 2R)` (`b` the wheel track), and the gyro holds
 //! the heading to the arc's, `travel / R`, from the encoders. The arc ends once the quarter
 //! is driven and the gyro is within [`ARC_DONE_MRAD`] of the new corridor's heading (the
@@ -24,7 +28,8 @@
 //! not where that cell's walls are read).
 
 use super::io::{duty_for, forward, MotorCommand, Params};
-use super::{Robot, State, QUARTER_MRAD};
+use super::{Robot, State, Telemetry, QUARTER_MRAD};
+use crate::control::sensor::SensorFrame;
 use crate::mapping::cell::Turn;
 use crate::mapping::mission::{Motion, Task};
 use crate::mapping::observe::Observation;
@@ -53,6 +58,10 @@ pub const ARC_DONE_MRAD: i32 = 30;
 /// Samples after an arc in which the junction detector reports no edge: the IR units still
 /// hold readings taken in the arc (one measurement period, 38 ms, and the checks' sample).
 pub const ARC_HOLD_SAMPLES: u8 = 3;
+/// The junction detector reports (telemetry only) over the arc's first this many mm: 40
+/// mm, 6 samples at the arc's 300 mm/s, is the IR units' longest period (47.9 ms) and the
+/// checks' median sample after an edge passed as the arc began.
+pub const ARC_REPORT_MM: i32 = 40;
 
 /// Past the quarter by this, mm, the arc ends whatever the gyro says (the heading hold then
 /// goes on in the corridor).
@@ -122,7 +131,8 @@ impl Robot {
         // The travel since the arc's start.
         self.track.s_um = (ARC_R_MM - to_centre).max(0) * 1000;
         self.track.front_wall_forget();
-        // (The junction detector is not fed in the arc; its end resets it.)
+        // (The junction detector reports over the arc's first `ARC_REPORT_MM`; its end
+        // resets it.)
         let obs = unseen();
         self.planning = Some(obs);
         self.follow = true;
@@ -202,6 +212,15 @@ impl Robot {
         (forward(l), forward(r))
     }
 
+    /// In the arc, before [`Robot::arc`]: the junction detector's report over the arc's first
+    /// [`ARC_REPORT_MM`] (telemetry only).
+    pub(super) fn arc_report(&mut self, f: &SensorFrame, tele: &mut Telemetry) {
+        if self.track.s_um < ARC_REPORT_MM * 1000 {
+            let (l, r) = self.junction.update(f.side_mm, self.params.junction_mm_s);
+            tele.junction = (l.is_some(), r.is_some());
+        }
+    }
+
     /// The arc is done: on the boundary after the turn cell, along the new corridor.
     fn end_arc(&mut self, travel: i32) -> (MotorCommand, MotorCommand) {
         self.yaw_goal_mrad = self.turn_target_mrad;
@@ -221,6 +240,57 @@ impl Robot {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::{Inputs, Mission, StopRule, Strategy};
+
+    fn frame(side_mm: [u16; 4], enc: u16) -> Inputs {
+        Inputs {
+            frame: SensorFrame {
+                side_mm,
+                front_mm: 800,
+                gyro_mrad_s: 0,
+                enc_left: enc,
+                enc_right: enc,
+                on_goal: false,
+            },
+            start: false,
+            loaded: false,
+        }
+    }
+
+    /// In an arc's first [`ARC_REPORT_MM`] the junction detector reports an edge (the
+    /// opening's, passed as the arc began), and nothing is made of it; later in the arc it
+    /// reports nothing.
+    #[test]
+    fn the_detector_reports_over_an_arc_s_first_40_mm_only() {
+        let mut r = Robot::new(
+            Mission::new(Strategy::Best, StopRule::Proven),
+            Params::default(),
+        );
+        r.state = State::ArcLeft;
+        r.track.s_um = 0;
+        // 10 ticks a sample: 5.2 mm.
+        let mut enc = 1000;
+        let mut step = |r: &mut Robot, side| {
+            enc += 10;
+            r.step(&frame(side, enc)).telemetry.junction
+        };
+        for _ in 0..3 {
+            assert_eq!(step(&mut r, [100; 4]), (false, false));
+        }
+        // The front-left sensor past the wall's end (the checks pass it once confirmed).
+        let seen = [
+            step(&mut r, [300, 100, 100, 100]),
+            step(&mut r, [300, 100, 100, 100]),
+        ];
+        assert!(seen.contains(&(true, false)), "{seen:?}");
+        assert_eq!(r.state, State::ArcLeft);
+        while r.track.s_um < ARC_REPORT_MM * 1000 {
+            step(&mut r, [300, 100, 100, 100]);
+        }
+        for _ in 0..3 {
+            assert_eq!(step(&mut r, [300, 300, 100, 100]), (false, false));
+        }
+    }
 
     #[test]
     fn the_arc_speed_keeps_the_outer_wheel_within_the_motors() {

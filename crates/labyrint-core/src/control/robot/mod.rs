@@ -441,7 +441,10 @@ impl Robot {
             State::TurnLeft | State::TurnRight | State::TurnAround => self.turn(rate, knock),
             State::Recover => self.recover(f),
             State::Recentre => self.recentre(f, rate),
-            State::ArcLeft | State::ArcRight if cfg!(feature = "arcs") => self.arc(),
+            State::ArcLeft | State::ArcRight if cfg!(feature = "arcs") => {
+                self.arc_report(f, &mut tele);
+                self.arc()
+            }
             State::ArcLeft | State::ArcRight => (stopped(), stopped()),
             State::PickUp => self.pick_up(inputs),
             State::Drop => self.drop_package(),
