@@ -240,22 +240,8 @@ impl Robot {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Inputs, Mission, StopRule, Strategy};
-
-    fn frame(side_mm: [u16; 4], enc: u16) -> Inputs {
-        Inputs {
-            frame: SensorFrame {
-                side_mm,
-                front_mm: 800,
-                gyro_mrad_s: 0,
-                enc_left: enc,
-                enc_right: enc,
-                on_goal: false,
-            },
-            start: false,
-            loaded: false,
-        }
-    }
+    use crate::control::robot::inputs_of;
+    use crate::{Mission, StopRule, Strategy};
 
     /// In an arc's first [`ARC_REPORT_MM`] the junction detector reports an edge (the
     /// opening's, passed as the arc began), and nothing is made of it; later in the arc it
@@ -272,7 +258,7 @@ mod tests {
         let mut enc = 1000;
         let mut step = |r: &mut Robot, side| {
             enc += 10;
-            r.step(&frame(side, enc)).telemetry.junction
+            r.step(&inputs_of(side, 0, (enc, enc))).telemetry.junction
         };
         for _ in 0..3 {
             assert_eq!(step(&mut r, [100; 4]), (false, false));

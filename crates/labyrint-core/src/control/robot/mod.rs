@@ -521,6 +521,27 @@ impl Robot {
     }
 }
 
+/// A test's inputs: these side readings, gyro and encoders, nothing ahead within range, no
+/// button.
+#[cfg(test)]
+pub(crate) fn inputs_of(
+    side_mm: [u16; 4],
+    gyro_mrad_s: i16,
+    (enc_left, enc_right): (u16, u16),
+) -> Inputs {
+    Inputs {
+        frame: crate::control::sensor::SensorFrame {
+            side_mm,
+            front_mm: 800,
+            gyro_mrad_s,
+            enc_left,
+            enc_right,
+            on_goal: false,
+        },
+        ..Inputs::default()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::io::{backward, forward};

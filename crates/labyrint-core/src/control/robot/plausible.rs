@@ -66,25 +66,18 @@ impl Robot {
 
 #[cfg(test)]
 mod tests {
+    use crate::control::robot::inputs_of;
     use crate::control::sensor::SensorFrame;
     use crate::{Inputs, Mission, Params, Robot, StopRule, Strategy};
 
     fn frame(enc: u16, gyro: i16) -> SensorFrame {
-        SensorFrame {
-            side_mm: [100, 100, 100, 100],
-            front_mm: 800,
-            gyro_mrad_s: gyro,
-            enc_left: enc,
-            enc_right: enc,
-            on_goal: false,
-        }
+        inputs_of([100; 4], gyro, (enc, enc)).frame
     }
 
-    fn step(r: &mut Robot, f: SensorFrame) {
+    fn step(r: &mut Robot, frame: SensorFrame) {
         r.step(&Inputs {
-            frame: f,
-            start: false,
-            loaded: false,
+            frame,
+            ..Inputs::default()
         });
     }
 

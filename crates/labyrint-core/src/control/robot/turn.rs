@@ -77,24 +77,12 @@ impl Robot {
 
 #[cfg(test)]
 mod tests {
-    use crate::control::robot::State;
-    use crate::control::sensor::SensorFrame;
+    use crate::control::robot::{inputs_of, State};
     use crate::mapping::cell::Turn;
     use crate::{Inputs, Mission, Params, Robot, StopRule, Strategy};
 
     fn spinning(gyro: i16, enc: u16) -> Inputs {
-        Inputs {
-            frame: SensorFrame {
-                side_mm: [100, 100, 100, 100],
-                front_mm: 800,
-                gyro_mrad_s: gyro,
-                enc_left: 1000 - enc,
-                enc_right: 1000 + enc,
-                on_goal: false,
-            },
-            start: false,
-            loaded: false,
-        }
+        inputs_of([100; 4], gyro, (1000 - enc, 1000 + enc))
     }
 
     /// A turn on the spot goes on while the gyro's rate changes as the motors can change it;
