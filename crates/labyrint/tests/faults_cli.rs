@@ -186,6 +186,29 @@ fn severe_sensor_and_placement_faults_over_three_seeds() {
     );
 }
 
+/// Three knocks of 6 cm and 20 degrees (`bump` severe) over every `tsea56/` maze, three
+/// seeds, +-10 %: the row the issue judges, held to its figure (137 of 180 clean;
+/// docs/reliability.md). Seen failing with the knocked robot at its exploring speed instead
+/// of a third of it (128), and with the simulated gyro reading the wheels again (54).
+#[test]
+fn severe_knocks_over_every_tsea56_maze_and_three_seeds() {
+    let rows = matrix_with(
+        &tsea56(),
+        "severe",
+        &["--seeds", "3", "--mismatch", "0.10", "--only", "bump"],
+        2,
+    );
+    for r in &rows {
+        assert_eq!(r["runs"], 180);
+        assert_eq!(r["false_proofs"], 0, "a false proof at severe level: {r}");
+        assert_eq!(
+            r["time_limit_runs"], 0,
+            "a run ended by the time limit: {r}"
+        );
+    }
+    check(&rows, &[("none", 180), ("bump", 137)], "severe");
+}
+
 /// `--run-speed` takes the matrix to a run speed (to measure what a faster default would
 /// cost) and is held to the robot's range.
 #[test]

@@ -61,6 +61,16 @@ pub const JUMP_MM: i32 = 15;
 /// scale, 500 degrees/s).
 pub const KNOCK_RATE_STEP_MRAD_S: i32 = 5_000;
 
+/// Knocked since its last centre, the robot drives at most its exploring speed over this
+/// (100 mm/s for the built-in robot) until it stands on a centre again: the walls re-anchor
+/// its heading over the same travel at any speed, but the heading hold turns it back, and a
+/// brake stops it, in less of it. `bump` severe (`labyrint faults --mazes
+/// ../shared/mazes/tsea56 --seeds 3`): 123 of 180 clean at full speed, 128 at the exploring
+/// speed, 135 at a half of it, 137 at a third, 133 at a fifth (the duty then near the
+/// motors' dead band); the time `bump` severe costs +2.8 to +6.3 %, `bump` course +0.6 to
+/// +3.3 %.
+pub const KNOCKED_SPEED_DIVISOR: i32 = 3;
+
 /// A side whose pair has disagreed with the held heading over this, mm, and whose mean
 /// reading moved the way the pair's angle drives the robot toward or from its wall (within
 /// half of it, and at least [`DRIFT_MIN_MM`]), is believed: a knock the walls saw.

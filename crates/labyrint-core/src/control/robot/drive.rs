@@ -296,6 +296,11 @@ impl Robot {
             let brake = isqrt_u32(2 * p.brake_mm_s2 * to_go.max(0) as u32) as i32;
             v_max = v_max.min(brake.max(40));
         }
+        if self.anchor.knocked {
+            // Knocked since its last centre: its heading and line in doubt until the walls
+            // have spoken, the robot creeps (`anchor::KNOCKED_SPEED_DIVISOR`).
+            v_max = v_max.min(p.speed_mm_s as i32 / super::anchor::KNOCKED_SPEED_DIVISOR);
+        }
         let step = (p.accel_mm_s2 as i32 * T_S_MS as i32 / 1000).max(1);
         self.v_ref_mm_s = (self.v_ref_mm_s + step).min(v_max);
         let v = duty_for(&p, self.v_ref_mm_s);

@@ -577,6 +577,39 @@ mod tests {
         r
     }
 
+    /// Knocked since its last centre, the robot creeps at a third of its exploring speed
+    /// (`anchor::KNOCKED_SPEED_DIVISOR`); otherwise it sets off to the exploring speed.
+    #[test]
+    fn a_knocked_robot_creeps() {
+        let speed = Params::default().speed_mm_s as i32;
+        for knocked in [false, true] {
+            let mut r = calibrated();
+            let start = Inputs {
+                frame: corridor_frame(),
+                start: true,
+                ..Inputs::default()
+            };
+            r.step(&start);
+            let corridor = Inputs {
+                frame: corridor_frame(),
+                ..Inputs::default()
+            };
+            while r.state != State::DriveAndMap {
+                r.step(&corridor);
+            }
+            // Knocked on its way (a knock clears on the next centre). Standing in its
+            // corridor, the encoders not counting (a second: within the stall check's two),
+            // the speed profile ramps up to where it is held.
+            r.anchor.knocked = knocked;
+            for _ in 0..50 {
+                r.step(&corridor);
+            }
+            assert_eq!(r.state, State::DriveAndMap);
+            let want = if knocked { speed / 3 } else { speed };
+            assert_eq!(r.v_ref_mm_s, want, "knocked: {knocked}");
+        }
+    }
+
     #[test]
     fn a_start_pressed_at_once_waits_for_the_gyro_calibration() {
         let mut r = robot();
