@@ -165,7 +165,7 @@ pub(crate) fn body_hits(maze: &Maze, b: &Body) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The default robot at rest in the middle of an empty room, motor gains 1.
@@ -189,7 +189,8 @@ mod tests {
         }
     }
 
-    fn room() -> Maze {
+    /// An empty room of 5 x 6 open cells, the start in its north-west corner facing east.
+    pub(crate) fn room() -> Maze {
         let mut text = String::from("#######\n");
         text += "#>....#\n";
         for _ in 0..4 {

@@ -11,6 +11,10 @@ use super::PhysicsRun;
 use labyrint_core::State;
 use labyrint_maze::Maze;
 
+/// A detection within this many samples of a true edge on its side matches it (and up to
+/// the IR units' lag more after it, [`IrTiming::lag_samples`]).
+const MATCH_SAMPLES: u64 = 3;
+
 /// The ground truth gathered over a run.
 #[derive(Default)]
 pub(crate) struct Scoring {
@@ -79,7 +83,9 @@ impl Scoring {
         }
         if rolling(state) {
             self.edges.sample(maze, body, sample, junction, true);
-        } else if arcing(state) && sample - self.arc_since < 3 + self.edges.timing.lag_samples() {
+        } else if arcing(state)
+            && sample - self.arc_since < MATCH_SAMPLES + self.edges.timing.lag_samples()
+        {
             // An arc begins as its inner front sensor passes the opening's edge, and the
             // detector (reporting over the arc's first 40 mm) shows that edge up to a period
             // later: its detections in the arc's first samples are scored, and the edges its
@@ -196,7 +202,9 @@ impl Edges {
     fn score(&self) -> (u32, u32, u32, u32) {
         // Samples a detection may lag its edge beyond 3: the IR units' measurement delay.
         let lag = self.timing.lag_samples();
-        let near = |d: u64, t: u64| d.abs_diff(t) <= 3 || (d > t && d - t <= 3 + lag);
+        let near = |d: u64, t: u64| {
+            d.abs_diff(t) <= MATCH_SAMPLES || (d > t && d - t <= MATCH_SAMPLES + lag)
+        };
         let mut fa = 0;
         let mut mi = 0;
         for side in 0..2 {

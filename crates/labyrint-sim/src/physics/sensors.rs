@@ -138,19 +138,11 @@ pub(crate) fn sense(
 
 #[cfg(test)]
 mod tests {
+    use super::super::body::tests::room;
     use super::super::faults::{FaultKind, Faults, Level};
     use super::super::{Config, World};
     use super::GYRO_FULL_SCALE_RAD_S;
     use labyrint_core::MotorCommand;
-
-    fn room() -> labyrint_maze::Maze {
-        let mut text = String::from("#######\n#>....#\n");
-        for _ in 0..4 {
-            text += "#.....#\n";
-        }
-        text += "#....G#\n#######\n";
-        labyrint_maze::parse("room", &text).unwrap()
-    }
 
     fn quiet(faults: Faults) -> Config {
         Config {

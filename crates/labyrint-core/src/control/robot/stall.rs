@@ -14,7 +14,6 @@ use super::io::{backward, stopped};
 use super::{MotorCommand, Robot, State};
 use crate::control::checks::pair_sees_wall;
 use crate::control::sensor::SensorFrame;
-use crate::mapping::cell::Turn;
 use crate::mapping::failure::Failure;
 
 /// Ticks of stall (2 s at 20 ms) that make a stall.
@@ -108,11 +107,9 @@ impl Robot {
             return (stopped(), stopped());
         }
         let resume = self.stall.resume.take().unwrap_or(State::Decide);
-        self.state = match resume {
-            State::TurnLeft => self.retry_turn(Turn::Left),
-            State::TurnRight => self.retry_turn(Turn::Right),
-            State::TurnAround => self.retry_turn(Turn::Around),
-            other => {
+        self.state = match (super::turn::turn_of(resume), resume) {
+            (Some(t), _) => self.retry_turn(t),
+            (None, other) => {
                 self.align_at_rest(f);
                 self.v_ref_mm_s = 0;
                 self.junction.reset();

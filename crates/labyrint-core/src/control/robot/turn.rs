@@ -23,6 +23,16 @@ pub(super) fn quarters(t: Turn) -> i32 {
     }
 }
 
+/// The turn a turning state carries out (`None`: not a turn on the spot).
+pub(super) fn turn_of(s: State) -> Option<Turn> {
+    match s {
+        State::TurnLeft => Some(Turn::Left),
+        State::TurnRight => Some(Turn::Right),
+        State::TurnAround => Some(Turn::Around),
+        _ => None,
+    }
+}
+
 impl Robot {
     /// Sets up a turn from rest: the state that carries it out.
     pub(super) fn begin_turn(&mut self, t: Turn) -> State {
@@ -46,11 +56,7 @@ impl Robot {
             // the turning body may sweep into a wall, and the gyro may have clipped the knock.
             // Back to the heading the turn began from, the walls' word on it, re-centred, and
             // the turn again, as after a turn that stalled.
-            let t = match self.state {
-                State::TurnLeft => Turn::Left,
-                State::TurnRight => Turn::Right,
-                _ => Turn::Around,
-            };
+            let t = turn_of(self.state).unwrap_or(Turn::Around);
             self.state = self.retry_turn(t);
             return (stopped(), stopped());
         }
